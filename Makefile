@@ -1,0 +1,39 @@
+# hexlib — two commands on a fresh machine: `make reproduce` and `make test`.
+# Each creates .venv from environment.lock when it is missing (or older than the lock).
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+BUDGET ?= paper
+export MUJOCO_GL ?= egl
+export MPLBACKEND ?= Agg
+
+.PHONY: reproduce test bench lab lock clean
+
+$(VENV)/.installed: environment.lock pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet --require-hashes --no-deps -r environment.lock
+	$(PY) -m pip install --quiet --no-deps -e .
+	touch $@
+
+reproduce: $(VENV)/.installed
+	$(PY) -m hexlib reproduce --budget $(BUDGET)
+
+test: $(VENV)/.installed
+	HEXLIB_BUDGET=smoke $(PY) -m pytest -q --nbval-lax -p no:cacheprovider
+
+bench: $(VENV)/.installed
+	$(PY) -m hexlib.bench sim
+	$(PY) -m hexlib.bench bo
+
+lab: $(VENV)/.installed
+	$(VENV)/bin/jupyter lab notebooks/
+
+# Regenerate the lock after editing pyproject.toml (needs uv: `pip install uv`).
+lock:
+	uv pip compile pyproject.toml --python-version 3.11 --generate-hashes \
+	    --custom-compile-command "make lock" -o environment.lock
+
+clean:
+	rm -rf build .pytest_cache

@@ -1,0 +1,5 @@
+import sys
+
+from hexlib.cli import main
+
+sys.exit(main())

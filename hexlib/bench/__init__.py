@@ -1,0 +1,5 @@
+"""Benchmarks that print their figures side by side with a baseline, in one run.
+
+    python -m hexlib.bench sim     # simulator: raw mujoco.rollout vs hexlib trials
+    python -m hexlib.bench bo      # optimisers: hexlib.bo vs random search, scikit-optimize, BoTorch
+"""

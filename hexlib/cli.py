@@ -1,0 +1,101 @@
+"""Command line: ``python -m hexlib {evaluate,model-info,video,reproduce}``.
+
+    python -m hexlib evaluate --gait tripod --params 30 1.5708 1 1 --json
+    python -m hexlib evaluate --gait tripod --incline 10 --duration 2
+    python -m hexlib model-info --json
+    python -m hexlib video --gait ripple -o ripple.mp4
+    python -m hexlib reproduce --budget smoke
+
+Bad arguments print a one-line error and exit with status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from hexlib.gaits import ALL_GAITS
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2 (argparse's default prints the usage too)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    top = _Parser(prog="hexlib", description="The micro-hexapod of Yang et al. 2017, in MuJoCo.")
+    sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    ev = sub.add_parser("evaluate", help="run one trial and print its metrics")
+    _trial_args(ev)
+    ev.add_argument("--json", action="store_true", help="print the metrics as JSON")
+
+    info = sub.add_parser("model-info", help="print the model's facts")
+    info.add_argument("--json", action="store_true", help="print as JSON")
+
+    vid = sub.add_parser("video", help="render a trial to an mp4")
+    _trial_args(vid, duration=2.0)
+    vid.add_argument("-o", "--output", required=True, help="output .mp4 path")
+    vid.add_argument("--fps", type=int, default=30, help="frames per second (default 30)")
+
+    rep = sub.add_parser("reproduce", help="execute the notebooks headless into build/")
+    rep.add_argument("--budget", default=None, help="paper (default) or smoke")
+    rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")
+    return top
+
+
+def _trial_args(p: argparse.ArgumentParser, duration: float = 1.0) -> None:
+    p.add_argument("--gait", required=True, choices=ALL_GAITS, help="gait name")
+    p.add_argument("--params", type=float, nargs="+", default=None,
+                   help="parameter vector (ω X R_l R_r; free gait: ω X and six leg phases)")
+    p.add_argument("--incline", type=float, default=None, metavar="DEG", help="incline (deg, 0–30)")
+    p.add_argument("--duration", type=float, default=duration, metavar="S", help=f"walking time (s, default {duration:g})")
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return _COMMANDS[args.command](args)
+    except ValueError as err:
+        print(f"hexlib: error: {err}", file=sys.stderr)
+        return 2
+
+
+def _evaluate(args) -> int:
+    from hexlib.sim import evaluate
+
+    trial = evaluate(args.gait, args.params, scene="incline" if args.incline is not None else "flat",
+                     duration=args.duration, incline_deg=args.incline)
+    metrics = trial.metrics()
+    if args.json:
+        print(json.dumps(metrics))
+    else:
+        for key, value in metrics.items():
+            print(f"{key:>20s}  {value}")
+    return 0
+
+
+def _model_info(args) -> int:
+    from hexlib.robot import model_info
+
+    info = model_info()
+    print(json.dumps(info) if args.json else "\n".join(f"{k:>14s}  {v:.6g}" for k, v in info.items()))
+    return 0
+
+
+def _video(args) -> int:
+    from hexlib.render import video
+
+    path = video(args.output, args.gait, args.params, scene="incline" if args.incline is not None else "flat",
+                 duration=args.duration, fps=args.fps, incline_deg=args.incline)
+    print(path)
+    return 0
+
+
+def _reproduce(args) -> int:
+    from hexlib.reproduce import reproduce
+
+    return reproduce(budget=args.budget, only=args.only.split(",") if args.only else None)
+
+
+_COMMANDS = {"evaluate": _evaluate, "model-info": _model_info, "video": _video, "reproduce": _reproduce}

@@ -1,0 +1,197 @@
+"""Central pattern generator: 12 coupled phase oscillators, as Yang et al. (2017) built it.
+
+Oscillators 0–5 drive the vertical (lift) motors of legs FL ML BL BR MR FR, oscillators 6–11 the
+horizontal (fore/aft) motors of the same legs. Phase dynamics (Kuramoto form), Euler-integrated::
+
+    dθ_i/dt = ω + Σ_j w_ij r_j sin(θ_j − θ_i − φ_ij)
+
+with w = 20 between every pair of vertical oscillators and between each vertical oscillator and
+its own leg's horizontal one (horizontal oscillators are not coupled to each other), phase biases
+φ_ij = g_j − g_i between legs and φ(v_i, h_i) = −X, φ(h_i, v_i) = +X within a leg. Amplitude r and
+offset x follow the critically damped law  r'' = a (a/4 (R − r) − r')  with a = 20; being linear
+with constant targets it is evaluated in closed form (the exact solution Euler approximates).
+
+The CPG has no sensory input, so a whole trial's commands are integrated at once, vectorised over
+a batch of parameter vectors, after a start-up transient of ``transient_updates`` updates.
+
+The motor mapping is piecewise: each oscillator's output x + r cos θ is saturated at x ± r after
+scaling the cosine by √2, so a motor moves only while its phase is within π/4 of a zero crossing and
+holds its extreme otherwise. With X = π/2 exactly one motor of a leg moves at a time and the foot
+traces a rectangle (lift, swing forward, lower, push back) — the limits of the micro actuators.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hexlib.gaits import LEFT_LEGS
+
+N_LEGS = 6
+N_OSC = 12
+COUPLING = 20.0
+GAIN = 20.0
+SATURATION = np.sqrt(2.0)
+#: Euler step of the network (s): 100 Hz, five times finer than the authors' 20 Hz V-REP loop, and
+#: stable (|λ| dt ≤ 1.4 < 2 for the strongest coupling, 7 × 20 /s).
+UPDATE_DT_S = 0.01
+#: Start-up transient (updates, 1 s): amplitudes reach 99.95% of their targets, phases lock.
+TRANSIENT_UPDATES = 100
+#: Below this coupling rate (rad/s) the network counts as phase-locked: every phase then advances
+#: at ω, so the rest is extrapolated instead of integrated. The neglected correction is the
+#: remaining deviation, about rate / λ ≈ 6e-6 rad for the slowest mode here (λ ≈ 18 /s at R = 1):
+#: a few nanometres of motor stroke.
+LOCK_TOL_RAD_S = 1e-4
+LOCK_CHECK_EVERY = 5
+#: Start phases: a fixed, generic spread (golden-ratio sequence). A symmetric start (all equal)
+#: would sit on an unstable equilibrium of the tripod's coupling; the transient erases this choice.
+THETA0 = 2 * np.pi * ((np.arange(N_OSC) * 0.6180339887498949) % 1.0)
+
+
+def coupling_weights() -> np.ndarray:
+    """(12, 12) coupling weights w_ij (zero diagonal)."""
+    return _WEIGHTS.copy()
+
+
+def _coupling_weights() -> np.ndarray:
+    w = np.zeros((N_OSC, N_OSC))
+    w[:N_LEGS, :N_LEGS] = COUPLING
+    np.fill_diagonal(w, 0.0)
+    legs = np.arange(N_LEGS)
+    w[legs, legs + N_LEGS] = COUPLING
+    w[legs + N_LEGS, legs] = COUPLING
+    return w
+
+
+_WEIGHTS = _coupling_weights()
+
+
+def phase_biases(leg_phases: np.ndarray, phase_vh: np.ndarray) -> np.ndarray:
+    """Phase biases φ_ij of a batch.
+
+    Args:
+        leg_phases: (n, 6) gait phases g (rad).
+        phase_vh: (n,) vertical–horizontal phase difference X (rad).
+
+    Returns:
+        (n, 12, 12) biases; entries without coupling are zero.
+    """
+    n = leg_phases.shape[0]
+    phi = np.zeros((n, N_OSC, N_OSC))
+    phi[:, :N_LEGS, :N_LEGS] = leg_phases[:, None, :] - leg_phases[:, :, None]
+    legs = np.arange(N_LEGS)
+    phi[:, legs, legs + N_LEGS] = -phase_vh[:, None]
+    phi[:, legs + N_LEGS, legs] = phase_vh[:, None]
+    return phi
+
+
+def amplitude_targets(amp_left: np.ndarray, amp_right: np.ndarray) -> np.ndarray:
+    """(n, 12) amplitude targets R: R_l for the left legs' two oscillators, R_r for the right."""
+    left = np.zeros(N_OSC, dtype=bool)
+    left[list(LEFT_LEGS)] = True
+    left[[i + N_LEGS for i in LEFT_LEGS]] = True
+    return np.where(left[None, :], amp_left[:, None], amp_right[:, None])
+
+
+def critically_damped(target: np.ndarray, t: np.ndarray, gain: float = GAIN) -> np.ndarray:
+    """Exact solution of  y'' = a (a/4 (Y − y) − y')  from rest at 0.
+
+    Args:
+        target: (n, k) targets Y.
+        t: (T,) times (s).
+
+    Returns:
+        (n, T, k) values y(t) = Y (1 − (1 + a t / 2) e^{−a t / 2}).
+    """
+    s = 1.0 - (1.0 + 0.5 * gain * t) * np.exp(-0.5 * gain * t)
+    return target[:, None, :] * s[None, :, None]
+
+
+@dataclass(frozen=True)
+class CPGTrace:
+    """Oscillator states over the commanded window (after the transient).
+
+    Attributes:
+        t_s: (T,) time since the end of the transient (s).
+        theta: (n, T, 12) phases (rad, unwrapped).
+        amplitude: (n, T, 12) amplitudes r.
+        offset: (n, T, 12) offsets x.
+    """
+
+    t_s: np.ndarray
+    theta: np.ndarray
+    amplitude: np.ndarray
+    offset: np.ndarray
+
+    @property
+    def output(self) -> np.ndarray:
+        """(n, T, 12) raw oscillator outputs x + r cos θ."""
+        return self.offset + self.amplitude * np.cos(self.theta)
+
+    @property
+    def motor_commands(self) -> np.ndarray:
+        """(n, T, 12) piecewise motor commands in [x − r, x + r] (normalised stroke units)."""
+        r = self.amplitude
+        shaped = np.clip(SATURATION * np.cos(self.theta), -1.0, 1.0)
+        return self.offset + r * shaped
+
+
+def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, sample_dt_s: float,
+              update_dt_s: float = UPDATE_DT_S, transient_updates: int = TRANSIENT_UPDATES) -> CPGTrace:
+    """Integrate the CPG for a batch of parameter vectors.
+
+    The network is Euler-updated every ``update_dt_s``; the commands are sampled every
+    ``sample_dt_s`` (the physics step) with phases interpolated linearly between updates (exact
+    once the network is phase-locked, when every phase advances at ω) and amplitudes in closed form.
+
+    Args:
+        omega: (n,) frequency ω (rad/s).
+        phase_vh: (n,) vertical–horizontal phase difference X (rad).
+        leg_phases: (n, 6) leg phases g (rad).
+        amp_left, amp_right: (n,) amplitude targets.
+        n_samples: number of samples kept after the transient.
+        sample_dt_s: sampling interval of the kept samples (s).
+        update_dt_s: Euler step of the network (s).
+        transient_updates: updates run and discarded first.
+
+    Returns:
+        The trace of the ``n_samples`` samples after the transient.
+    """
+    omega = np.asarray(omega, dtype=float)
+    n = omega.shape[0]
+    targets = amplitude_targets(np.asarray(amp_left, float), np.asarray(amp_right, float))
+    # Every amplitude follows the same law from rest, r_j(t) = R_j s(t): fold R_j into the weights,
+    # A_ij = w_ij R_j e^{-i phi_ij}, so the coupling sum is s(t) Im(e^{-i theta_i} (A e^{i theta})_i).
+    a = _WEIGHTS[None] * targets[:, None, :] * np.exp(
+        -1j * phase_biases(np.asarray(leg_phases, float), np.asarray(phase_vh, float)))
+    t_keep = sample_dt_s * np.arange(n_samples)
+    n_kept_updates = int(np.ceil(t_keep[-1] / update_dt_s)) + 2 if n_samples else 1
+    total = transient_updates + n_kept_updates
+    t_transient = transient_updates * update_dt_s
+    ramp = critically_damped(np.ones((1, 1)), update_dt_s * np.arange(total))[0, :, 0]
+    history = np.empty((total, n, N_OSC))
+    drive = omega[:, None] * update_dt_s
+    locked_at = np.full(n, total)
+    history[0] = THETA0
+    for k in range(total):
+        theta = history[k]
+        e = np.exp(1j * theta)
+        pull = ((a @ e[:, :, None])[:, :, 0] * e.conj()).imag  # rad/s at full amplitude
+        if k % LOCK_CHECK_EVERY == 0:
+            locked_at[(locked_at == total) & (np.abs(pull).max(axis=1) < LOCK_TOL_RAD_S)] = k
+            if (locked_at < total).all():
+                break
+        if k + 1 < total:
+            np.add(theta, drive + (update_dt_s * ramp[k]) * pull, out=history[k + 1])
+    # Phase-locked: the coupling vanishes and every phase advances at ω from then on.
+    steps = np.arange(total)[:, None] - locked_at[None, :]
+    lock_phase = history[np.minimum(locked_at, k), np.arange(n)]
+    extrapolated = lock_phase[None] + np.maximum(steps, 0)[..., None] * drive[None]
+    history = np.where((steps > 0)[..., None], extrapolated, history)
+    kept = history[transient_updates:].transpose(1, 0, 2)
+    pos = t_keep / update_dt_s
+    i0 = np.floor(pos).astype(int)
+    frac = (pos - i0)[None, :, None]
+    theta_s = kept[:, i0] + frac * (kept[:, i0 + 1] - kept[:, i0])
+    amp = critically_damped(targets, t_transient + t_keep)
+    return CPGTrace(t_s=t_keep, theta=theta_s, amplitude=amp, offset=np.zeros_like(amp))

@@ -1,0 +1,115 @@
+"""Off-screen rendering of trials: stills and videos (mediapy + the ffmpeg of imageio-ffmpeg).
+
+Rendering replays a trial step by step with ``mujoco.mj_step`` from the same initial state and
+the same controls as :func:`hexlib.sim.evaluate`, so the video shows exactly the trial measured.
+Headless by default: :mod:`hexlib` sets ``MUJOCO_GL=egl`` unless the user chose a backend.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import mediapy
+import mujoco
+import numpy as np
+
+from hexlib.gaits import check_gait, check_params, default_params
+from hexlib.robot import constants as C
+from hexlib.robot.scene import Scene, as_scene, build_model
+from hexlib.sim import _check_duration, initial_state, trial_controls
+
+DEFAULT_SIZE = (480, 640)  # (height, width) in pixels
+
+
+def _use_bundled_ffmpeg() -> None:
+    import imageio_ffmpeg
+
+    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
+
+
+def _camera(model: mujoco.MjModel, view: str, distance: float | None = None) -> mujoco.MjvCamera:
+    cam = mujoco.MjvCamera()
+    if view == "track":
+        cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        cam.trackbodyid = model.body(C.ROOT_BODY).id
+        cam.distance, cam.azimuth, cam.elevation = distance or 0.045, 135.0, -28.0
+    elif view == "top":
+        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.lookat[:], cam.distance, cam.azimuth, cam.elevation = (0, 0, 0), distance or 0.03, 90.0, -90.0
+    elif view == "side":
+        cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        cam.trackbodyid = model.body(C.ROOT_BODY).id
+        cam.distance, cam.azimuth, cam.elevation = distance or 0.03, 90.0, -2.0
+    else:
+        raise ValueError(f"view must be one of track, top, side; got {view!r}")
+    return cam
+
+
+def still(scene: "Scene | str" = "flat", view: str = "track", size=DEFAULT_SIZE,
+          distance: float | None = None) -> np.ndarray:
+    """(H, W, 3) uint8 image of the robot at rest in ``scene``."""
+    model = build_model(as_scene(scene))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    with mujoco.Renderer(model, *size) as renderer:
+        renderer.update_scene(data, camera=_camera(model, view, distance))
+        return renderer.render()
+
+
+def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 1.0,
+                 fps: int = 30, size=DEFAULT_SIZE, view: str = "track", distance: float | None = None,
+                 incline_deg: float | None = None) -> np.ndarray:
+    """Frames of a trial (settle and walk), one every 1/fps s of simulated time.
+
+    Returns:
+        (F, H, W, 3) uint8 frames.
+    """
+    check_gait(gait)
+    p = check_params(gait, default_params(gait) if params is None else params)
+    if p.shape[0] != 1:
+        raise ValueError(f"params must be one parameter vector for a video; got {p.shape[0]}")
+    scene = as_scene(scene, incline_deg)
+    model = build_model(scene)
+    controls, _ = trial_controls(gait, p, model.opt.timestep, _check_duration(duration))
+    data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, initial_state(model), mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    every = max(1, int(round(1.0 / (fps * model.opt.timestep))))
+    frames = []
+    with mujoco.Renderer(model, *size) as renderer:
+        cam = _camera(model, view, distance)
+        for k, u in enumerate(controls[0]):
+            if k % every == 0:
+                mujoco.mj_forward(model, data)
+                renderer.update_scene(data, camera=cam)
+                frames.append(renderer.render())
+            data.ctrl[:] = u
+            mujoco.mj_step(model, data)
+    return np.stack(frames)
+
+
+def write_video(path: "str | Path", frames: np.ndarray, fps: int = 30) -> Path:
+    """Write (F, H, W, 3) frames as an H.264 mp4 with the bundled ffmpeg; returns the path."""
+    _use_bundled_ffmpeg()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    mediapy.write_video(path, frames, fps=fps)
+    return path
+
+
+def video(path: "str | Path", gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 2.0,
+          fps: int = 30, **kwargs) -> Path:
+    """Render a trial of ``gait`` to an mp4 at ``path``."""
+    return write_video(path, trial_frames(gait, params, scene, duration, fps, **kwargs), fps=fps)
+
+
+def show_trial(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 2.0, fps: int = 30,
+               **kwargs) -> None:
+    """Show a trial's video inline in a notebook."""
+    _use_bundled_ffmpeg()
+    mediapy.show_video(trial_frames(gait, params, scene, duration, fps, **kwargs), fps=fps)
+
+
+def show_gaits(gaits, duration: float = 2.0, fps: int = 30, size=(240, 320), **kwargs) -> None:
+    """Show one video per gait (default parameters) side by side in a notebook."""
+    _use_bundled_ffmpeg()
+    videos = {g: trial_frames(g, None, duration=duration, fps=fps, size=size, **kwargs) for g in gaits}
+    mediapy.show_videos(videos, fps=fps)

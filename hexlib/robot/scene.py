@@ -1,0 +1,142 @@
+"""Scenes around the robot, composed with ``mujoco.MjSpec``: flat ground, an incline, a maze.
+
+The robot's MJCF is data (``assets/hexapod.xml``); a scene loads it as a spec and adds the world:
+ground (or a tilted plane), walls, lights. Every scene's *ground frame* has its origin under the
+robot's start and its x axis along the start heading in the ground plane: trial metrics are
+expressed in that frame (for an incline, x runs uphill along the slope).
+"""
+from __future__ import annotations
+
+import functools
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from hexlib.robot import constants as C
+
+SCENES = ("flat", "incline", "maze")
+INCLINE_RANGE_DEG = (0.0, 30.0)
+DATA_DIR = Path(__file__).resolve().parents[2] / "data"
+DEFAULT_MAZE = DATA_DIR / "mazes" / "paper.json"
+
+
+@dataclass(frozen=True)
+class Scene:
+    """What a trial runs in.
+
+    Attributes:
+        kind: "flat", "incline" or "maze".
+        incline_deg: slope of the ground (deg); x runs uphill. Only for "incline".
+        maze: path of a maze layout (JSON); only for "maze".
+    """
+
+    kind: str = "flat"
+    incline_deg: float = 0.0
+    maze: str | None = None
+
+    def __post_init__(self):
+        if self.kind not in SCENES:
+            raise ValueError(f"scene must be one of {', '.join(SCENES)}; got {self.kind!r}")
+        lo, hi = INCLINE_RANGE_DEG
+        if not (np.isfinite(self.incline_deg) and lo <= self.incline_deg <= hi):
+            raise ValueError(f"incline_deg must be in [{lo:g}, {hi:g}] degrees; got {self.incline_deg!r}")
+        if self.kind != "incline" and self.incline_deg != 0.0:
+            raise ValueError(f"incline_deg is only for scene 'incline'; got scene {self.kind!r}")
+        if self.kind == "maze" and self.maze is None:
+            object.__setattr__(self, "maze", str(DEFAULT_MAZE))
+        if self.kind != "maze" and self.maze is not None:
+            raise ValueError(f"maze is only for scene 'maze'; got scene {self.kind!r}")
+
+    @property
+    def ground_rotation(self) -> np.ndarray:
+        """(3, 3) rotation from the ground frame to the world frame."""
+        a = np.deg2rad(self.incline_deg)
+        # Rotation about world y by −a: the ground's x axis points up the slope.
+        return np.array([[np.cos(a), 0.0, -np.sin(a)], [0.0, 1.0, 0.0], [np.sin(a), 0.0, np.cos(a)]])
+
+
+def as_scene(scene: "Scene | str | None" = None, incline_deg: float | None = None) -> Scene:
+    """Coerce a scene name (plus optional incline) or a Scene into a Scene."""
+    if isinstance(scene, Scene):
+        return scene
+    if scene is None:
+        scene = "incline" if incline_deg else "flat"
+    if not isinstance(scene, str):
+        raise ValueError(f"scene must be one of {', '.join(SCENES)} or a Scene; got {scene!r}")
+    return Scene(scene, float(incline_deg or 0.0))
+
+
+def load_maze(path: str | Path) -> dict:
+    """Read a maze layout (JSON: walls as [x0, y0, x1, y1] segments in m, start, goal)."""
+    path = Path(path)
+    try:
+        layout = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ValueError(f"maze layout {path} cannot be read: {err}") from err
+    walls = np.asarray(layout.get("walls", []), dtype=float)
+    if walls.ndim != 2 or walls.shape[1] != 4 or len(walls) == 0:
+        raise ValueError(f"maze layout {path}: 'walls' must be a non-empty list of [x0, y0, x1, y1]")
+    layout["walls"] = walls
+    return layout
+
+
+def robot_spec() -> mujoco.MjSpec:
+    """A fresh spec of the robot alone (no ground)."""
+    return mujoco.MjSpec.from_file(str(C.ROBOT_XML))
+
+
+def build_spec(scene: Scene) -> mujoco.MjSpec:
+    """The robot plus the world of ``scene``, as a spec (compile with ``.compile()``)."""
+    spec = robot_spec()
+    world = spec.worldbody
+    rot = scene.ground_rotation
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rot.flatten())
+    _add_looks(spec)
+    world.add_light(name="sun", pos=[0, 0, 0.3], dir=[0, 0, -1],
+                    type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.5] * 3)
+    world.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.5, 0.5, 0.01],
+                   quat=quat, material="grid", contype=1, conaffinity=1)
+    if scene.kind == "maze":
+        _add_walls(world, load_maze(scene.maze))
+    # The robot starts at rest on the ground, heading +x of the ground frame.
+    chassis = spec.body(C.ROOT_BODY)
+    chassis.pos = rot @ np.array([0.0, 0.0, C.STANDING_HEIGHT_M])
+    chassis.quat = quat
+    return spec
+
+
+@functools.lru_cache(maxsize=32)
+def _compiled(scene: Scene) -> mujoco.MjModel:
+    return build_spec(scene).compile()
+
+
+def build_model(scene: "Scene | str" = "flat") -> mujoco.MjModel:
+    """The compiled model of ``scene`` (cached per scene; treat it as read-only)."""
+    return _compiled(as_scene(scene))
+
+
+def _add_looks(spec: mujoco.MjSpec) -> None:
+    spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+                     rgb1=[0.92, 0.92, 0.9], rgb2=[0.82, 0.83, 0.85], width=256, height=256)
+    # One checker square = 5 mm: a ruler in every frame.
+    spec.add_material(name="grid", textures=["", "grid"], texrepeat=[100, 100], reflectance=0.05)
+    spec.add_material(name="wall", rgba=[0.75, 0.45, 0.3, 1.0])
+    spec.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+                     rgb1=[0.55, 0.65, 0.8], rgb2=[0.1, 0.12, 0.16], width=128, height=128)
+
+
+def _add_walls(world, layout: dict) -> None:
+    half_t = 0.5 * float(layout.get("wall_thickness_m", 0.0015))
+    half_h = 0.5 * float(layout.get("wall_height_m", 0.008))
+    for k, (x0, y0, x1, y1) in enumerate(layout["walls"]):
+        length = float(np.hypot(x1 - x0, y1 - y0))
+        yaw = float(np.arctan2(y1 - y0, x1 - x0))
+        world.add_geom(name=f"wall{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
+                       size=[0.5 * length + half_t, half_t, half_h],
+                       pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1), half_h],
+                       quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)],
+                       material="wall", contype=1, conaffinity=1)

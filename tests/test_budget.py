@@ -1,0 +1,23 @@
+import pytest
+
+from hexlib.budget import BUDGETS, resolve_budget
+
+
+def test_parameter_wins_over_environment(monkeypatch):
+    monkeypatch.setenv("HEXLIB_BUDGET", "smoke")
+    assert resolve_budget("paper").name == "paper"
+    assert resolve_budget(None).name == "smoke"
+    monkeypatch.delenv("HEXLIB_BUDGET")
+    assert resolve_budget(None).name == "paper"
+
+
+def test_unknown_budgets_are_rejected(monkeypatch):
+    with pytest.raises(ValueError, match="budget must be one of paper, smoke"):
+        resolve_budget("huge")
+    monkeypatch.setenv("HEXLIB_BUDGET", "tiny")
+    with pytest.raises(ValueError, match="HEXLIB_BUDGET must be one of"):
+        resolve_budget(None)
+
+
+def test_smoke_is_smaller_than_paper():
+    assert BUDGETS["smoke"].video_seconds < BUDGETS["paper"].video_seconds

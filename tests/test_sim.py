@@ -1,0 +1,120 @@
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.stats import qmc
+
+import hexlib
+from hexlib import sim
+from hexlib.gaits import ALL_GAITS, param_bounds
+from hexlib.robot import Scene, build_model
+from hexlib.robot import constants as C
+from hexlib.robot.scene import as_scene
+
+BODY_LENGTH_M = 13e-3
+
+
+def _sobol(gait, n, seed=0):
+    b = param_bounds(gait)
+    return qmc.scale(qmc.Sobol(len(b), seed=seed).random(n), b[:, 0], b[:, 1])
+
+
+def _same(a: sim.Trial, b: sim.Trial) -> bool:
+    return all(np.array_equal(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
+
+
+def test_the_tripod_walks_forward_at_its_defaults():
+    t = hexlib.evaluate("tripod")
+    assert not t.diverged
+    assert t.speed_m_s >= 0.2 * BODY_LENGTH_M
+    assert abs(t.drift_m) < 0.05 * abs(t.dx_m)
+    assert abs(t.heading_change_rad) < np.radians(3)
+
+
+def test_a_trial_reports_every_metric_in_si_units():
+    t = hexlib.evaluate("ripple", duration=0.5)
+    assert t.speed_m_s == pytest.approx(t.dx_m / 0.5)
+    assert t.drift_m == t.dy_m
+    assert 0 < t.energy_j < 1e-3  # micro-joules for a 200 mg robot
+    assert t.t_s[0] == 0 and t.t_s[-1] == pytest.approx(0.5)
+    assert t.x_m.shape == t.y_m.shape == t.yaw_rad.shape == t.t_s.shape
+    assert t.x_m[0] == t.y_m[0] == t.yaw_rad[0] == 0
+    assert set(t.metrics()) == {"speed_m_s", "drift_m", "dx_m", "dy_m", "heading_change_rad", "energy_j", "diverged"}
+
+
+def test_turning_one_side_down_turns_the_robot():
+    left_weak = hexlib.evaluate("tripod", [30, np.pi / 2, 0.3, 1.0])
+    right_weak = hexlib.evaluate("tripod", [30, np.pi / 2, 1.0, 0.3])
+    assert left_weak.heading_change_rad > 0.05 and right_weak.heading_change_rad < -0.05  # turns toward the weak side
+
+
+def test_x_sets_the_walking_direction():
+    assert hexlib.evaluate("tripod", [30, -np.pi / 2, 1, 1]).speed_m_s < 0 < hexlib.evaluate("tripod").speed_m_s
+
+
+@pytest.mark.parametrize("scene", [Scene("flat"), Scene("incline", 15.0)], ids=["flat", "incline15"])
+@pytest.mark.parametrize("gait", ALL_GAITS)
+def test_stable_for_every_parameter_vector_in_the_bounds(gait, scene):
+    trials = hexlib.evaluate_batch(gait, _sobol(gait, 256, seed=1), scene=scene)
+    # Numerically sound: no NaN, no instability reset, never thrown off. (A gait may still tip the
+    # robot over on a slope: that is physics, reported as divergence "flipped".)
+    assert {t.divergence for t in trials} <= {"", "flipped"}
+    assert sum(t.divergence == "flipped" for t in trials) <= (0 if scene.kind == "flat" else 3)
+    depth = np.array([t.max_penetration_m for t in trials])
+    assert depth.max() < 0.1 * C.LEG_LENGTH_M
+    for t in trials:
+        assert np.isfinite([t.x_m, t.y_m, t.yaw_rad]).all()
+        assert np.abs(t.x_m).max() < 0.05 and np.abs(t.y_m).max() < 0.05  # < 5 cm in 1 s: not thrown
+
+
+def test_batch_equals_single_bit_for_bit_in_any_thread_count():
+    params = _sobol("wave", 8, seed=3)[:6]
+    batch2 = hexlib.evaluate_batch("wave", params, n_threads=2)
+    batch1 = hexlib.evaluate_batch("wave", params, n_threads=1)
+    for k, p in enumerate(params):
+        single = hexlib.evaluate("wave", p)
+        assert _same(single, batch2[k]) and _same(single, batch1[k])
+
+
+def test_same_inputs_same_results():
+    p = _sobol("free", 1, seed=4)[0]
+    a = hexlib.evaluate("free", p, scene="incline", incline_deg=7.0)
+    b = hexlib.evaluate("free", p, scene="incline", incline_deg=7.0)
+    assert _same(a, b)
+
+
+def test_a_steep_slope_can_flip_the_robot_and_that_is_data():
+    trials = hexlib.evaluate_batch("free", _sobol("free", 32, seed=2), scene="incline", incline_deg=30.0)
+    flipped = [t for t in trials if t.diverged]
+    assert flipped, "expected some trials to flip on a 30 degree slope"
+    assert {t.divergence for t in flipped} == {"flipped"}
+    for t in flipped:
+        assert np.isfinite(list(t.metrics().values())).all()
+
+
+def test_a_nan_state_is_flagged_and_metrics_stay_finite():
+    model = build_model("flat")
+    params = np.array([hexlib.default_params("tripod")])
+    controls, n_settle = sim.trial_controls("tripod", params, model.opt.timestep, 0.5)
+    states, sensors = sim._rollout(model, controls, 1)
+    state, sens = states[0].copy(), sensors[0].copy()
+    state[n_settle + 200:, 1] = np.nan
+    t = sim._measure(as_scene("flat"), model, state, sens, n_settle)
+    assert t.diverged and t.divergence == "nonfinite"
+    assert np.isfinite(list(t.metrics().values())).all()
+    assert t.t_s[-1] == pytest.approx(0.199, abs=0.002)  # measured up to the last sound sample
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: hexlib.evaluate("tripod", [30, 1.0, 1.0]), "must have length 4"),
+    (lambda: hexlib.evaluate("tripod", [30, 1.0, 1.0, 2.0]), r"amp_right must be a finite number in \[0, 1\]"),
+    (lambda: hexlib.evaluate("tripod", [np.nan, 1.0, 1.0, 1.0]), r"omega_rad_s must be a finite number in \[1, 60\]"),
+    (lambda: hexlib.evaluate("crawl"), "gait must be one of"),
+    (lambda: hexlib.evaluate("tripod", scene="ice"), "scene must be one of flat, incline, maze"),
+    (lambda: hexlib.evaluate("tripod", scene="incline", incline_deg=40), r"incline_deg must be in \[0, 30\]"),
+    (lambda: hexlib.evaluate("tripod", duration=0.0), r"duration must be in \[0.05, 30\] s"),
+    (lambda: hexlib.evaluate("tripod", [[30, 1, 1, 1]]), "one parameter vector"),
+])
+def test_bad_input_names_the_field_and_its_range(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
