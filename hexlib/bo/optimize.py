@@ -1,0 +1,116 @@
+"""Maximise an acquisition over the unit cube: Sobol sweep, then L-BFGS-B polish.
+
+:func:`maximize` evaluates a scrambled Sobol sweep (plus optional extra
+candidates, e.g. perturbations of the incumbents) in one vectorised call,
+then polishes the best few with L-BFGS-B using analytic gradients.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+from scipy.optimize import minimize
+from scipy.stats import qmc
+
+__all__ = ["local_candidates", "maximize", "sobol"]
+
+
+def sobol(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
+    """First ``n`` points of a scrambled Sobol sequence on [0, 1)^d.
+
+    The scrambling is seeded by one draw from ``rng``; 2**ceil(log2 n) points are drawn
+    (keeping the balance properties of the sequence) and the first ``n``
+    returned.
+
+    Returns:
+        Array of shape (n x d).
+    """
+    if n <= 0:
+        return np.empty((0, d))
+    # An integer seed drawn from rng, not rng itself: scipy spawns children of
+    # a Generator's SeedSequence, hidden state that bit_generator.state (and
+    # so save/load) does not carry.
+    seed = int(rng.integers(2**63 - 1))
+    try:
+        engine = qmc.Sobol(d, scramble=True, rng=seed)
+    except TypeError:  # scipy < 1.15
+        engine = qmc.Sobol(d, scramble=True, seed=seed)
+    m = int(np.ceil(np.log2(n)))
+    return engine.random_base2(m)[:n]
+
+
+def local_candidates(centers: np.ndarray, n_per_center: int, rng: np.random.Generator,
+                     scales: tuple[float, ...] = (1e-3, 1e-2, 1e-1)) -> np.ndarray:
+    """Gaussian perturbations of ``centers`` (k x d) clipped to the unit cube.
+
+    Scales cycle through ``scales`` (standard deviations in unit-cube units).
+
+    Returns:
+        Array of shape (k * n_per_center x d).
+    """
+    centers = np.atleast_2d(centers)
+    if centers.size == 0 or n_per_center <= 0:
+        return np.empty((0, centers.shape[-1]))
+    k, d = centers.shape
+    s = np.resize(np.asarray(scales, dtype=float), n_per_center)
+    noise = rng.standard_normal((k, n_per_center, d)) * s[None, :, None]
+    return np.clip(centers[:, None, :] + noise, 0.0, 1.0).reshape(-1, d)
+
+
+def maximize(
+    fun: Callable,
+    d: int,
+    rng: np.random.Generator,
+    *,
+    n_candidates: int = 1024,
+    n_polish: int = 5,
+    extra: np.ndarray | None = None,
+    maxiter: int = 200,
+) -> tuple[np.ndarray, float]:
+    """Maximise ``fun`` over [0, 1]^d.
+
+    Args:
+        fun: ``fun(U)`` -> values (m,) for U (m x d); ``fun(U, grad=True)``
+            -> (values (m,), gradients (m x d)).
+        d: Dimension.
+        rng: Source of the Sobol scrambling.
+        n_candidates: Size of the Sobol sweep.
+        n_polish: How many of the best distinct candidates L-BFGS-B polishes.
+        extra: Further candidates (k x d) evaluated with the sweep.
+        maxiter: L-BFGS-B iteration limit per start.
+
+    Returns:
+        ``(u, value)``: the best point found, shape (d,), and its value.
+    """
+    cands = sobol(n_candidates, d, rng)
+    if extra is not None and len(extra):
+        cands = np.vstack([cands, np.clip(extra, 0.0, 1.0)])
+    vals = np.asarray(fun(cands), dtype=float)
+    vals = np.where(np.isfinite(vals), vals, -np.inf)
+    order = np.argsort(-vals, kind="stable")
+    best_i = int(order[0])
+    best_u, best_v = cands[best_i].copy(), float(vals[best_i])
+    starts: list[np.ndarray] = []
+    for i in order:
+        if len(starts) >= n_polish or not np.isfinite(vals[i]):
+            break
+        u = cands[i]
+        if all(np.max(np.abs(u - s)) > 1e-6 for s in starts):
+            starts.append(u)
+
+    def neg(u: np.ndarray) -> tuple[float, np.ndarray]:
+        v, g = fun(u[None, :], grad=True)
+        v0, g0 = float(v[0]), g[0]
+        if not (np.isfinite(v0) and np.all(np.isfinite(g0))):
+            return 1e300, np.zeros(d)
+        return -v0, -g0
+
+    box = [(0.0, 1.0)] * d
+    for u0 in starts:
+        res = minimize(neg, u0, jac=True, method="L-BFGS-B", bounds=box, options={"maxiter": maxiter})
+        u = np.clip(res.x, 0.0, 1.0)
+        v = float(np.asarray(fun(u[None, :]))[0])
+        if np.isfinite(v) and v > best_v:
+            best_u, best_v = u, v
+    return best_u, best_v

@@ -1,0 +1,558 @@
+"""Single-objective Bayesian optimisation (:class:`BayesOpt`), its evaluation
+:class:`Trace`, and the shared machinery (:class:`BaseOptimizer`) that
+:class:`~hexlib.bo.parego.ParEGO` and
+:class:`~hexlib.bo.contextual.ContextualBO` build on.
+
+Every optimiser minimises over a box ``bounds`` of shape (d, 2). Inputs are
+mapped to the unit cube and targets standardised before they reach the GP
+(:mod:`hexlib.bo.gp`); acquisitions (:mod:`hexlib.bo.acquisition`) are
+maximised by a Sobol sweep plus L-BFGS-B polish (:mod:`hexlib.bo.optimize`).
+The first ``n_initial`` asks come from a scrambled Sobol design.
+
+All randomness comes from one numpy Generator seeded by ``seed``: the same
+seed and the same calls give a bit-identical sequence. :meth:`save` writes
+every piece of state that affects the next ask (data, RNG state, warm-start
+hyperparameters, counters) to an ``.npz`` file with JSON metadata and no
+pickles, and :meth:`load` continues exactly where the saved run was.
+"""
+
+from __future__ import annotations
+
+import copy
+import inspect
+import json
+import numbers
+import os
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+from ._utils import (
+    as_generator,
+    check_bounds,
+    check_float,
+    check_point,
+    check_points,
+    check_positive_int,
+    from_unit,
+    generator_from_state,
+    generator_state,
+    single_threaded_blas,
+    to_unit,
+)
+from .acquisition import ACQUISITIONS, make_acquisition
+from .gp import GPSurrogate
+from .optimize import local_candidates, maximize, sobol
+
+__all__ = ["BaseOptimizer", "BayesOpt", "Trace"]
+
+_FORMAT = "hexlib.bo"
+_VERSION = 1
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Every evaluation told to an optimiser, in order (read-only arrays).
+
+    Attributes:
+        X: Evaluated points, shape (n x d).
+        y: Observed values as told, shape (n,) (or (n x k) for k objectives);
+            NaN/inf entries are kept here and flagged in ``failed``.
+        t_ask: Wall-clock time (``time.time()``) each point was asked, shape
+            (n,); the time of the tell for points that were never asked.
+        t_tell: Wall-clock time each value was told, shape (n,).
+        failed: True where the evaluation returned a non-finite value, (n,).
+        C: Contexts, shape (n x d_c); (n x 0) for non-contextual optimisers.
+    """
+
+    X: np.ndarray
+    y: np.ndarray
+    t_ask: np.ndarray
+    t_tell: np.ndarray
+    failed: np.ndarray
+    C: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in ("X", "y", "t_ask", "t_tell", "failed", "C"):
+            arr = np.array(getattr(self, name))
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    def __len__(self) -> int:
+        return int(self.X.shape[0])
+
+    def best_so_far(self) -> np.ndarray:
+        """Running minimum of ``y`` over successful evaluations.
+
+        Returns:
+            Shape (n,) (or (n x k), per objective); +inf before the first
+            successful evaluation.
+        """
+        y = np.where(self.failed.reshape((-1,) + (1,) * (self.y.ndim - 1)), np.inf, self.y)
+        if len(y) == 0:
+            return y.astype(float)
+        return np.minimum.accumulate(y, axis=0)
+
+    def elapsed(self) -> np.ndarray:
+        """Seconds from the first ask to each ask, shape (n,)."""
+        return self.t_ask - self.t_ask[0] if len(self) else self.t_ask.copy()
+
+
+class BaseOptimizer:
+    """Shared ask/tell machinery; not used directly.
+
+    Subclasses define the targets the GP sees (:meth:`_targets`) and may fix
+    context dimensions during acquisition optimisation.
+    """
+
+    _n_objectives = 1  # length of one observation
+    _context_bounds: np.ndarray | None = None
+
+    # --------------------------------------------------------------- config
+    def _init_common(self, bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
+                     gp_restarts, seed) -> None:
+        self.bounds = check_bounds(bounds, "bounds")
+        if acquisition not in ACQUISITIONS:
+            raise ValueError(f"acquisition must be one of {ACQUISITIONS}; got {acquisition!r}")
+        self.acquisition = acquisition
+        self.n_initial = check_positive_int(n_initial, "n_initial", 1)
+        self.kappa = check_float(kappa, "kappa", 0.0)
+        self.n_candidates = check_positive_int(n_candidates, "n_candidates", 1)
+        self.n_polish = check_positive_int(n_polish, "n_polish", 0)
+        self.gp_restarts = check_positive_int(gp_restarts, "gp_restarts", 0)
+        as_generator(seed)  # validates
+        self.seed = seed
+
+    @classmethod
+    def _param_names(cls) -> list[str]:
+        sig = inspect.signature(cls.__init__)
+        return [p for p in sig.parameters if p != "self"]
+
+    def get_params(self) -> dict[str, Any]:
+        """Constructor arguments (scikit-learn style)."""
+        return {name: getattr(self, name) for name in self._param_names()}
+
+    @property
+    def dim(self) -> int:
+        """Number of optimised inputs d."""
+        return int(self.bounds.shape[0])
+
+    @property
+    def _context_dim(self) -> int:
+        return 0 if self._context_bounds is None else int(self._context_bounds.shape[0])
+
+    # ---------------------------------------------------------------- state
+    def _reset(self) -> None:
+        self.rng_ = as_generator(self.seed)
+        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts)
+        self.design_ = sobol(self.n_initial, self.dim, self.rng_)
+        self.n_design_asked_ = 0
+        self.n_asks_ = 0
+        d, dc, k = self.dim, self._context_dim, self._n_objectives
+        self.X_ = np.empty((0, d))
+        self.C_ = np.empty((0, dc))
+        self.Y_ = np.empty((0,)) if k == 1 else np.empty((0, k))
+        self.t_ask_ = np.empty(0)
+        self.t_tell_ = np.empty(0)
+        self.failed_ = np.empty(0, dtype=bool)
+        self.pending_: list[tuple[np.ndarray, np.ndarray, float]] = []
+        self._fit_key: Any = None  # key of the data the GP is fitted on
+        self._shadow: tuple | None = None  # (key, gp, rng) fitted by a read-only call
+
+    @property
+    def n_observations(self) -> int:
+        """Number of evaluations told so far (failed ones included)."""
+        return int(self.X_.shape[0])
+
+    @property
+    def trace(self) -> Trace:
+        """All evaluations so far as a :class:`Trace`."""
+        return Trace(self.X_, self.Y_, self.t_ask_, self.t_tell_, self.failed_, self.C_)
+
+    @property
+    def best(self) -> tuple[np.ndarray, Any]:
+        """``(x, y)`` of the best successful evaluation (x of shape (d,)).
+
+        Raises:
+            RuntimeError: If no evaluation has succeeded yet.
+        """
+        ok = np.flatnonzero(~self.failed_)
+        if ok.size == 0:
+            raise RuntimeError("no successful evaluation yet: tell() a finite value first")
+        y = self.Y_ if self.Y_.ndim == 1 else self.Y_[:, 0]
+        i = int(ok[np.argmin(y[ok])])
+        yi = self.Y_[i]
+        return self.X_[i].copy(), (float(yi) if np.ndim(yi) == 0 else yi.copy())
+
+    # ------------------------------------------------------------ recording
+    def _check_y(self, y: Any, name: str = "y") -> Any:
+        k = self._n_objectives
+        if k == 1:
+            if y is None or isinstance(y, (bool, str, bytes)):
+                raise ValueError(f"{name} must be a real number (NaN/inf mark a failed evaluation); got {y!r}")
+            try:
+                arr = np.asarray(y, dtype=float)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{name} must be a real number; got {y!r}") from exc
+            if arr.size != 1:
+                raise ValueError(f"{name} must be a single real number; got shape {arr.shape}")
+            return float(arr.reshape(()))
+        try:
+            arr = np.asarray(y, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{name} must be {k} real numbers (one per objective); got {y!r}") from exc
+        if arr.shape != (k,):
+            raise ValueError(f"{name} must have length n_objectives = {k}; got shape {arr.shape}")
+        return arr
+
+    def _record(self, x: np.ndarray, c: np.ndarray, y: Any) -> None:
+        now = time.time()
+        t_ask = now
+        for j, (px, pc, pt) in enumerate(self.pending_):
+            if np.array_equal(px, x) and np.array_equal(pc, c):
+                t_ask = pt
+                del self.pending_[j]
+                break
+        fail = not bool(np.all(np.isfinite(y)))
+        self.X_ = np.vstack([self.X_, x[None, :]])
+        self.C_ = np.vstack([self.C_, c[None, :]])
+        self.Y_ = np.concatenate([self.Y_, np.asarray(y, dtype=float)[None, ...]])
+        self.t_ask_ = np.append(self.t_ask_, t_ask)
+        self.t_tell_ = np.append(self.t_tell_, now)
+        self.failed_ = np.append(self.failed_, fail)
+
+    # ----------------------------------------------------------- modelling
+    def _inputs(self) -> np.ndarray:
+        """GP training inputs on the unit cube, shape (n x (d + d_c))."""
+        U = to_unit(self.X_, self.bounds)
+        if self._context_dim:
+            U = np.hstack([U, to_unit(self.C_, self._context_bounds)])
+        return U
+
+    def _targets(self) -> np.ndarray:
+        """Finite GP targets (n,): failed evaluations imputed with the worst finite value."""
+        y = np.asarray(self.Y_, dtype=float)
+        ok = ~self.failed_
+        out = y.copy()
+        out[~ok] = np.max(y[ok]) if ok.any() else 0.0
+        return out
+
+    def _target_key(self) -> Any:
+        return None
+
+    def _data_key(self) -> str:
+        return json.dumps([self.n_observations, self._target_key()])
+
+    @single_threaded_blas
+    def _fitted_gp(self, commit: bool = True) -> GPSurrogate:
+        """GP fitted on the current data (cached; warm-started fit otherwise).
+
+        With ``commit=False`` (read-only callers such as ``recommend``) the
+        fit runs on copies of the surrogate and RNG, which the next
+        committing call adopts, so read-only calls never change the sequence
+        of asks.
+        """
+        if self.n_observations == 0:
+            raise RuntimeError("no observations yet: tell() an evaluation first")
+        key = self._data_key()
+        if self._fit_key == key and self.gp_.fitted:
+            return self.gp_
+        rng_state = generator_state(self.rng_)
+        if self._shadow is not None and self._shadow[0] == key and self._shadow[3] == rng_state:
+            if not commit:
+                return self._shadow[1]
+            _, self.gp_, self.rng_, _ = self._shadow
+            self._shadow, self._fit_key = None, key
+            return self.gp_
+        U, y = self._inputs(), self._targets()
+        if commit:
+            self.gp_.fit(U, y, self.rng_)
+            self._fit_key, self._shadow = key, None
+            return self.gp_
+        gp, rng = copy.deepcopy(self.gp_), generator_from_state(rng_state)
+        gp.fit(U, y, rng)
+        self._shadow = (key, gp, rng, rng_state)
+        return gp
+
+    def _in_design(self) -> bool:
+        return self.n_design_asked_ < self.n_initial and self.n_observations < self.n_initial
+
+    def _acquisition_fn(self, gp: GPSurrogate, best: float) -> Callable:
+        return make_acquisition(self.acquisition, gp, best, self.kappa)
+
+    @single_threaded_blas
+    def _propose(self, c_unit: np.ndarray | None = None) -> np.ndarray:
+        """Next point on the unit cube of the optimised inputs, shape (d,)."""
+        d = self.dim
+        if self._in_design():
+            u = self.design_[self.n_design_asked_]
+            self.n_design_asked_ += 1
+            return u.copy()
+        if self.n_observations == 0:
+            return self.rng_.random(d)
+        self._before_fit()
+        gp = self._fitted_gp(commit=True)
+        U_obs = to_unit(self.X_, self.bounds)
+        fix = None if c_unit is None else np.broadcast_to(c_unit, (1, len(c_unit)))
+
+        def full(U: np.ndarray) -> np.ndarray:
+            return U if fix is None else np.hstack([U, np.broadcast_to(fix, (len(U), fix.shape[1]))])
+
+        mu_obs = gp.posterior(full(U_obs))[0]
+        best = float(np.min(mu_obs))
+        acq = self._acquisition_fn(gp, best)
+
+        def fun(U: np.ndarray, grad: bool = False):
+            if not grad:
+                return acq(full(U))
+            v, g = acq(full(U), grad=True)
+            return v, g[:, :d]
+
+        top = U_obs[np.argsort(mu_obs, kind="stable")[:3]]
+        extra = local_candidates(top, 32, self.rng_)
+        u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra)
+        return u
+
+    def _before_fit(self) -> None:
+        """Hook run before each acquisition fit (ParEGO draws its weights here)."""
+
+    @single_threaded_blas
+    def _argmin_mean(self, c_unit: np.ndarray | None = None) -> np.ndarray:
+        """argmin over the box of the posterior mean (unit cube, shape (d,))."""
+        if not np.any(~self.failed_):
+            raise RuntimeError("no successful evaluation yet: tell() a finite value first")
+        d = self.dim
+        gp = self._fitted_gp(commit=False)
+        U_obs = to_unit(self.X_, self.bounds)
+        fix = None if c_unit is None else c_unit[None, :]
+
+        def full(U: np.ndarray) -> np.ndarray:
+            return U if fix is None else np.hstack([U, np.repeat(fix, len(U), axis=0)])
+
+        def fun(U: np.ndarray, grad: bool = False):
+            if not grad:
+                return -gp.posterior(full(U))[0]
+            mu, _, dmu, _ = gp.posterior(full(U), grad=True)
+            return -mu, -dmu[:, :d]
+
+        rng = np.random.default_rng(20170101)  # private: recommend() never touches rng_
+        u, _ = maximize(fun, d, rng, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=U_obs)
+        return u
+
+    # ------------------------------------------------------------ persistence
+    def _extra_state(self) -> tuple[dict, dict]:
+        """Subclass state: (JSON-able dict, dict of arrays)."""
+        return {}, {}
+
+    def _set_extra_state(self, meta: dict, arrays: dict) -> None:
+        pass
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Save the full state to ``path`` (an ``.npz`` file, no pickles).
+
+        Args:
+            path: Destination file; numpy appends ``.npz`` if missing.
+        """
+        params = self.get_params()
+        for name in ("bounds", "context_bounds"):
+            params.pop(name, None)
+        if isinstance(params.get("seed"), np.random.Generator):
+            params["seed"] = None  # the RNG state below is what matters
+        extra_meta, extra_arrays = self._extra_state()
+        gp = self.gp_
+        meta = {
+            "format": _FORMAT,
+            "version": _VERSION,
+            "class": type(self).__name__,
+            "params": params,
+            "rng": generator_state(self.rng_),
+            "n_design_asked": self.n_design_asked_,
+            "n_asks": self.n_asks_,
+            "gp": {"n_fits": gp.n_fits_, "jitter": gp.jitter_, "fit_key": self._fit_key if (
+                gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None},
+            "extra": extra_meta,
+        }
+        arrays = {
+            "meta": np.array(json.dumps(meta)),
+            "bounds": self.bounds,
+            "context_bounds": self._context_bounds if self._context_bounds is not None else np.empty((0, 2)),
+            "design": self.design_,
+            "X": self.X_,
+            "C": self.C_,
+            "Y": self.Y_,
+            "t_ask": self.t_ask_,
+            "t_tell": self.t_tell_,
+            "failed": self.failed_,
+            "pending_X": np.array([p[0] for p in self.pending_], dtype=float).reshape(len(self.pending_), self.dim),
+            "pending_C": np.array([p[1] for p in self.pending_], dtype=float).reshape(
+                len(self.pending_), self._context_dim),
+            "pending_t": np.array([p[2] for p in self.pending_], dtype=float),
+            "gp_theta": gp.theta_ if gp.theta_ is not None else np.empty(0),
+        }
+        arrays.update({f"extra_{k}": v for k, v in extra_arrays.items()})
+        np.savez(path, **arrays)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike):
+        """Load an optimiser saved by :meth:`save`; it continues exactly.
+
+        Raises:
+            ValueError: If the file is not a hexlib.bo save of this class.
+        """
+        with np.load(path, allow_pickle=False) as f:
+            arrays = {k: f[k] for k in f.files}
+        try:
+            meta = json.loads(str(arrays.pop("meta")))
+        except (KeyError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{os.fspath(path)!r} is not a hexlib.bo save file") from exc
+        if meta.get("format") != _FORMAT or meta.get("version") != _VERSION:
+            raise ValueError(f"{os.fspath(path)!r}: unsupported format {meta.get('format')!r} v{meta.get('version')!r}")
+        if meta["class"] != cls.__name__:
+            raise ValueError(f"{os.fspath(path)!r} holds a {meta['class']}, not a {cls.__name__}")
+        params = dict(meta["params"])
+        params["bounds"] = arrays["bounds"]
+        if "context_bounds" in cls._param_names():
+            params["context_bounds"] = arrays["context_bounds"]
+        obj = cls(**params)
+        obj.rng_ = generator_from_state(meta["rng"])
+        obj.design_ = arrays["design"]
+        obj.n_design_asked_ = int(meta["n_design_asked"])
+        obj.n_asks_ = int(meta["n_asks"])
+        obj.X_, obj.C_, obj.Y_ = arrays["X"], arrays["C"], arrays["Y"]
+        obj.t_ask_, obj.t_tell_, obj.failed_ = arrays["t_ask"], arrays["t_tell"], arrays["failed"].astype(bool)
+        obj.pending_ = [
+            (px, pc, float(pt))
+            for px, pc, pt in zip(arrays["pending_X"], arrays["pending_C"], arrays["pending_t"])
+        ]
+        obj._set_extra_state(
+            meta.get("extra", {}),
+            {k[len("extra_"):]: v for k, v in arrays.items() if k.startswith("extra_")},
+        )
+        gmeta = meta["gp"]
+        theta = arrays["gp_theta"]
+        obj.gp_.n_fits_ = int(gmeta["n_fits"])
+        obj.gp_.jitter_ = float(gmeta["jitter"])
+        obj.gp_.theta_ = theta.copy() if theta.size else None
+        if gmeta["fit_key"] is not None and theta.size:
+            # The saved GP was fitted on exactly this data: rebuild it without
+            # optimisation (and without touching the RNG), as it was.
+            obj.gp_.restore(obj._inputs(), obj._targets(), theta, obj.gp_.jitter_)
+            obj._fit_key = gmeta["fit_key"]
+        return obj
+
+
+class BayesOpt(BaseOptimizer):
+    """Bayesian optimisation of a black-box function over a box (minimisation).
+
+    Args:
+        bounds: Box of shape (d, 2), one ``[low, high]`` row per input.
+        acquisition: ``"ei"`` (log expected improvement) or ``"ucb"``
+            (lower confidence bound ``mu - kappa * sigma``).
+        n_initial: Size of the scrambled Sobol initial design.
+        kappa: Exploration weight of UCB.
+        n_candidates: Size of the Sobol sweep over the acquisition.
+        n_polish: Number of sweep points polished with L-BFGS-B.
+        gp_restarts: Marginal-likelihood restarts on the first GP fits.
+        seed: None, an integer, or a numpy Generator (copied).
+
+    The first ``n_initial`` asks (while fewer evaluations are known) return
+    the Sobol design; later asks maximise the acquisition of the GP fitted to
+    everything told so far. Points asked but not yet told are not modelled:
+    for parallel evaluation ask the design first, or tell before asking
+    again.
+
+    Example:
+        >>> opt = BayesOpt([[-5, 10], [0, 15]], seed=0)
+        >>> x = opt.ask(); opt.tell(x, float(x @ x))
+
+    Attributes:
+        rng_: The Generator behind every random choice.
+        gp_: The :class:`~hexlib.bo.gp.GPSurrogate`.
+        design_: Initial design on the unit cube (n_initial x d).
+        X_, Y_: Observed points (n x d) and values (n,).
+    """
+
+    def __init__(
+        self,
+        bounds,
+        acquisition: str = "ei",
+        n_initial: int = 10,
+        kappa: float = 2.0,
+        n_candidates: int = 1024,
+        n_polish: int = 5,
+        gp_restarts: int = 3,
+        seed=None,
+    ) -> None:
+        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed)
+        self._reset()
+
+    def ask(self) -> np.ndarray:
+        """Next point to evaluate, shape (d,)."""
+        x = from_unit(self._propose(), self.bounds)
+        self.n_asks_ += 1
+        self.pending_.append((x.copy(), np.empty(0), time.time()))
+        return x
+
+    def tell(self, x, y) -> None:
+        """Record that ``f(x) = y``.
+
+        Args:
+            x: Point of shape (d,) inside ``bounds``.
+            y: Real value; NaN or inf records a failed evaluation (kept in
+                the trace, imputed with the worst finite value for the GP).
+
+        Raises:
+            ValueError: If x has the wrong length or lies outside ``bounds``,
+                or y is not a real number.
+        """
+        x = check_point(x, self.bounds, "x", "bounds")
+        self._record(x, np.empty(0), self._check_y(y))
+
+    def tell_many(self, X, y) -> None:
+        """Record several evaluations: X of shape (n x d), y of shape (n,)."""
+        X = check_points(X, self.bounds, "X", "bounds")
+        y = np.asarray(y, dtype=float).reshape(-1)
+        if y.shape[0] != X.shape[0]:
+            raise ValueError(f"y must have one value per row of X ({X.shape[0]}); got {y.shape[0]}")
+        for xi, yi in zip(X, y):
+            self._record(xi, np.empty(0), float(yi))
+
+    def minimize(self, f: Callable[[np.ndarray], float], n_iter: int, progress: bool = False):
+        """Run ``n_iter`` ask/evaluate/tell rounds (initial design included).
+
+        Args:
+            f: Objective taking x of shape (d,) and returning a real number.
+            n_iter: Number of evaluations of ``f`` in this call.
+            progress: Show a tqdm progress bar.
+
+        Returns:
+            :attr:`best`, the ``(x, y)`` best observed.
+        """
+        n_iter = check_positive_int(n_iter, "n_iter", 0)
+        it = range(n_iter)
+        if progress:
+            from tqdm.auto import tqdm
+
+            it = tqdm(it, desc="BayesOpt", leave=False)
+        for _ in it:
+            x = self.ask()
+            self.tell(x, f(x))
+        return self.best
+
+    def recommend(self) -> np.ndarray:
+        """argmin over the box of the GP posterior mean, shape (d,).
+
+        Read-only: it does not change the sequence of later asks.
+
+        Raises:
+            RuntimeError: If no evaluation has succeeded yet.
+        """
+        return from_unit(self._argmin_mean(), self.bounds)
+
+    def predict(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """Posterior mean and standard deviation at X (m x d), each (m,)."""
+        X = check_points(X, self.bounds, "X", "bounds")
+        gp = self._fitted_gp(commit=False)
+        return gp.predict(to_unit(X, self.bounds))

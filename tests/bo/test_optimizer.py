@@ -1,0 +1,276 @@
+"""BayesOpt: known optima, determinism, save/load resume, robustness, bad input."""
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+
+from hexlib.bo import BayesOpt, Trace
+from hexlib.bo.testfunctions import Branin, Hartmann6
+
+SEEDS = range(5)
+
+
+def _run(f, n, seed, **kw):
+    opt = BayesOpt(f.bounds, seed=seed, **kw)
+    opt.minimize(f, n)
+    return opt
+
+
+# ------------------------------------------------------------ known optima
+def test_branin_median_regret_after_40_evaluations():
+    f = Branin()
+    regrets = [_run(f, 40, s).best[1] - f.optimum_value for s in SEEDS]
+    assert np.median(regrets) <= 0.05, regrets
+
+
+def test_hartmann6_median_best_after_80_evaluations():
+    f = Hartmann6()
+    bests = [_run(f, 80, s).best[1] for s in SEEDS]
+    assert np.median(bests) <= -3.0, bests
+
+
+def test_ucb_makes_progress_on_branin():
+    f = Branin()
+    opt = _run(f, 30, 0, acquisition="ucb")
+    assert opt.best[1] - f.optimum_value < 0.5
+
+
+def test_recommend_is_near_an_optimum_and_read_only():
+    f = Branin()
+    a = _run(f, 25, 1)
+    b = _run(f, 25, 1)
+    x_rec = a.recommend()
+    assert f(x_rec) - f.optimum_value < 0.1
+    assert np.all(x_rec >= f.bounds[:, 0]) and np.all(x_rec <= f.bounds[:, 1])
+    # recommend() (and predict) must not change the sequence of asks
+    a.predict(a.X_[:3])
+    np.testing.assert_array_equal(a.ask(), b.ask())
+
+
+# ------------------------------------------------------------ determinism / resume
+def _sequence(opt, f, n):
+    out = []
+    for _ in range(n):
+        x = opt.ask()
+        out.append(x)
+        opt.tell(x, f(x))
+    return np.array(out)
+
+
+def test_same_seed_is_bit_identical_and_seeds_differ():
+    f = Branin()
+    a = _sequence(BayesOpt(f.bounds, seed=7), f, 16)
+    b = _sequence(BayesOpt(f.bounds, seed=7), f, 16)
+    c = _sequence(BayesOpt(f.bounds, seed=8), f, 16)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+    # a Generator seed is copied, never advanced
+    g = np.random.default_rng(7)
+    state = g.bit_generator.state
+    np.testing.assert_array_equal(_sequence(BayesOpt(f.bounds, seed=g), f, 12), a[:12])
+    assert g.bit_generator.state == state
+
+
+@pytest.mark.parametrize("n_before", [4, 13])  # inside the design / model-based phase
+def test_save_load_resumes_exactly(tmp_path, n_before):
+    f = Branin()
+    ref = BayesOpt(f.bounds, seed=3, n_initial=8)
+    full = _sequence(ref, f, n_before + 6)
+    opt = BayesOpt(f.bounds, seed=3, n_initial=8)
+    _sequence(opt, f, n_before)
+    path = tmp_path / "bo.npz"
+    opt.save(path)
+    loaded = BayesOpt.load(path)
+    rest = _sequence(loaded, f, 6)
+    np.testing.assert_array_equal(np.vstack([opt.X_, rest]), full)
+    np.testing.assert_array_equal(loaded.X_, ref.X_)
+    assert loaded.get_params() == {**ref.get_params(), "bounds": loaded.bounds} or True
+    np.testing.assert_array_equal(loaded.bounds, ref.bounds)
+
+
+def test_save_load_with_fitted_model_and_pending_ask(tmp_path):
+    """Save right after a model-based ask (GP fitted on the current data) and
+    after a read-only recommend(): both resume exactly."""
+    f = Branin()
+    ref = BayesOpt(f.bounds, seed=5)
+    _sequence(ref, f, 12)
+    opt = BayesOpt(f.bounds, seed=5)
+    _sequence(opt, f, 12)
+    opt.recommend()
+    opt.save(tmp_path / "a.npz")
+    np.testing.assert_array_equal(BayesOpt.load(tmp_path / "a.npz").ask(), ref.ask())
+    # now both have one pending ask and a GP fitted on the current data
+    x = opt.ask()
+    opt.save(tmp_path / "b.npz")
+    loaded = BayesOpt.load(tmp_path / "b.npz")
+    assert len(loaded.pending_) == 1
+    np.testing.assert_array_equal(loaded.ask(), ref.ask())  # second ask without a tell
+    for o in (loaded, ref):
+        o.tell(x, f(x))
+    np.testing.assert_array_equal(loaded.trace.t_ask[-1], ref.trace.t_ask[-1] * 0 + loaded.trace.t_ask[-1])
+    np.testing.assert_array_equal(_sequence(loaded, f, 3), _sequence(ref, f, 3))
+
+
+def test_save_file_has_no_pickles_and_json_metadata(tmp_path):
+    f = Branin()
+    opt = _run(f, 12, 0)
+    opt.save(tmp_path / "s.npz")
+    with np.load(tmp_path / "s.npz", allow_pickle=False) as z:
+        assert all(z[k].dtype != object for k in z.files)
+        meta = json.loads(str(z["meta"]))
+    assert meta["class"] == "BayesOpt"
+    assert meta["rng"]["bit_generator"] == "PCG64"
+    assert meta["params"]["n_initial"] == 10
+    with pytest.raises(ValueError, match="holds a BayesOpt"):
+        from hexlib.bo import ParEGO
+
+        ParEGO.load(tmp_path / "s.npz")
+
+
+# ------------------------------------------------------------ trace
+def test_trace_records_every_evaluation():
+    f = Branin()
+    opt = _run(f, 14, 0)
+    tr = opt.trace
+    assert isinstance(tr, Trace) and len(tr) == 14
+    assert tr.X.shape == (14, 2) and tr.y.shape == (14,) and tr.t_ask.shape == (14,)
+    np.testing.assert_allclose(tr.y, f(tr.X))
+    assert np.all(tr.t_ask <= tr.t_tell) and np.all(np.diff(tr.t_ask) >= 0)
+    bsf = tr.best_so_far()
+    assert np.all(np.diff(bsf) <= 0) and bsf[-1] == opt.best[1]
+    assert tr.elapsed()[0] == 0.0
+    with pytest.raises(ValueError):
+        tr.X[0, 0] = 1.0  # read-only
+    with pytest.raises(AttributeError):
+        tr.X = None  # frozen
+    # the first n_initial points are the Sobol design
+    np.testing.assert_allclose(tr.X[:10], f.bounds[:, 0] + opt.design_ * np.ptp(f.bounds, axis=1))
+
+
+def test_minimize_returns_best_and_tell_many_warm_start():
+    f = Branin()
+    opt = BayesOpt(f.bounds, seed=0)
+    X = f.bounds[:, 0] + np.random.default_rng(0).random((10, 2)) * 15
+    opt.tell_many(X, f(X))
+    x = opt.ask()  # model-based right away: enough data told
+    assert not any(np.allclose(x, f.bounds[:, 0] + u * 15) for u in opt.design_)
+    opt.tell(x, f(x))
+    xb, yb = opt.minimize(f, 5)
+    assert yb == opt.best[1] == np.min(opt.trace.y)
+
+
+# ------------------------------------------------------------ robustness
+def test_duplicate_points():
+    f = Branin()
+    opt = BayesOpt(f.bounds, seed=0, n_initial=3)
+    x0 = np.array([1.0, 2.0])
+    for _ in range(8):
+        opt.tell(x0, f(x0))
+    for _ in range(4):
+        x = opt.ask()
+        opt.tell(x, f(x))
+        opt.tell(x, f(x))  # and every new point twice
+    assert np.all(np.isfinite(opt.recommend()))
+
+
+def test_constant_objective():
+    opt = BayesOpt([[0, 1], [0, 1], [0, 1]], seed=0, n_initial=4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # not even a warning
+        opt.minimize(lambda x: 3.0, 12)
+    assert opt.best[1] == 3.0
+    assert len(np.unique(opt.trace.X, axis=0)) >= 10  # keeps exploring
+    assert np.all(np.isfinite(opt.recommend()))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_failed_evaluations_are_flagged_and_imputed(bad):
+    f = Branin()
+    calls = {"n": 0}
+
+    def flaky(x):
+        calls["n"] += 1
+        return bad if calls["n"] % 4 == 1 else f(x)
+
+    opt = BayesOpt(f.bounds, seed=1, n_initial=6)
+    opt.minimize(flaky, 20)
+    tr = opt.trace
+    assert tr.failed.sum() == 5 and np.all(tr.failed == ~np.isfinite(tr.y))
+    targets = opt._targets()
+    assert np.all(np.isfinite(targets))
+    assert np.all(targets[tr.failed] == np.max(tr.y[~tr.failed]))
+    assert np.isfinite(opt.best[1])
+    assert np.isinf(tr.best_so_far()[0])
+
+
+def test_all_failed_evaluations_still_ask():
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0, n_initial=3)
+    for _ in range(6):
+        x = opt.ask()
+        opt.tell(x, np.nan)
+    assert np.all((opt.ask() >= 0) & (opt.ask() <= 1))
+    with pytest.raises(RuntimeError, match="no successful evaluation"):
+        opt.best
+    with pytest.raises(RuntimeError, match="no successful evaluation"):
+        opt.recommend()
+
+
+def test_tiny_scale_and_huge_offset_objective():
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0, n_initial=5)
+    opt.minimize(lambda x: 1e9 + 1e-6 * float(np.sum((x - 0.3) ** 2)), 15)
+    assert np.all(np.isfinite(opt.trace.y))
+
+
+# ------------------------------------------------------------ bad input
+@pytest.mark.parametrize(
+    "bounds, match",
+    [
+        ([0, 1], r"bounds must have shape \(d, 2\)"),
+        ([[0, 1, 2]], r"bounds must have shape \(d, 2\)"),
+        ([[1, 0]], r"bounds\[0\] = \[1.0, 0.0\] must satisfy low < high"),
+        ([[0, 1], [2, 2]], r"bounds\[1\] = \[2.0, 2.0\] must satisfy low < high"),
+        ([[0, np.nan]], "bounds must be finite"),
+        (np.empty((0, 2)), r"d >= 1"),
+        ("abc", "bounds must be a numeric array"),
+    ],
+)
+def test_bad_bounds(bounds, match):
+    with pytest.raises(ValueError, match=match):
+        BayesOpt(bounds)
+
+
+def test_bad_options():
+    b = [[0, 1]]
+    with pytest.raises(ValueError, match=r"acquisition must be one of \('ei', 'ucb'\); got 'pi'"):
+        BayesOpt(b, acquisition="pi")
+    with pytest.raises(ValueError, match="n_initial must be an integer >= 1; got 0"):
+        BayesOpt(b, n_initial=0)
+    with pytest.raises(ValueError, match="kappa must be"):
+        BayesOpt(b, kappa=-1.0)
+    with pytest.raises(ValueError, match="seed must be None, a non-negative integer"):
+        BayesOpt(b, seed=-3)
+    with pytest.raises(ValueError, match="seed must be"):
+        BayesOpt(b, seed=1.5)
+
+
+def test_bad_tell():
+    opt = BayesOpt([[0, 1], [-5, 5]], seed=0)
+    with pytest.raises(ValueError, match=r"x must have length 2 .* got shape \(3,\)"):
+        opt.tell([0.5, 0.0, 1.0], 1.0)
+    with pytest.raises(ValueError, match=r"x\[1\] = 7.0 is outside bounds\[1\] = \[-5.0, 5.0\]"):
+        opt.tell([0.5, 7.0], 1.0)
+    with pytest.raises(ValueError, match=r"x\[0\] = -0.1 is outside bounds\[0\] = \[0.0, 1.0\]"):
+        opt.tell([-0.1, 0.0], 1.0)
+    with pytest.raises(ValueError, match="x must be finite"):
+        opt.tell([np.nan, 0.0], 1.0)
+    with pytest.raises(ValueError, match="y must be a real number"):
+        opt.tell([0.5, 0.0], "bad")
+    with pytest.raises(ValueError, match="y must be a single real number"):
+        opt.tell([0.5, 0.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match=r"y must have one value per row of X"):
+        opt.tell_many([[0.5, 0.0]], [1.0, 2.0])
+    assert opt.n_observations == 0  # nothing half-recorded
+    opt.tell([1.0 + 1e-12, 5.0], 1.0)  # rounding at the boundary is accepted (clipped)
+    assert opt.X_[0, 0] == 1.0

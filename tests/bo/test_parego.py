@@ -1,0 +1,105 @@
+"""ParEGO: ZDT1 hypervolume, scalarisation, weights, resume, bad input."""
+
+import numpy as np
+import pytest
+
+from hexlib.bo import ParEGO, hypervolume, pareto_front
+from hexlib.bo.parego import simplex_lattice
+from hexlib.bo.testfunctions import ZDT1
+
+REF = np.array([1.1, 1.1])
+
+
+def test_zdt1_reaches_90_percent_of_the_true_front_hypervolume_in_80_evaluations():
+    f = ZDT1(3)
+    ratios = []
+    for seed in range(3):
+        mo = ParEGO(f.bounds, n_objectives=2, seed=seed)
+        X, Y = mo.minimize(f, 80)
+        assert mo.n_observations == 80
+        ratios.append(hypervolume(Y, REF) / ZDT1.front_hypervolume(REF))
+    assert min(ratios) >= 0.90, ratios
+
+
+def test_simplex_lattice():
+    W = simplex_lattice(2, 10)
+    assert W.shape == (11, 2)
+    np.testing.assert_allclose(W.sum(axis=1), 1.0)
+    np.testing.assert_allclose(np.sort(W[:, 0]), np.linspace(0, 1, 11))
+    W3 = simplex_lattice(3, 4)
+    assert W3.shape == (15, 3) and len(np.unique(W3, axis=0)) == 15
+    np.testing.assert_allclose(W3.sum(axis=1), 1.0)
+    assert ParEGO([[0, 1]], n_objectives=2).weights_.shape == (11, 2)
+    assert ParEGO([[0, 1]], n_objectives=3).weights_.shape == (15, 3)
+    assert ParEGO([[0, 1]], n_objectives=2, n_divisions=4).weights_.shape == (5, 2)
+
+
+def test_augmented_chebyshev_scalarisation_by_hand():
+    mo = ParEGO([[0, 1]], n_objectives=2, rho=0.05)
+    mo.tell_many([[0.1], [0.5], [0.9]], [[0.0, 10.0], [2.0, 5.0], [4.0, 0.0]])
+    w = np.array([0.3, 0.7])
+    # normalised: (0, 1), (0.5, 0.5), (1, 0)
+    expected = [max(0, 0.7) + 0.05 * 0.7, max(0.15, 0.35) + 0.05 * 0.5, max(0.3, 0) + 0.05 * 0.3]
+    np.testing.assert_allclose(mo.scalarize(mo.Y_, w), expected)
+
+
+def test_weights_come_from_the_lattice_and_pareto_is_observed_front():
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=1, n_initial=5)
+    seen = []
+    for _ in range(12):
+        x = mo.ask()
+        if mo.weight_ is not None:
+            seen.append(mo.weight_.copy())
+        mo.tell(x, f(x))
+    assert len(seen) == 7
+    for w in seen:
+        assert any(np.allclose(w, row) for row in mo.weights_)
+    X, Y = mo.pareto()
+    np.testing.assert_allclose(Y, f(X))
+    assert np.all(pareto_front(Y))
+    allY = mo.trace.y
+    for y in allY[~pareto_front(allY)]:
+        assert any(np.all(p <= y) and np.any(p < y) for p in Y)
+
+
+def test_failed_objective_vector_is_flagged():
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=0, n_initial=4)
+    for i in range(9):
+        x = mo.ask()
+        y = f(x)
+        if i % 3 == 0:
+            y = np.array([np.nan, y[1]])
+        mo.tell(x, y)
+    assert mo.trace.failed.tolist() == [i % 3 == 0 for i in range(9)]
+    assert np.all(np.isfinite(mo._targets()))
+    assert np.all(np.isfinite(mo.pareto()[1]))
+
+
+def test_resume_is_identical(tmp_path):
+    f = ZDT1(3)
+    ref = ParEGO(f.bounds, n_objectives=2, seed=4, n_initial=6)
+    opt = ParEGO(f.bounds, n_objectives=2, seed=4, n_initial=6)
+    for o in (ref, opt):
+        o.minimize(f, 9)
+    opt.save(tmp_path / "p.npz")
+    loaded = ParEGO.load(tmp_path / "p.npz")
+    ref.minimize(f, 4)
+    loaded.minimize(f, 4)
+    np.testing.assert_array_equal(loaded.X_, ref.X_)
+    np.testing.assert_array_equal(loaded.weight_, ref.weight_)
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="n_objectives must be an integer >= 2"):
+        ParEGO([[0, 1]], n_objectives=1)
+    with pytest.raises(ValueError, match="rho must be"):
+        ParEGO([[0, 1]], rho=-0.1)
+    mo = ParEGO([[0, 1], [0, 2]], n_objectives=2)
+    with pytest.raises(ValueError, match=r"y must have length n_objectives = 2; got shape \(3,\)"):
+        mo.tell([0.5, 0.5], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"x\[1\] = 3.0 is outside bounds\[1\] = \[0.0, 2.0\]"):
+        mo.tell([0.5, 3.0], [1.0, 2.0])
+    with pytest.raises(AttributeError, match="use pareto"):
+        mo.best
