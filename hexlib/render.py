@@ -108,8 +108,13 @@ def show_trial(gait: str, params=None, scene: "Scene | str" = "flat", duration: 
     mediapy.show_video(trial_frames(gait, params, scene, duration, fps, **kwargs), fps=fps)
 
 
-def show_gaits(gaits, duration: float = 2.0, fps: int = 30, size=(240, 320), **kwargs) -> None:
-    """Show one video per gait (default parameters) side by side in a notebook."""
+def show_trials(trials: dict, duration: float = 2.0, fps: int = 30, size=(240, 320), **kwargs) -> None:
+    """Show videos side by side in a notebook: ``{title: (gait, params)}`` (params None: defaults)."""
     _use_bundled_ffmpeg()
-    videos = {g: trial_frames(g, None, duration=duration, fps=fps, size=size, **kwargs) for g in gaits}
+    videos = {title: trial_frames(g, p, duration=duration, fps=fps, size=size, **kwargs) for title, (g, p) in trials.items()}
     mediapy.show_videos(videos, fps=fps)
+
+
+def show_gaits(gaits, duration: float = 2.0, fps: int = 30, size=(240, 320), **kwargs) -> None:
+    """Show one video per gait at its default parameters, side by side in a notebook."""
+    show_trials({g: (g, None) for g in gaits}, duration, fps, size, **kwargs)

@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -71,17 +69,6 @@ def plot_trajectories(rows: list[GaitRow], ax=None):
     ax.legend(fontsize=8)
     ax.set_title("chassis paths at default parameters (1 s)")
     return ax
-
-
-def save_figure(fig, name: str, figures_dir: "str | Path | None" = None) -> Path:
-    """Save ``fig`` as ``data/figures/<NAME>_<name>.png``."""
-    from hexlib.robot.scene import DATA_DIR
-
-    out = Path(figures_dir or DATA_DIR / "figures")
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / f"{NAME}_{name}.png"
-    fig.savefig(path, dpi=90, bbox_inches="tight")
-    return path
 
 
 def figure_oscillators(gaits=NAMED_GAITS, seconds: float = 0.4):

@@ -1,4 +1,5 @@
 from hexlib.experiments import robot_and_cpg as ex
+from hexlib.experiments.common import save_figure
 from hexlib.gaits import NAMED_GAITS
 
 
@@ -13,5 +14,5 @@ def test_every_gait_has_a_row_and_the_table_shows_it():
 
 def test_figures_are_saved_under_data_figures(tmp_path):
     fig = ex.figure_gait_diagrams(gaits=("tripod",), seconds=0.1)
-    path = ex.save_figure(fig, "test", figures_dir=tmp_path)
-    assert path.name == "00_robot_and_cpg_test.png" and path.stat().st_size > 1000
+    path = save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path)
+    assert path == tmp_path / "figures" / "00_robot_and_cpg_test.png" and path.stat().st_size > 1000

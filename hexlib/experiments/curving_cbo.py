@@ -1,0 +1,188 @@
+"""Experiment 5 (notebook 05): contextual BO of curved walking to a target.
+
+θ = [ω, X, R_l, R_r] drives the tripod; the context is the wanted displacement c = [Δx_des, Δy_des] in
+the start frame after one 1 s trial; the objective (minimised) is the distance from the final position
+to the target. Five targets lie at one radius, at the angles the original code used: 0, ±π/8, ±π/4,
+taken in turn. Every evaluation records θ, the target, and the observed Δx, Δy and heading change:
+notebook 06 learns its locomotion primitives from exactly these data.
+
+The radius: the robot turns only by walking its sides at different amplitudes, so its reach in one
+trial shrinks with the direction. :func:`reach` measures it on random θ; the radius is the largest
+whole millimetre that some sampled θ reaches (or passes) in every target direction.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+from scipy.stats import qmc
+
+from hexlib.bo import ContextualBO
+from hexlib.budget import Budget, resolve_budget
+from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.objectives import DURATION_S
+from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES
+from hexlib.sim import evaluate, evaluate_batch
+
+NAME = "05_curving_cbo"
+GAIT = "tripod"
+TARGET_ANGLES_RAD = (0.0, np.pi / 8, -np.pi / 8, np.pi / 4, -np.pi / 4)
+RADIUS_M = 0.006
+#: Contexts the model may be asked about: the targets and the primitives' grid of notebook 06.
+CONTEXT_BOUNDS_M = np.array([[-0.004, 0.016], [-0.012, 0.012]])
+#: A target counts as reached when the final error is at most this fraction of its distance.
+REACHED_FRACTION = 0.2
+FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
+
+
+def targets(radius: float = RADIUS_M) -> np.ndarray:
+    """(5, 2) target displacements [Δx, Δy] (m)."""
+    a = np.asarray(TARGET_ANGLES_RAD)
+    return radius * np.column_stack([np.cos(a), np.sin(a)])
+
+
+def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0)) -> dict[float, float]:
+    """Farthest displacement (m) any of ``n_samples`` Sobol θ reaches within ``tolerance_rad`` of each target angle."""
+    P = qmc.scale(qmc.Sobol(4, seed=seed).random(n_samples), PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])
+    D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=DURATION_S)])
+    dist, ang = np.hypot(D[:, 0], D[:, 1]), np.arctan2(D[:, 1], D[:, 0])
+    return {float(a): float(dist[np.abs(ang - a) <= tolerance_rad].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
+
+
+def _curve_task(config: dict, seed: int) -> dict:
+    tg = np.array(config["targets"])
+    cbo = ContextualBO(PARAM_BOUNDS, CONTEXT_BOUNDS_M, n_initial=config["n_initial"], seed=seed)
+    rows, X, C = [], [], []
+    for i in range(config["iters"]):
+        c = tg[i % len(tg)]
+        x = cbo.ask(context=c)
+        t = evaluate(GAIT, x, duration=DURATION_S)
+        d = float(np.hypot(t.dx_m - c[0], t.dy_m - c[1]))
+        cbo.tell(x, c, d)
+        X.append(x), C.append(c), rows.append({**{f: getattr(t, f) for f in FIELDS}, "distance_m": d})
+    rec_X = np.array([cbo.recommend(c) for c in tg])
+    rec = [evaluate(GAIT, x, duration=DURATION_S) for x in rec_X]
+    out = {"X": np.array(X), "C": np.array(C), **{k: np.array([r[k] for r in rows]) for k in rows[0]}}
+    out.update(rec_X=rec_X, rec_dx_m=np.array([t.dx_m for t in rec]), rec_dy_m=np.array([t.dy_m for t in rec]),
+               rec_heading_change_rad=np.array([t.heading_change_rad for t in rec]),
+               rec_x_path_m=np.stack([t.x_m for t in rec]), rec_y_path_m=np.stack([t.y_m for t in rec]))
+    return out
+
+
+@dataclass(frozen=True)
+class CurvingResult:
+    """Every evaluation of experiment 5.
+
+    Attributes:
+        targets: (K, 2) target displacements (m).
+        data: field → (R, N) arrays (X: (R, N, 4), C: (R, N, 2)) of every cBO evaluation.
+        rec: field → (R, K) arrays of ``recommend(target)`` evaluated after training
+            (rec_X: (R, K, 4); rec_x_path_m, rec_y_path_m: (R, K, T) trajectories).
+        reach_m: target angle → farthest reach measured (m).
+        budget, seed, wall_time_s: provenance.
+    """
+
+    targets: np.ndarray
+    data: dict
+    rec: dict
+    reach_m: dict
+    budget: str
+    seed: int
+    wall_time_s: float
+
+    def best_so_far(self) -> np.ndarray:
+        """(R, K, N/K) best distance so far at each target, by evaluation at that target (m)."""
+        d = self.data["distance_m"]
+        k = len(self.targets)
+        n = d.shape[1] // k * k
+        return np.minimum.accumulate(d[:, :n].reshape(d.shape[0], -1, k).transpose(0, 2, 1), axis=2)
+
+    def rec_error(self) -> np.ndarray:
+        """(R, K) distance of the recommendation's final position to each target (m)."""
+        return np.hypot(self.rec["rec_dx_m"] - self.targets[:, 0], self.rec["rec_dy_m"] - self.targets[:, 1])
+
+    def samples(self) -> dict[str, np.ndarray]:
+        """All evaluations pooled over repetitions: θ (n x 4), target (n x 2), Δx, Δy, Δψ (n,) — for notebook 06."""
+        return {"X": self.data["X"].reshape(-1, 4), "C": self.data["C"].reshape(-1, 2),
+                **{f: self.data[f].reshape(-1) for f in ("dx_m", "dy_m", "heading_change_rad", "distance_m")}}
+
+
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> CurvingResult:
+    """Run (or resume) experiment 5 and write its summary."""
+    b = resolve_budget(budget)
+    start = time.perf_counter()
+    tg = targets()
+    config = {"iters": b.curve_iters, "n_initial": b.n_initial, "targets": tg.tolist()}
+    tasks = {f"rep{r:02d}": config for r in range(b.curve_reps)}
+    out = run_tasks(NAME, tasks, _curve_task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root)
+    keys = list(tasks)
+    fields = ("X", "C", "distance_m") + FIELDS
+    rec_fields = ("rec_X", "rec_dx_m", "rec_dy_m", "rec_heading_change_rad", "rec_x_path_m", "rec_y_path_m")
+    result = CurvingResult(tg, {f: np.stack([out[k][f] for k in keys]) for f in fields},
+                           {f: np.stack([out[k][f] for k in keys]) for f in rec_fields},
+                           reach(b.curve_reach_samples, seed), b.name, seed, time.perf_counter() - start)
+    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    return result
+
+
+def claims(result: CurvingResult) -> list[Claim]:
+    """Claim 6 from the evaluations."""
+    r = np.linalg.norm(result.targets, axis=1)
+    best = np.median(result.best_so_far()[:, :, -1], axis=0) / r
+    rec = np.median(result.rec_error(), axis=0) / r
+    n = result.data["distance_m"].shape[1]
+    words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.0f}% (recommendation {100 * q:.0f}%)"
+                      for a, e, q in zip(TARGET_ANGLES_RAD, best, rec))
+    return [Claim(6, "With contextual BO the walker learns to reach all five target points within 250 iterations.",
+                  f"final error as a fraction of the target distance ({1e3 * RADIUS_M:.0f} mm), median over "
+                  f"repetitions, best of the evaluations within {n} iterations: {words} [reached if ≤ "
+                  f"{100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)), NAME)]
+
+
+def summary(result: CurvingResult) -> dict:
+    """Headline figures and the claim."""
+    rec_err = np.median(result.rec_error(), axis=0)
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT, "params": list(PARAM_NAMES),
+            "radius_m": RADIUS_M, "targets_m": result.targets.tolist(),
+            "reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.reach_m.items()},
+            "median_best_distance_m": np.median(result.best_so_far()[:, :, -1], axis=0).tolist(),
+            "median_recommendation_error_m": rec_err.tolist(),
+            "claims": [c.as_dict() for c in claims(result)]}
+
+
+def plot_distance(result: CurvingResult, ax=None):
+    """Best distance to each target so far vs evaluations at that target (median over repetitions)."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.5, 3.8))
+    best = 1e3 * result.best_so_far()
+    k = len(result.targets)
+    for j, a in enumerate(TARGET_ANGLES_RAD):
+        it = (np.arange(best.shape[2]) + 1) * k
+        ax.plot(it, np.median(best[:, j], axis=0), label=f"target at {np.degrees(a):+.1f}°")
+    ax.axhline(1e3 * REACHED_FRACTION * RADIUS_M, color="k", ls=":", lw=1, label=f"{100 * REACHED_FRACTION:.0f}% of the radius")
+    ax.set_yscale("log")
+    ax.set_xlabel("iteration (all targets)")
+    ax.set_ylabel("best final distance to target (mm)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title("cBO learning to reach five targets (median over repetitions)")
+    return ax
+
+
+def plot_trajectories(result: CurvingResult, ax=None):
+    """The chassis paths of ``recommend(target)`` of every repetition, with the targets."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 5))
+    for j in range(len(result.targets)):
+        for r in range(result.rec["rec_x_path_m"].shape[0]):
+            ax.plot(1e3 * result.rec["rec_x_path_m"][r, j], 1e3 * result.rec["rec_y_path_m"][r, j], color=f"C{j}",
+                    lw=1, alpha=0.6)
+        ax.plot(*(1e3 * result.targets[j]), "*", ms=14, color=f"C{j}", mec="k")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm, start heading)")
+    ax.set_ylabel("y (mm)")
+    ax.grid(alpha=0.3)
+    ax.set_title("paths of the recommended θ for each target")
+    return ax

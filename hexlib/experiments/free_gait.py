@@ -1,0 +1,169 @@
+"""Experiment 3 (notebook 03): discovering gaits without predefined leg phases.
+
+ParEGO searches all eight parameters of the free gait — ω, X and the six leg phases g_FL … g_FR in
+[0, 2π) — for fast walking at low energy. Curved paths are penalised, as in the paper: the speed
+objective is ``straight_speed`` = speed − 0.1|Δy| − 0.01 m/s per radian of heading change
+(:mod:`hexlib.experiments.objectives`), so a gait that circles cannot win on speed.
+
+Budget: the paper does not state one (the original code allowed up to 1250 evaluations). We use
+3 repetitions × 300 evaluations: 300 is six times the 50 evaluations the 4-parameter searches got,
+for twice the dimensions, and the ParEGO fronts change little in their last hundred evaluations.
+
+The comparison (Fig. 4, claim 4) is against the nature-inspired gaits' best evaluations from
+notebooks 01 (BO for speed) and 02 (ParEGO), scored with the same straight-speed objective.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hexlib.budget import Budget, resolve_budget
+from hexlib.experiments import bo_walk, parego_fronts
+from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.mo_search import FIELDS, SPEEDS, front, parego_task
+from hexlib.experiments.objectives import straight_speed
+from hexlib.gaits import FREE_GAIT, FREE_PARAM_NAMES, GAITS, NAMED_GAITS
+
+NAME = "03_free_gait"
+SPEED = "straight"
+#: "Almost 50%": the free gait must beat the fastest nature-inspired gait by at least this much.
+CLAIM_MARGIN = 0.40
+
+
+@dataclass(frozen=True)
+class FreeGaitResult:
+    """Every free-gait evaluation, plus the named gaits' best points to compare with.
+
+    Attributes:
+        data: field → (R, N) array (X: (R, N, 8)).
+        named_best: gait → {"speed_m_s", "energy_j", "params", "source"}: each named gait's fastest
+            evaluation in notebooks 01 and 02, by straight speed.
+        budget, seed, wall_time_s: provenance.
+    """
+
+    data: dict
+    named_best: dict
+    budget: str
+    seed: int
+    wall_time_s: float
+
+    def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pooled over repetitions: straight speed (m/s), energy (J), θ (n x 8)."""
+        return (SPEEDS[SPEED](self.data).reshape(-1), self.data["energy_j"].reshape(-1),
+                self.data["X"].reshape(-1, len(FREE_PARAM_NAMES)))
+
+    def front(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The pooled Pareto front, sorted by speed."""
+        s, e, x = self.points()
+        i = front(s, e)
+        return s[i], e[i], x[i]
+
+    def fastest(self) -> dict:
+        """The fastest discovered gait: θ, straight speed, energy."""
+        s, e, x = self.points()
+        k = int(np.argmax(s))
+        return {"params": x[k], "speed_m_s": float(s[k]), "energy_j": float(e[k])}
+
+    def fastest_named(self) -> tuple[str, dict]:
+        """The fastest nature-inspired gait and its best point."""
+        gait = max(self.named_best, key=lambda g: self.named_best[g]["speed_m_s"])
+        return gait, self.named_best[gait]
+
+
+def leg_phase_distance(phases, gait: str) -> float:
+    """Mean absolute difference (rad) between leg phase patterns, both taken relative to FL."""
+    a = np.asarray(phases) - phases[0]
+    g = np.asarray(GAITS[gait].leg_phases)
+    d = (a - (g - g[0]) + np.pi) % (2 * np.pi) - np.pi
+    return float(np.mean(np.abs(d)))
+
+
+def _named_best(walk: bo_walk.BOWalkResult, fronts: parego_fronts.FrontsResult) -> dict:
+    out = {}
+    for gait in NAMED_GAITS:
+        candidates = []
+        for source, d, g in (("01_bo_walk", walk.data["bo"], walk.gaits.index(gait)),
+                             ("02_parego_fronts", fronts.data, fronts.gaits.index(gait))):
+            s = straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g]).reshape(-1)
+            k = int(np.argmax(s))
+            candidates.append({"speed_m_s": float(s[k]), "energy_j": float(d["energy_j"][g].reshape(-1)[k]),
+                               "params": d["X"][g].reshape(-1, 4)[k].tolist(), "source": source})
+        out[gait] = max(candidates, key=lambda c: c["speed_m_s"])
+    return out
+
+
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> FreeGaitResult:
+    """Run (or resume) experiment 3 — and 01/02 if their results are missing — and write its summary."""
+    b = resolve_budget(budget)
+    start = time.perf_counter()
+    named = _named_best(bo_walk.run(b, seed, n_jobs, root), parego_fronts.run(b, seed, n_jobs, root))
+    config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED}
+    tasks = {f"free_rep{r:02d}": config for r in range(b.free_reps)}
+    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.free_iters, desc=NAME, n_jobs=n_jobs, root=root)
+    data = {f: np.stack([out[k][f] for k in tasks]) for f in ("X",) + FIELDS}
+    result = FreeGaitResult(data, named, b.name, seed, time.perf_counter() - start)
+    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    return result
+
+
+def claims(result: FreeGaitResult) -> list[Claim]:
+    """Claim 4."""
+    free = result.fastest()
+    gait, best = result.fastest_named()
+    gain = free["speed_m_s"] / best["speed_m_s"] - 1 if best["speed_m_s"] > 0 else np.inf
+    return [Claim(4, "The fastest gait found without predefined phases beats ripple, the fastest nature-inspired "
+                     "gait, by almost 50%, even while curved paths are penalised.",
+                  f"fastest free gait {1e3 * free['speed_m_s']:.2f} mm/s vs the fastest nature-inspired gait, {gait}, "
+                  f"{1e3 * best['speed_m_s']:.2f} mm/s (from {best['source']}), both scored as speed − 0.1|Δy| − "
+                  f"0.01 m/s/rad·|Δψ|: {100 * gain:+.0f}% [holds if ≥ +{100 * CLAIM_MARGIN:.0f}%]",
+                  bool(gain >= CLAIM_MARGIN), NAME)]
+
+
+def summary(result: FreeGaitResult) -> dict:
+    """Headline figures, the front, the fastest gait and the claim."""
+    s, e, x = result.front()
+    fastest = result.fastest()
+    phases = fastest["params"][2:]
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
+            "speed": "speed_m_s - 0.1 * |dy_m| / 1 s - 0.01 m/s per rad * |heading_change_rad|",
+            "front_speed_m_s": s.tolist(), "front_energy_j": e.tolist(),
+            "fastest": {"params": dict(zip(FREE_PARAM_NAMES, fastest["params"].tolist())),
+                        "speed_m_s": fastest["speed_m_s"], "energy_j": fastest["energy_j"],
+                        "leg_phase_distance_rad": {g: leg_phase_distance(phases, g) for g in NAMED_GAITS}},
+            "named_best": result.named_best, "claims": [c.as_dict() for c in claims(result)]}
+
+
+def phase_table(result: FreeGaitResult) -> str:
+    """The fastest free gait's leg phases (relative to FL) beside the named gaits'."""
+    from hexlib.gaits import LEGS
+
+    phases = result.fastest()["params"][2:]
+    rows = [("free (fastest)", (np.asarray(phases) - phases[0]) % (2 * np.pi), None)]
+    rows += [(g, (np.asarray(GAITS[g].leg_phases) - GAITS[g].leg_phases[0]) % (2 * np.pi), leg_phase_distance(phases, g))
+             for g in NAMED_GAITS]
+    lines = [f"{'gait':15s} " + " ".join(f"{leg:>5s}" for leg in LEGS) + "   distance (rad)"]
+    for name, p, d in rows:
+        lines.append(f"{name:15s} " + " ".join(f"{v:5.2f}" for v in p) + (f"   {d:.2f}" if d is not None else ""))
+    return "\n".join(lines)
+
+
+def plot_front(result: FreeGaitResult, ax=None):
+    """Fig. 4: the free gaits' evaluations and front against each named gait's best point."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.5, 4.2))
+    s, e, _ = result.points()
+    fs, fe, _ = result.front()
+    ax.scatter(1e3 * s, 1e6 * e, s=6, alpha=0.3, color="C7", label="free gait evaluations")
+    ax.step(1e3 * fs, 1e6 * fe, where="post", color="k", lw=2, label="free gait front")
+    for k, (gait, best) in enumerate(result.named_best.items()):
+        ax.scatter(1e3 * best["speed_m_s"], 1e6 * best["energy_j"], s=80, marker="*", color=f"C{k}",
+                   edgecolor="k", zorder=3, label=f"best {gait}")
+    ax.set_xlabel("speed − 0.1|Δy| − 0.01|Δψ| (mm/s)")
+    ax.set_ylabel("motor energy (µJ per 1 s trial)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("free gait discovery vs nature-inspired gaits")
+    return ax

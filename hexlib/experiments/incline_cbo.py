@@ -1,0 +1,255 @@
+"""Experiment 4 (notebook 04): contextual BO of the tripod's uphill speed, the incline as context.
+
+θ = [ω, X, R] (one amplitude for both sides, as the original code) drives the tripod; the context is
+the incline angle (deg), climbed along +x. The objective is the uphill walking speed, speed − 0.1|Δy|
+along the slope (as notebook 01).
+
+* **Training**: one cBO (Krause & Ong 2011) over (θ, angle) with the three training inclines 5°, 10°,
+  15° taken in turn, 50 evaluations in all, the first 10 a Sobol design (the paper's protocol).
+* **Generalisation (Fig. 5)**: ``recommend(angle)`` — the argmax of the posterior mean at that angle —
+  evaluated in simulation from 0° to 25° in 1° steps, beside the best speed BO alone finds (30
+  evaluations) at a few angles.
+* **Transfer (Fig. 6a)**: on inclines the training never saw (12°, 20°), cBO warm-started with the
+  training data against BO from scratch, 30 evaluations each.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hexlib.bo import BayesOpt, ContextualBO
+from hexlib.budget import Budget, resolve_budget
+from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.objectives import DURATION_S, walking_speed
+from hexlib.gaits import PARAM_BOUNDS
+from hexlib.sim import evaluate
+
+NAME = "04_incline_cbo"
+GAIT = "tripod"
+PARAM_NAMES = ("omega_rad_s", "phase_vh_rad", "amp")
+BOUNDS = PARAM_BOUNDS[:3].copy()  # ω, X, and one amplitude R for both sides
+TRAIN_ANGLES_DEG = (5.0, 10.0, 15.0)
+TRANSFER_ANGLES_DEG = (12.0, 20.0)
+CONTEXT_BOUNDS_DEG = np.array([[0.0, 25.0]])
+#: Claim 5 thresholds: the recommendation's speed relative to BO alone at the same angle ...
+INTERPOLATION_RATIO = 0.8   # ... between the training inclines
+GENERALISATION_RATIO = 0.7  # ... outside them
+#: "High speed" on a new incline: 90% of the best any method found there.
+TRANSFER_TARGET = 0.9
+
+
+def tripod_params(theta) -> np.ndarray:
+    """[ω, X, R] → the tripod's [ω, X, R_l, R_r] with R_l = R_r = R."""
+    theta = np.asarray(theta, dtype=float)
+    return np.concatenate([theta[..., :3], theta[..., 2:3]], axis=-1)
+
+
+def uphill_speed(theta, angle_deg: float) -> tuple[float, dict]:
+    """One trial on the incline: (objective m/s, metrics)."""
+    t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=DURATION_S)
+    return float(walking_speed(t.speed_m_s, t.dy_m)), t.metrics()
+
+
+def _train_task(config: dict, seed: int) -> dict:
+    cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
+    X, C, y = [], [], []
+    for i in range(config["iters"]):
+        c = TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)]
+        x = cbo.ask(context=[c])
+        f, _ = uphill_speed(x, c)
+        cbo.tell(x, [c], -f)
+        X.append(x), C.append(c), y.append(f)
+    rec = np.array([cbo.recommend([a]) for a in config["angles"]])
+    rec_speed = np.array([uphill_speed(x, a)[0] for x, a in zip(rec, config["angles"])])
+    return {"X": np.array(X), "C": np.array(C), "objective": np.array(y), "rec_X": rec, "rec_objective": rec_speed}
+
+
+def _transfer_task(config: dict, seed: int) -> dict:
+    a = config["angle"]
+    cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
+    cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
+    return _loop(lambda: cbo.ask(context=[a]), lambda x, f: cbo.tell(x, [a], -f), a, config["iters"])
+
+
+def _bo_task(config: dict, seed: int) -> dict:
+    opt = BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed)
+    return _loop(opt.ask, lambda x, f: opt.tell(x, -f), config["angle"], config["iters"])
+
+
+def _loop(ask, tell, angle: float, iters: int) -> dict:
+    X, y = [], []
+    for _ in range(iters):
+        x = ask()
+        f, _ = uphill_speed(x, angle)
+        tell(x, f)
+        X.append(x), y.append(f)
+    return {"X": np.array(X), "objective": np.array(y)}
+
+
+@dataclass(frozen=True)
+class InclineResult:
+    """Everything experiment 4 measured.
+
+    Attributes:
+        angles_deg: (A,) angles where the recommendation was evaluated.
+        train: field → (R, N) arrays of the training runs (X: (R, N, 3)).
+        rec_objective: (R, A) uphill speed of ``recommend(angle)`` of each training run (m/s).
+        rec_X: (R, A, 3) the recommended θ.
+        transfer: angle → (R, T) uphill speeds of warm-started cBO on that new incline.
+        bo: angle → (R, T) uphill speeds of BO from scratch at that angle.
+        budget, seed, wall_time_s: provenance.
+    """
+
+    angles_deg: np.ndarray
+    train: dict
+    rec_objective: np.ndarray
+    rec_X: np.ndarray
+    transfer: dict
+    bo: dict
+    budget: str
+    seed: int
+    wall_time_s: float
+
+    def bo_best(self, angle: float) -> float:
+        """Best uphill speed BO alone found at ``angle`` over all repetitions (m/s)."""
+        return float(self.bo[angle].max())
+
+    def rec_median(self, angle: float) -> float:
+        """Median over training runs of the recommendation's speed at ``angle`` (m/s)."""
+        return float(np.median(self.rec_objective[:, list(self.angles_deg).index(angle)]))
+
+    def steepest(self) -> tuple[float, np.ndarray]:
+        """The steepest angle where the median recommendation still climbs, and a θ that does."""
+        med = np.median(self.rec_objective, axis=0)
+        k = int(np.flatnonzero(med > 0)[-1]) if (med > 0).any() else 0
+        r = int(np.argmax(self.rec_objective[:, k]))
+        return float(self.angles_deg[k]), self.rec_X[r, k]
+
+    def evaluations_to_reach(self, angle: float) -> tuple[float, dict[str, int | None]]:
+        """Target speed at a new incline and, per method, evaluations until the median best-so-far reaches it."""
+        runs = {"cBO (warm start)": self.transfer[angle], "BO (scratch)": self.bo[angle]}
+        target = TRANSFER_TARGET * max(r.max() for r in runs.values())
+        out = {}
+        for name, r in runs.items():
+            med = np.median(np.maximum.accumulate(r, axis=1), axis=0)
+            hit = np.flatnonzero(med >= target)
+            out[name] = int(hit[0]) + 1 if hit.size else None
+        return float(target), out
+
+
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> InclineResult:
+    """Run (or resume) experiment 4 and write its summary."""
+    b = resolve_budget(budget)
+    start = time.perf_counter()
+    angles = [float(a) for a in b.incline_angles_deg]
+    base = {"n_initial": b.n_initial}
+    train_tasks = {f"train_rep{r:02d}": {**base, "iters": b.incline_train_iters, "angles": angles}
+                   for r in range(b.incline_reps)}
+    train = run_tasks(NAME, train_tasks, _train_task, b, seed, units=b.incline_train_iters + len(angles),
+                      desc=f"{NAME} training", n_jobs=n_jobs, root=root)
+    transfer_tasks = {f"transfer_{a:g}deg_rep{r:02d}": {
+        **base, "iters": b.incline_transfer_iters, "angle": a, "train_X": train[f"train_rep{r:02d}"]["X"].tolist(),
+        "train_C": train[f"train_rep{r:02d}"]["C"].tolist(), "train_y": train[f"train_rep{r:02d}"]["objective"].tolist()}
+        for a in TRANSFER_ANGLES_DEG for r in range(b.incline_reps)}
+    bo_angles = sorted(set(b.incline_bo_angles_deg) | set(TRANSFER_ANGLES_DEG))
+    bo_tasks = {f"bo_{a:g}deg_rep{r:02d}": {**base, "iters": b.incline_transfer_iters, "angle": a}
+                for a in bo_angles for r in range(b.incline_reps)}
+    transfer = run_tasks(NAME, transfer_tasks, _transfer_task, b, seed, units=b.incline_transfer_iters,
+                         desc=f"{NAME} transfer", n_jobs=n_jobs, root=root)
+    bo = run_tasks(NAME, bo_tasks, _bo_task, b, seed, units=b.incline_transfer_iters, desc=f"{NAME} BO alone",
+                   n_jobs=n_jobs, root=root)
+    reps = range(b.incline_reps)
+    result = InclineResult(
+        angles_deg=np.array(angles),
+        train={f: np.stack([train[f"train_rep{r:02d}"][f] for r in reps]) for f in ("X", "C", "objective")},
+        rec_objective=np.stack([train[f"train_rep{r:02d}"]["rec_objective"] for r in reps]),
+        rec_X=np.stack([train[f"train_rep{r:02d}"]["rec_X"] for r in reps]),
+        transfer={a: np.stack([transfer[f"transfer_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in TRANSFER_ANGLES_DEG},
+        bo={a: np.stack([bo[f"bo_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in bo_angles},
+        budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start)
+    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    return result
+
+
+def _ratios(result: InclineResult) -> dict[float, float]:
+    return {a: result.rec_median(a) / result.bo_best(a) for a in result.bo
+            if a in result.angles_deg and result.bo_best(a) > 0}
+
+
+def claims(result: InclineResult) -> list[Claim]:
+    """Claim 5: interpolation, generalisation and transfer, from the evaluations."""
+    ratios = _ratios(result)
+    lo, hi = min(TRAIN_ANGLES_DEG), max(TRAIN_ANGLES_DEG)
+    inter = {a: r for a, r in ratios.items() if lo <= a <= hi}
+    extra = {a: r for a, r in ratios.items() if not lo <= a <= hi}
+    words = ", ".join(f"{a:g}°: {100 * r:.0f}%" for a, r in sorted(ratios.items()))
+    transfer, ok_transfer = [], True
+    for a in TRANSFER_ANGLES_DEG:
+        target, n = result.evaluations_to_reach(a)
+        c, s = n["cBO (warm start)"], n["BO (scratch)"]
+        ok_transfer &= c is not None and (s is None or c < s)
+        says = {k: f"{v} evaluations" if v else "never" for k, v in (("cBO", c), ("BO", s))}
+        transfer.append(f"{a:g}° (target {1e3 * target:.2f} mm/s): cBO {says['cBO']}, BO {says['BO']}")
+    holds = (all(r >= INTERPOLATION_RATIO for r in inter.values()) and
+             all(r >= GENERALISATION_RATIO for r in extra.values()) and ok_transfer)
+    return [Claim(5, "cBO interpolates smoothly between the training inclines and generalises over a wider interval; "
+                     "on a new incline it reaches high speed in fewer experiments than BO from scratch.",
+                  f"speed of recommend(angle), median over training runs, relative to the best of BO alone: {words} "
+                  f"[holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% between {lo:g}° and {hi:g}°, ≥ "
+                  f"{100 * GENERALISATION_RATIO:.0f}% outside]. Evaluations until the median best-so-far reaches "
+                  f"{100 * TRANSFER_TARGET:.0f}% of the best speed found: " + "; ".join(transfer), holds, NAME)]
+
+
+def summary(result: InclineResult) -> dict:
+    """Headline figures and the claim."""
+    steepest, theta = result.steepest()
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT,
+            "params": list(PARAM_NAMES), "objective": "uphill speed_m_s - 0.1 * |dy_m| / 1 s",
+            "recommendation_speed_m_s": {f"{a:g}": result.rec_median(a) for a in result.angles_deg},
+            "bo_alone_best_speed_m_s": {f"{a:g}": result.bo_best(a) for a in result.bo},
+            "transfer": {f"{a:g}": dict(zip(("target_speed_m_s", "evaluations"), result.evaluations_to_reach(a)))
+                         for a in TRANSFER_ANGLES_DEG},
+            "steepest_climbed_deg": steepest, "steepest_params": dict(zip(PARAM_NAMES, theta.tolist())),
+            "claims": [c.as_dict() for c in claims(result)]}
+
+
+def plot_generalisation(result: InclineResult, ax=None):
+    """Fig. 5: the recommendation's uphill speed over the angle, beside BO alone; training angles marked."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.5, 3.8))
+    a = result.angles_deg
+    rec = 1e3 * result.rec_objective
+    ax.plot(a, np.median(rec, axis=0), "-o", ms=3, color="C0", label="cBO recommend(angle), median")
+    ax.fill_between(a, np.percentile(rec, 25, axis=0), np.percentile(rec, 75, axis=0), color="C0", alpha=0.25,
+                    label="25–75th percentile")
+    bo_a = sorted(result.bo)
+    ax.plot(bo_a, [1e3 * result.bo_best(x) for x in bo_a], "s", color="C3", label="BO alone at that angle (best)")
+    for t in TRAIN_ANGLES_DEG:
+        ax.axvline(t, color="k", ls=":", lw=1)
+    ax.set_xlabel("incline (deg); dotted: training inclines")
+    ax.set_ylabel("uphill speed − 0.1|Δy| (mm/s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("generalisation of cBO over inclines")
+    return ax
+
+
+def plot_transfer(result: InclineResult):
+    """Fig. 6a: best-so-far on each new incline, warm-started cBO vs BO from scratch (median, 25–75%)."""
+    fig, axes = plt.subplots(1, len(TRANSFER_ANGLES_DEG), figsize=(4 * len(TRANSFER_ANGLES_DEG), 3.2), sharey=True)
+    for ax, a in zip(np.atleast_1d(axes), TRANSFER_ANGLES_DEG):
+        for runs, name, colour in ((result.transfer[a], "cBO, warm start", "C0"), (result.bo[a], "BO, from scratch", "C3")):
+            best = 1e3 * np.maximum.accumulate(runs, axis=1)
+            it = np.arange(1, best.shape[1] + 1)
+            ax.plot(it, np.median(best, axis=0), color=colour, label=name)
+            ax.fill_between(it, np.percentile(best, 25, axis=0), np.percentile(best, 75, axis=0), color=colour, alpha=0.2)
+        ax.set_title(f"new incline {a:g}°")
+        ax.set_xlabel("evaluation")
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].set_ylabel("best uphill speed (mm/s)")
+    np.atleast_1d(axes)[0].legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,49 @@
+"""Shared by experiments 2 and 3: ParEGO on (speed ↑, motor energy ↓) for one gait.
+
+A task runs ParEGO (Knowles 2006) on the two objectives [−speed, energy_j] and records every
+evaluation's metrics, so fronts can be recomputed for any speed definition afterwards.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from hexlib.bo import ParEGO, pareto_front
+from hexlib.experiments.objectives import DURATION_S, straight_speed, walking_speed
+from hexlib.gaits import param_bounds
+from hexlib.sim import evaluate
+
+FIELDS = ("speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "diverged")
+SPEEDS = {"walking": lambda d: walking_speed(d["speed_m_s"], d["dy_m"]),
+          "straight": lambda d: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"])}
+
+
+def parego_task(config: dict, seed: int) -> dict:
+    """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``."""
+    opt = ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"], seed=seed)
+    X, rows = [], []
+    for _ in range(config["iters"]):
+        x = opt.ask()
+        t = evaluate(config["gait"], x, duration=DURATION_S)
+        row = {f: getattr(t, f) for f in FIELDS}
+        speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}))
+        opt.tell(x, [-speed, t.energy_j])
+        X.append(x)
+        rows.append(row)
+    return {"X": np.array(X), **{f: np.array([r[f] for r in rows]) for f in FIELDS}}
+
+
+def front(speed: np.ndarray, energy: np.ndarray) -> np.ndarray:
+    """Indices of the non-dominated evaluations (max speed, min energy), sorted by speed."""
+    idx = np.flatnonzero(pareto_front(np.column_stack([-speed, energy])))
+    return idx[np.argsort(speed[idx])]
+
+
+def energy_to_reach(speed: np.ndarray, energy: np.ndarray, levels: np.ndarray) -> np.ndarray:
+    """(L,) least energy of any evaluation at least as fast as each level (inf where none is)."""
+    order = np.argsort(-speed)
+    cummin = np.minimum.accumulate(energy[order])
+    reached = np.searchsorted(-speed[order], -levels, side="right")  # count with speed >= level
+    out = np.full(len(levels), np.inf)
+    ok = reached > 0
+    out[ok] = cummin[reached[ok] - 1]
+    return out

@@ -1,0 +1,159 @@
+"""Experiment 2 (notebook 02): ParEGO speed–energy fronts of the four gaits.
+
+For each gait, ParEGO searches θ = [ω, X, R_l, R_r] for fast walking (speed − 0.1|Δy|, as notebook 01)
+at low motor energy (∫Σ|τ·q̇| dt over the 1 s trial). The paper ran one 50-iteration search per gait
+(Fig. 3); we repeat it to show the spread, and pool each gait's repetitions for its front.
+
+Which gait is preferable at which speed: for a speed v, the gait whose evaluations reach v with the
+least energy *dominates* at v. The paper: tripod below about 0.6 cm/s, ripple above.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hexlib.bo import hypervolume
+from hexlib.budget import Budget, resolve_budget
+from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.mo_search import FIELDS, SPEEDS, energy_to_reach, front, parego_task
+from hexlib.gaits import NAMED_GAITS, param_names
+
+NAME = "02_parego_fronts"
+SPEED = "walking"
+#: Speeds (m/s) at which the gaits are compared: from 1 mm/s (below that every gait can idle at
+#: almost no energy) to the fastest speed any gait reached, in 0.25 mm/s steps.
+SPEED_STEP_M_S = 0.00025
+SPEED_FLOOR_M_S = 0.001
+
+
+@dataclass(frozen=True)
+class FrontsResult:
+    """Every evaluation of experiment 2.
+
+    Attributes:
+        gaits: the G gait names.
+        data: field → (G, R, N) array (X: (G, R, N, 4)).
+        budget, seed, wall_time_s: provenance.
+    """
+
+    gaits: tuple[str, ...]
+    data: dict
+    budget: str
+    seed: int
+    wall_time_s: float
+
+    def points(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pooled over repetitions: speed (m/s), energy (J), θ (n x 4)."""
+        g = self.gaits.index(gait)
+        speed = SPEEDS[SPEED]({k: v[g] for k, v in self.data.items()}).reshape(-1)
+        return speed, self.data["energy_j"][g].reshape(-1), self.data["X"][g].reshape(-1, 4)
+
+    def front(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The pooled Pareto front of ``gait``, sorted by speed: speed, energy, θ."""
+        s, e, x = self.points(gait)
+        i = front(s, e)
+        return s[i], e[i], x[i]
+
+    def reference_point(self) -> np.ndarray:
+        """Hypervolume reference in (−speed, energy): zero speed and 1.1 × the largest energy seen."""
+        return np.array([0.0, 1.1 * float(self.data["energy_j"].max())])
+
+    def hypervolumes(self) -> dict[str, float]:
+        """Hypervolume of each gait's pooled front (m/s · J), against :meth:`reference_point`."""
+        ref = self.reference_point()
+        out = {}
+        for gait in self.gaits:
+            s, e, _ = self.front(gait)
+            pts = np.column_stack([-s, e])
+            pts = pts[(pts < ref).all(axis=1)]
+            out[gait] = float(hypervolume(pts, ref)) if len(pts) else 0.0
+        return out
+
+    def dominance(self) -> tuple[np.ndarray, list[str | None]]:
+        """Speed levels (m/s) and, at each, the gait that reaches it with the least energy."""
+        top = max(self.points(g)[0].max() for g in self.gaits)
+        levels = np.arange(SPEED_FLOOR_M_S, top + 1e-12, SPEED_STEP_M_S)
+        cost = np.array([energy_to_reach(*self.points(g)[:2], levels) for g in self.gaits])
+        winners = [self.gaits[int(np.argmin(c))] if np.isfinite(c).any() else None for c in cost.T]
+        return levels, winners
+
+
+def segments(levels: np.ndarray, winners: list) -> list[tuple[str, float, float]]:
+    """Runs of the same winner: (gait, from speed, to speed)."""
+    out = []
+    for v, w in zip(levels, winners):
+        if out and out[-1][0] == w:
+            out[-1] = (w, out[-1][1], v)
+        else:
+            out.append((w, v, v))
+    return out
+
+
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> FrontsResult:
+    """Run (or resume) experiment 2 and write its summary."""
+    b = resolve_budget(budget)
+    start = time.perf_counter()
+    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED}
+    tasks = {f"{g}_rep{r:02d}": {"gait": g, **config} for g in NAMED_GAITS for r in range(b.parego_reps)}
+    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.parego_iters, desc=NAME, n_jobs=n_jobs, root=root)
+    data = {f: np.stack([np.stack([out[f"{g}_rep{r:02d}"][f] for r in range(b.parego_reps)]) for g in NAMED_GAITS])
+            for f in ("X",) + FIELDS}
+    result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start)
+    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    return result
+
+
+def claims(result: FrontsResult) -> list[Claim]:
+    """Claim 3 from the pooled evaluations."""
+    segs = segments(*result.dominance())
+    words = "; ".join(f"{g} from {1e3 * a:.2f} to {1e3 * z:.2f} mm/s" for g, a, z in segs)
+    crossings = [f"{1e3 * segs[k + 1][1]:.2f} mm/s ({segs[k][0]} → {segs[k + 1][0]})" for k in range(len(segs) - 1)]
+    low, high = segs[0][0], segs[-1][0]
+    return [Claim(3, "In the speed–energy fronts, tripod dominates below about 0.6 cm/s and ripple above it.",
+                  f"least energy to reach a speed: {words}. Crossovers: {', '.join(crossings) or 'none'}.",
+                  low == "tripod" and high == "ripple", NAME)]
+
+
+def summary(result: FrontsResult) -> dict:
+    """Headline figures, fronts, hypervolumes and the claim."""
+    hv = result.hypervolumes()
+    gaits = {}
+    for gait in result.gaits:
+        s, e, x = result.front(gait)
+        gaits[gait] = {"front_speed_m_s": s.tolist(), "front_energy_j": e.tolist(),
+                       "fastest_params": dict(zip(param_names(gait), x[-1].tolist())), "fastest_speed_m_s": float(s[-1]),
+                       "hypervolume_m_s_j": hv[gait]}
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
+            "speed": "speed_m_s - 0.1 * |dy_m| / 1 s", "energy": "integral of sum |tau * qdot| dt over the trial (J)",
+            "reference_point": {"speed_m_s": 0.0, "energy_j": float(result.reference_point()[1])},
+            "gaits": gaits, "claims": [c.as_dict() for c in claims(result)]}
+
+
+def hypervolume_table(result: FrontsResult) -> str:
+    """Hypervolume per gait, in mm/s · µJ, with the reference point."""
+    ref = result.reference_point()
+    lines = [f"reference point: speed 0 mm/s, energy {1e6 * ref[1]:.2f} µJ", f"{'gait':9s} {'hypervolume (mm/s·µJ)':>22s}"]
+    for gait, v in sorted(result.hypervolumes().items(), key=lambda kv: -kv[1]):
+        lines.append(f"{gait:9s} {1e9 * v:22.2f}")
+    return "\n".join(lines)
+
+
+def plot_fronts(result: FrontsResult, ax=None):
+    """Fig. 3: every evaluation (dots) and each gait's pooled front (line), speed vs energy."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.5, 4.2))
+    for k, gait in enumerate(result.gaits):
+        s, e, _ = result.points(gait)
+        fs, fe, _ = result.front(gait)
+        ax.scatter(1e3 * s, 1e6 * e, s=6, alpha=0.3, color=f"C{k}")
+        ax.step(1e3 * fs, 1e6 * fe, where="post", color=f"C{k}", lw=2, label=gait)
+    ax.set_xlabel("speed − 0.1|Δy| (mm/s)")
+    ax.set_ylabel("motor energy (µJ per 1 s trial)")
+    ax.set_xlim(left=min(0.0, ax.get_xlim()[0]))
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("speed–energy evaluations and Pareto fronts")
+    return ax

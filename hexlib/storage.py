@@ -1,0 +1,123 @@
+"""Results on disk without pickle: npz (``allow_pickle=False``) plus JSON metadata, written atomically.
+
+A result file holds named arrays and one JSON document (``__meta__``, stored as a 0-d unicode array,
+so it loads with ``allow_pickle=False``). Writes go to a temporary file in the same folder and are
+renamed into place, so a kill at any moment leaves either the old file or the new one.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+META_KEY = "__meta__"
+
+
+class ResultFileError(ValueError):
+    """A result file that cannot be read: corrupt, truncated or not ours. The message names it."""
+
+
+def _atomic_write(path: Path, write) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def save_npz(path: "str | Path", meta: dict, **arrays) -> Path:
+    """Write ``arrays`` and the JSON-able ``meta`` to ``path`` atomically."""
+    for key, value in arrays.items():
+        if np.asarray(value).dtype == object:
+            raise ValueError(f"array {key!r} has dtype object; results must be plain numeric or string arrays")
+    payload = {META_KEY: np.array(json.dumps(meta, sort_keys=True)), **{k: np.asarray(v) for k, v in arrays.items()}}
+    return _atomic_write(path, lambda f: np.savez(f, **payload))
+
+
+def load_npz(path: "str | Path") -> tuple[dict, dict[str, np.ndarray]]:
+    """Read a file written by :func:`save_npz`.
+
+    Returns:
+        (meta, arrays).
+
+    Raises:
+        ResultFileError: the file is missing, truncated, corrupt or has no metadata; names the file.
+    """
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise ResultFileError(f"result file {path} does not exist") from None
+    except Exception as err:  # zipfile.BadZipFile, ValueError, EOFError, OSError...
+        raise ResultFileError(f"result file {path} is corrupt or truncated ({type(err).__name__}: {err}); "
+                              "delete it to recompute") from None
+    if META_KEY not in arrays:
+        raise ResultFileError(f"result file {path} has no {META_KEY} entry: not written by hexlib.storage")
+    try:
+        meta = json.loads(str(arrays.pop(META_KEY)))
+    except json.JSONDecodeError as err:
+        raise ResultFileError(f"result file {path} has unreadable metadata: {err}") from None
+    return meta, arrays
+
+
+def save_json(path: "str | Path", doc: dict) -> Path:
+    """Write ``doc`` as indented JSON, atomically."""
+    text = json.dumps(doc, indent=2, sort_keys=False, default=_json_default) + "\n"
+    return _atomic_write(path, lambda f: f.write(text.encode()))
+
+
+def load_json(path: "str | Path") -> dict:
+    """Read a JSON document; a clear error naming the file if it is not one."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ResultFileError(f"file {path} does not exist") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise ResultFileError(f"file {path} is not valid JSON ({err})") from None
+
+
+def _json_default(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+def git_commit() -> str:
+    """The repository's HEAD commit, with ``-dirty`` if the tree has changes; "unknown" outside git."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
+                              check=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return head + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def provenance(**extra) -> dict:
+    """Versions of hexlib, MuJoCo, numpy, scipy and scikit-learn, the git commit, plus ``extra``."""
+    import mujoco
+    import scipy
+    import sklearn
+
+    import hexlib
+
+    return {"hexlib": hexlib.__version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "scipy": scipy.__version__, "scikit-learn": sklearn.__version__, "git_commit": git_commit(), **extra}

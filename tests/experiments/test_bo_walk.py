@@ -1,0 +1,48 @@
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from hexlib.budget import BUDGETS
+from hexlib.experiments import bo_walk
+
+TINY = dataclasses.replace(BUDGETS["smoke"], walk_reps=2, walk_iters=6, n_initial=3)
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    root = tmp_path_factory.mktemp("walk")
+    return bo_walk.run(TINY, seed=0, root=root), root
+
+
+def test_every_evaluation_is_kept(result):
+    r, _ = result
+    assert r.data["bo"]["X"].shape == (4, 2, 6, 4)
+    assert r.data["random"]["objective"].shape == (4, 2, 6)
+    np.testing.assert_allclose(r.data["bo"]["objective"],
+                               r.data["bo"]["speed_m_s"] - 0.1 * np.abs(r.data["bo"]["dy_m"]))
+    assert np.all(np.diff(r.best_so_far("bo"), axis=2) >= 0)
+
+
+def test_resume_after_an_interruption_gives_the_uninterrupted_result(result, tmp_path):
+    full, root = result
+    for f in list((root / "results" / bo_walk.NAME).glob("bo_*_rep01.npz")):
+        f.unlink()  # as if the run was killed before these repetitions finished
+    resumed = bo_walk.run(TINY, seed=0, root=root)
+    for method in bo_walk.METHODS:
+        for field, arr in full.data[method].items():
+            assert np.array_equal(arr, resumed.data[method][field]), (method, field)
+
+
+def test_the_summary_holds_provenance_and_claims_computed_from_data(result):
+    r, root = result
+    doc = json.loads((root / "results" / bo_walk.NAME / "summary.json").read_text())
+    assert {"hexlib", "mujoco", "numpy", "git_commit", "seed", "budget", "wall_time_s"} <= set(doc["provenance"])
+    assert [c["number"] for c in doc["claims"]] == [1, 2]
+    best = {g: r.best(g)["objective_m_s"] for g in r.gaits}
+    assert doc["ranking"] == sorted(best, key=lambda g: -best[g])
+    claim2 = bo_walk.claims(r)[1]
+    assert claim2.holds == (set(doc["ranking"][:2]) == {"wave", "ripple"})
+    for gait in r.gaits:
+        assert f"{gait} {1e3 * best[gait]:.1f} mm/s" in claim2.measured

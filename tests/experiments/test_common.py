@@ -1,0 +1,50 @@
+import numpy as np
+import pytest
+
+from hexlib.budget import BUDGETS
+from hexlib.experiments.common import Claim, claims_table, output_root, run_tasks, task_seed
+from hexlib.storage import load_npz, save_npz
+
+SMOKE = BUDGETS["smoke"]
+
+
+def _draw(config, seed):
+    return {"x": np.random.default_rng(seed).random(config["n"])}
+
+
+def test_paper_results_live_in_data_and_smoke_results_in_build():
+    assert output_root(BUDGETS["paper"]).name == "data"
+    assert output_root(SMOKE).parts[-2:] == ("build", "smoke")
+
+
+def test_task_seeds_depend_on_the_key_and_the_seed_only():
+    assert task_seed(0, "a") == task_seed(0, "a") != task_seed(0, "b") != task_seed(1, "a")
+
+
+def test_tasks_resume_and_parallel_equals_serial(tmp_path):
+    tasks = {f"t{k}": {"n": 5} for k in range(4)}
+    serial = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=1, root=tmp_path / "a")
+    parallel = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=2, root=tmp_path / "b")
+    (tmp_path / "b" / "results" / "exp" / "t2.npz").unlink()  # as if killed before t2 finished
+    resumed = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=2, root=tmp_path / "b")
+    for key in tasks:
+        assert np.array_equal(serial[key]["x"], parallel[key]["x"]) and np.array_equal(serial[key]["x"], resumed[key]["x"])
+
+
+def test_a_file_from_another_run_is_not_mixed_in(tmp_path):
+    tasks = {"t0": {"n": 3}}
+    first = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+    path = tmp_path / "results" / "exp" / "t0.npz"
+    meta, arrays = load_npz(path)
+    save_npz(path, {**meta, "seed": 99}, x=arrays["x"] + 1)  # written by another seed
+    with pytest.warns(UserWarning, match="another run.*seed"):
+        again = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+    assert np.array_equal(first["t0"]["x"], again["t0"]["x"])
+    path.write_bytes(b"garbage")
+    with pytest.warns(UserWarning, match="t0.npz is corrupt"):
+        run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+
+
+def test_claims_table_says_whether_each_holds():
+    text = claims_table([Claim(1, "p", "m", True, "nb"), Claim(2, "q", "n", False, "nb")])
+    assert "Claim 1 [holds]" in text and "Claim 2 [does NOT hold]" in text

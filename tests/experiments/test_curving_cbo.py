@@ -1,0 +1,54 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from hexlib.bo import ContextualBO
+from hexlib.budget import BUDGETS
+from hexlib.experiments import curving_cbo as cc
+from hexlib.gaits import PARAM_BOUNDS
+from hexlib.sim import evaluate
+
+TINY = dataclasses.replace(BUDGETS["smoke"], curve_reps=1, curve_iters=30, curve_reach_samples=32, n_initial=10)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("curve")
+    return cc.run(TINY, seed=0, root=root), root
+
+
+def test_targets_lie_at_the_radius_at_the_original_angles():
+    t = cc.targets()
+    np.testing.assert_allclose(np.hypot(t[:, 0], t[:, 1]), cc.RADIUS_M)
+    np.testing.assert_allclose(np.degrees(np.arctan2(t[:, 1], t[:, 0])), [0, 22.5, -22.5, 45, -45])
+
+
+def test_every_evaluation_records_what_the_primitives_need(run):
+    r, _ = run
+    s = r.samples()
+    assert s["X"].shape == (30, 4) and s["C"].shape == (30, 2)
+    np.testing.assert_allclose(s["distance_m"], np.hypot(s["dx_m"] - s["C"][:, 0], s["dy_m"] - s["C"][:, 1]))
+    assert r.best_so_far().shape == (1, 5, 6)
+
+
+def test_recommendation_at_an_unseen_target_beats_random_parameters(run):
+    r, _ = run
+    s = r.samples()
+    cbo = ContextualBO(PARAM_BOUNDS, cc.CONTEXT_BOUNDS_M, seed=0)
+    cbo.tell_many(s["X"], s["C"], s["distance_m"])
+    target = cc.RADIUS_M * np.array([np.cos(0.2), np.sin(0.2)])  # between two training targets
+    x = cbo.recommend(target)
+    assert np.all((x >= PARAM_BOUNDS[:, 0]) & (x <= PARAM_BOUNDS[:, 1]))
+    error = lambda t: np.hypot(t.dx_m - target[0], t.dy_m - target[1])  # noqa: E731
+    rng = np.random.default_rng(0)
+    random_error = np.mean([error(evaluate("tripod", rng.uniform(PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])))
+                            for _ in range(16)])
+    assert error(evaluate("tripod", x)) < random_error
+
+
+def test_resume_gives_identical_results(run):
+    r, root = run
+    (root / "results" / cc.NAME / "rep00.npz").unlink()
+    again = cc.run(TINY, seed=0, root=root)
+    assert np.array_equal(r.data["X"], again.data["X"]) and np.array_equal(r.rec["rec_X"], again.rec["rec_X"])

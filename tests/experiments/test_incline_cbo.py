@@ -1,0 +1,55 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from hexlib.bo import ContextualBO
+from hexlib.budget import BUDGETS
+from hexlib.experiments import incline_cbo as ic
+
+TINY = dataclasses.replace(BUDGETS["smoke"], incline_reps=2, incline_train_iters=15, incline_transfer_iters=4,
+                           incline_angles_deg=(8.0, 12.0, 20.0), incline_bo_angles_deg=(12.0,), n_initial=5)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("incline")
+    return ic.run(TINY, seed=0, root=root), root
+
+
+def test_shapes_and_params(run):
+    r, _ = run
+    assert r.train["X"].shape == (2, 15, 3) and r.rec_X.shape == (2, 3, 3)
+    assert set(r.transfer) == set(ic.TRANSFER_ANGLES_DEG) and r.transfer[12.0].shape == (2, 4)
+    np.testing.assert_array_equal(ic.tripod_params([30, 1.0, 0.7]), [30, 1.0, 0.7, 0.7])
+
+
+def test_recommendation_at_an_unseen_incline_is_inside_the_bounds_and_beats_random(run):
+    r, _ = run
+    assert np.all((r.rec_X >= ic.BOUNDS[:, 0]) & (r.rec_X <= ic.BOUNDS[:, 1]))
+    rng = np.random.default_rng(1)
+    random_speed = np.mean([ic.uphill_speed(rng.uniform(ic.BOUNDS[:, 0], ic.BOUNDS[:, 1]), 8.0)[0] for _ in range(16)])
+    assert np.median(r.rec_objective[:, 0]) > random_speed  # 8 degrees: between training inclines, never tried
+
+
+def test_warm_start_knows_the_training_data(run):
+    r, _ = run
+    cbo = ContextualBO(ic.BOUNDS, ic.CONTEXT_BOUNDS_DEG, seed=0)
+    cbo.tell_many(r.train["X"][0], r.train["C"][0][:, None], -r.train["objective"][0])
+    assert cbo.n_observations == 15
+
+
+def test_resume_gives_identical_results(run):
+    r, root = run
+    for f in (root / "results" / ic.NAME).glob("transfer_20deg_*.npz"):
+        f.unlink()
+    again = ic.run(TINY, seed=0, root=root)
+    for a in r.transfer:
+        assert np.array_equal(r.transfer[a], again.transfer[a])
+    assert np.array_equal(r.rec_objective, again.rec_objective)
+
+
+def test_claim_is_computed_from_the_data(run):
+    r, _ = run
+    claim = ic.claims(r)[0]
+    assert f"{100 * r.rec_median(12.0) / r.bo_best(12.0):.0f}%" in claim.measured

@@ -1,0 +1,39 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from hexlib.budget import BUDGETS
+from hexlib.experiments import parego_fronts as pf
+from hexlib.experiments.mo_search import energy_to_reach, front
+
+TINY = dataclasses.replace(BUDGETS["smoke"], parego_reps=1, parego_iters=6, n_initial=3)
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    return pf.run(TINY, seed=0, root=tmp_path_factory.mktemp("fronts"))
+
+
+def test_fronts_are_non_dominated_and_sorted(result):
+    for gait in result.gaits:
+        s, e, x = result.front(gait)
+        assert x.shape[1] == 4 and np.all(np.diff(s) > 0) and np.all(np.diff(e) > 0)
+        ps, pe, _ = result.points(gait)
+        for si, ei in zip(s, e):
+            assert not np.any((ps >= si) & (pe <= ei) & ((ps > si) | (pe < ei)))
+
+
+def test_energy_to_reach_a_speed():
+    speed = np.array([1.0, 2.0, 3.0, 0.5])
+    energy = np.array([5.0, 4.0, 9.0, 1.0])
+    np.testing.assert_array_equal(energy_to_reach(speed, energy, np.array([0.4, 1.5, 2.5, 3.5])), [1.0, 4.0, 9.0, np.inf])
+    np.testing.assert_array_equal(front(speed, energy), [3, 1, 2])
+
+
+def test_claim_3_is_computed_from_the_winners(result):
+    levels, winners = result.dominance()
+    segs = pf.segments(levels, winners)
+    claim = pf.claims(result)[0]
+    assert claim.holds == (segs[0][0] == "tripod" and segs[-1][0] == "ripple")
+    assert all(v > 0 for v in result.hypervolumes().values())

@@ -1,0 +1,45 @@
+import numpy as np
+import pytest
+
+from hexlib.storage import ResultFileError, load_json, load_npz, provenance, save_json, save_npz
+
+
+def test_round_trip_without_pickle(tmp_path):
+    path = save_npz(tmp_path / "r.npz", {"seed": 3, "budget": "smoke"}, x=np.arange(6.0).reshape(2, 3),
+                    names=np.array(["a", "b"]))
+    meta, arrays = load_npz(path)
+    assert meta == {"seed": 3, "budget": "smoke"}
+    np.testing.assert_array_equal(arrays["x"], np.arange(6.0).reshape(2, 3))
+    assert list(arrays["names"]) == ["a", "b"]
+
+
+def test_object_arrays_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="dtype object"):
+        save_npz(tmp_path / "r.npz", {}, bad=np.array([{"a": 1}], dtype=object))
+
+
+@pytest.mark.parametrize("content", [b"", b"PK\x03\x04 not really a zip", b"\x93NUMPY garbage"])
+def test_a_corrupt_file_names_itself(tmp_path, content):
+    path = tmp_path / "broken.npz"
+    path.write_bytes(content)
+    with pytest.raises(ResultFileError, match="broken.npz"):
+        load_npz(path)
+
+
+def test_a_truncated_file_names_itself(tmp_path):
+    path = save_npz(tmp_path / "t.npz", {"k": 1}, x=np.random.default_rng(0).random(10_000))
+    path.write_bytes(path.read_bytes()[:5000])
+    with pytest.raises(ResultFileError, match="t.npz.*corrupt or truncated"):
+        load_npz(path)
+
+
+def test_writes_leave_no_temporary_files(tmp_path):
+    save_npz(tmp_path / "a.npz", {}, x=np.zeros(3))
+    save_json(tmp_path / "s.json", {"v": np.float64(1.5), "a": np.arange(2)})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.npz", "s.json"]
+    assert load_json(tmp_path / "s.json") == {"v": 1.5, "a": [0, 1]}
+
+
+def test_provenance_names_the_versions():
+    p = provenance(seed=1)
+    assert {"hexlib", "mujoco", "numpy", "git_commit", "seed"} <= set(p)
