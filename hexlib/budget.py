@@ -31,6 +31,10 @@ class Budget:
         incline_bo_angles_deg: 04 — where BO alone is run for comparison.
         curve_reps, curve_iters: 05 — cBO repetitions and evaluations (over the five targets).
         curve_reach_samples: 05 — random θ sampled to measure how far the robot reaches per direction.
+        n_shooting: 06/07 — θ sampled by the shooting method and the planner's library (paper: 10,000).
+        model_fit_points: 06/07 — evaluations the primitive model's hyperparameters are fitted on.
+        n_mazes: 07 — generated mazes for the open- vs closed-loop success rates.
+        plan_candidates: 07 — candidate sequences the planner scores at every step (paper: 10,000).
     """
 
     name: str
@@ -51,6 +55,10 @@ class Budget:
     curve_reps: int
     curve_iters: int
     curve_reach_samples: int
+    n_shooting: int
+    model_fit_points: int
+    n_mazes: int
+    plan_candidates: int
 
 
 BUDGETS: dict[str, Budget] = {
@@ -60,12 +68,14 @@ BUDGETS: dict[str, Budget] = {
                     parego_reps=5, parego_iters=50, free_reps=3, free_iters=300,
                     incline_reps=10, incline_train_iters=50, incline_transfer_iters=30,
                     incline_angles_deg=tuple(float(a) for a in range(26)), incline_bo_angles_deg=(0.0, 7.0, 12.0, 20.0, 25.0),
-                    curve_reps=10, curve_iters=250, curve_reach_samples=2048),
+                    curve_reps=10, curve_iters=250, curve_reach_samples=2048,
+                    n_shooting=10_000, model_fit_points=600, n_mazes=20, plan_candidates=10_000),
     "smoke": Budget("smoke", video_seconds=0.5, video_fps=15, n_initial=4, walk_reps=2, walk_iters=8,
                     parego_reps=1, parego_iters=8, free_reps=1, free_iters=10,
                     incline_reps=2, incline_train_iters=12, incline_transfer_iters=6,
                     incline_angles_deg=(0.0, 12.0, 20.0, 25.0), incline_bo_angles_deg=(12.0, 20.0),
-                    curve_reps=1, curve_iters=15, curve_reach_samples=128),
+                    curve_reps=1, curve_iters=15, curve_reach_samples=128,
+                    n_shooting=1000, model_fit_points=100, n_mazes=2, plan_candidates=1000),
 }
 
 

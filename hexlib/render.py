@@ -108,6 +108,12 @@ def show_trial(gait: str, params=None, scene: "Scene | str" = "flat", duration: 
     mediapy.show_video(trial_frames(gait, params, scene, duration, fps, **kwargs), fps=fps)
 
 
+def show_frames(frames: np.ndarray, fps: int = 30, title: str | None = None) -> None:
+    """Show (F, H, W, 3) frames as a video in a notebook."""
+    _use_bundled_ffmpeg()
+    mediapy.show_video(frames, fps=fps, title=title)
+
+
 def show_trials(trials: dict, duration: float = 2.0, fps: int = 30, size=(240, 320), **kwargs) -> None:
     """Show videos side by side in a notebook: ``{title: (gait, params)}`` (params None: defaults)."""
     _use_bundled_ffmpeg()

@@ -51,6 +51,11 @@ def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0))
     return {float(a): float(dist[np.abs(ang - a) <= tolerance_rad].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
 
 
+def _reach_task(config: dict, seed: int) -> dict:
+    r = reach(config["n_samples"], seed)
+    return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values()))}
+
+
 def _curve_task(config: dict, seed: int) -> dict:
     tg = np.array(config["targets"])
     cbo = ContextualBO(PARAM_BOUNDS, CONTEXT_BOUNDS_M, n_initial=config["n_initial"], seed=seed)
@@ -106,7 +111,7 @@ class CurvingResult:
     def samples(self) -> dict[str, np.ndarray]:
         """All evaluations pooled over repetitions: θ (n x 4), target (n x 2), Δx, Δy, Δψ (n,) — for notebook 06."""
         return {"X": self.data["X"].reshape(-1, 4), "C": self.data["C"].reshape(-1, 2),
-                **{f: self.data[f].reshape(-1) for f in ("dx_m", "dy_m", "heading_change_rad", "distance_m")}}
+                **{f: self.data[f].reshape(-1) for f in ("dx_m", "dy_m", "heading_change_rad", "distance_m", "diverged")}}
 
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> CurvingResult:
@@ -118,11 +123,14 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     tasks = {f"rep{r:02d}": config for r in range(b.curve_reps)}
     out = run_tasks(NAME, tasks, _curve_task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root)
     keys = list(tasks)
+    reached = run_tasks(NAME, {"reach": {"n_samples": b.curve_reach_samples}}, _reach_task, b, seed,
+                        desc=f"{NAME} reach", n_jobs=n_jobs, root=root)["reach"]
     fields = ("X", "C", "distance_m") + FIELDS
     rec_fields = ("rec_X", "rec_dx_m", "rec_dy_m", "rec_heading_change_rad", "rec_x_path_m", "rec_y_path_m")
     result = CurvingResult(tg, {f: np.stack([out[k][f] for k in keys]) for f in fields},
                            {f: np.stack([out[k][f] for k in keys]) for f in rec_fields},
-                           reach(b.curve_reach_samples, seed), b.name, seed, time.perf_counter() - start)
+                           dict(zip(reached["angle_rad"].tolist(), reached["reach_m"].tolist())), b.name, seed,
+                           time.perf_counter() - start)
     write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
     return result
 

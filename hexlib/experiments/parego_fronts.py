@@ -106,14 +106,31 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     return result
 
 
+def low_high(result: FrontsResult) -> tuple[str, str, float]:
+    """The gait dominating the largest share of speeds below half the top speed, the one above, and the crossover.
+
+    The crossover is the first speed where the high-speed gait dominates after the low-speed gait's
+    longest run.
+    """
+    levels, winners = result.dominance()
+    half = 0.5 * levels[-1]
+    share = lambda sel: max(set(sel), key=sel.count)  # noqa: E731
+    low = share([w for v, w in zip(levels, winners) if v <= half])
+    high = share([w for v, w in zip(levels, winners) if v > half])
+    runs = [s for s in segments(levels, winners) if s[0] == low]
+    end = max(runs, key=lambda s: s[2] - s[1])[2] if runs else levels[0]
+    after = [v for v, w in zip(levels, winners) if w == high and v > end]
+    return low, high, float(after[0]) if after else float("nan")
+
+
 def claims(result: FrontsResult) -> list[Claim]:
     """Claim 3 from the pooled evaluations."""
     segs = segments(*result.dominance())
-    words = "; ".join(f"{g} from {1e3 * a:.2f} to {1e3 * z:.2f} mm/s" for g, a, z in segs)
-    crossings = [f"{1e3 * segs[k + 1][1]:.2f} mm/s ({segs[k][0]} → {segs[k + 1][0]})" for k in range(len(segs) - 1)]
-    low, high = segs[0][0], segs[-1][0]
+    words = "; ".join(f"{g} {1e3 * a:.2f}–{1e3 * z:.2f}" for g, a, z in segs)
+    low, high, cross = low_high(result)
     return [Claim(3, "In the speed–energy fronts, tripod dominates below about 0.6 cm/s and ripple above it.",
-                  f"least energy to reach a speed: {words}. Crossovers: {', '.join(crossings) or 'none'}.",
+                  f"{low} dominates most speeds below half the top speed, {high} most above; crossover at "
+                  f"{1e3 * cross:.2f} mm/s. Least-energy gait by speed (mm/s): {words}.",
                   low == "tripod" and high == "ripple", NAME)]
 
 

@@ -32,8 +32,15 @@ def test_energy_to_reach_a_speed():
 
 
 def test_claim_3_is_computed_from_the_winners(result):
+    low, high, cross = pf.low_high(result)
     levels, winners = result.dominance()
-    segs = pf.segments(levels, winners)
+    below = [w for v, w in zip(levels, winners) if v <= 0.5 * levels[-1]]
+    assert below.count(low) == max(below.count(g) for g in set(below))
     claim = pf.claims(result)[0]
-    assert claim.holds == (segs[0][0] == "tripod" and segs[-1][0] == "ripple")
+    assert claim.holds == (low == "tripod" and high == "ripple")
     assert all(v > 0 for v in result.hypervolumes().values())
+
+
+def test_segments_group_runs_of_the_same_winner():
+    levels = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
+    assert pf.segments(levels, ["a", "a", "b", "b", "a"]) == [("a", 1.0, 2.0), ("b", 3.0, 4.0), ("a", 5.0, 5.0)]

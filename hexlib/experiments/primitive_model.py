@@ -1,0 +1,217 @@
+"""Experiment 6 (notebook 06): locomotion primitives learned from the curving cBO's data.
+
+Every evaluation notebook 05 recorded — all repetitions, whatever target it was aimed at — becomes
+a training pair θ → [Δx, Δy, Δψ] for :class:`hexlib.primitives.LocomotionPrimitives`. We check the
+model by 5-fold cross-validation (RMSE and the calibration of its predictive std), then compare, on a
+grid of 25 targets (20 of them never a context in 05), the accuracy in simulation of
+
+(a) ``ContextualBO.recommend(target)``, the cBO of one repetition of 05 rebuilt from its data, and
+(b) the shooting method on a primitive model fitted to the *same* repetition's data,
+
+so both use exactly the same trials (Fig. 7, claim 7).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hexlib.bo import ContextualBO
+from hexlib.budget import Budget, resolve_budget
+from hexlib.experiments import curving_cbo
+from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.objectives import DURATION_S
+from hexlib.gaits import PARAM_BOUNDS
+from hexlib.primitives import OUTPUTS, LocomotionPrimitives
+from hexlib.sim import evaluate_batch
+
+NAME = "06_primitive_model"
+GRID_RADII_M = (0.003, 0.004, 0.005, 0.006, 0.007)
+GRID_ANGLES_RAD = tuple(np.radians([-45.0, -22.5, 0.0, 22.5, 45.0]))
+N_FOLDS = 5
+
+
+def grid_targets() -> np.ndarray:
+    """(25, 2) target displacements on a polar grid inside the reachable area (m)."""
+    return np.array([[r * np.cos(a), r * np.sin(a)] for r in GRID_RADII_M for a in GRID_ANGLES_RAD])
+
+
+def _clean(samples: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    ok = ~samples["diverged"].astype(bool)
+    Y = np.column_stack([samples[k] for k in OUTPUTS])
+    return samples["X"][ok], samples["C"][ok], samples["distance_m"][ok], Y[ok]
+
+
+def _cv_task(config: dict, seed: int) -> dict:
+    X, Y = np.array(config["X"]), np.array(config["Y"])
+    folds = np.random.default_rng(seed).permutation(len(X)) % N_FOLDS
+    mean, std = np.empty_like(Y), np.empty_like(Y)
+    for k in range(N_FOLDS):
+        test = folds == k
+        model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed + k).fit(X[~test], Y[~test])
+        mean[test], std[test] = model.predict(X[test], return_std=True)
+    return {"observed": Y, "mean": mean, "std": std}
+
+
+def _compare_task(config: dict, seed: int) -> dict:
+    X, C, d, Y = (np.array(config[k]) for k in ("X", "C", "distance", "Y"))
+    targets = grid_targets()
+    cbo = ContextualBO(PARAM_BOUNDS, curving_cbo.CONTEXT_BOUNDS_M, seed=seed)
+    cbo.tell_many(X, C, d)
+    theta_cbo = np.array([cbo.recommend(t) for t in targets])
+    model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed).fit(X, Y)
+    shots = [model.shoot(t, n_samples=config["n_shooting"], seed=seed) for t in targets]
+    theta_prim = np.array([s[0] for s in shots])
+    out = {"theta_cbo": theta_cbo, "theta_prim": theta_prim, "predicted_prim": np.array([s[1] for s in shots])}
+    for name, theta in (("cbo", theta_cbo), ("prim", theta_prim)):
+        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=DURATION_S, n_threads=1)
+        out[f"reached_{name}"] = np.array([[t.dx_m, t.dy_m] for t in trials])
+    return out
+
+
+@dataclass(frozen=True)
+class PrimitivesResult:
+    """What experiment 6 measured.
+
+    Attributes:
+        cv: "observed", "mean", "std" → (n, 3) cross-validated predictions of the pooled model.
+        targets: (K, 2) grid targets (m).
+        reached: "cbo" | "prim" → (R, K, 2) displacements reached in simulation (m).
+        theta: "cbo" | "prim" → (R, K, 4) the θ each method chose.
+        n_train: evaluations of notebook 05 used (diverged trials dropped).
+        budget, seed, wall_time_s: provenance.
+    """
+
+    cv: dict
+    targets: np.ndarray
+    reached: dict
+    theta: dict
+    n_train: int
+    budget: str
+    seed: int
+    wall_time_s: float
+
+    def errors(self, method: str) -> np.ndarray:
+        """(R, K) distance from the reached displacement to each target (m)."""
+        return np.linalg.norm(self.reached[method] - self.targets, axis=-1)
+
+    def cv_rmse(self) -> np.ndarray:
+        """(3,) cross-validated RMSE of [Δx (m), Δy (m), Δψ (rad)]."""
+        return np.sqrt(np.mean((self.cv["mean"] - self.cv["observed"]) ** 2, axis=0))
+
+    def cv_coverage(self, k: float) -> np.ndarray:
+        """(3,) fraction of held-out outcomes within k predicted standard deviations."""
+        return np.mean(np.abs(self.cv["mean"] - self.cv["observed"]) <= k * self.cv["std"], axis=0)
+
+
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> PrimitivesResult:
+    """Run (or resume) experiment 6 — and 05 if its results are missing — and write its summary."""
+    b = resolve_budget(budget)
+    start = time.perf_counter()
+    curving = curving_cbo.run(b, seed, n_jobs, root)
+    reps = curving.data["X"].shape[0]
+    n_shooting, max_fit = b.n_shooting, b.model_fit_points
+    per_rep = {}
+    for r in range(reps):
+        s = {k: v[r] for k, v in curving.data.items()}
+        X, C, d, Y = _clean({"X": s["X"], "C": s["C"], "distance_m": s["distance_m"], "diverged": s["diverged"],
+                              **{k: s[k] for k in OUTPUTS}})
+        per_rep[f"compare_rep{r:02d}"] = {"X": X.tolist(), "C": C.tolist(), "distance": d.tolist(), "Y": Y.tolist(),
+                                          "n_shooting": n_shooting, "max_fit_points": max_fit}
+    X, _, _, Y = _clean(curving.samples())
+    tasks = {"cv": {"X": X.tolist(), "Y": Y.tolist(), "max_fit_points": max_fit}, **per_rep}
+    out = run_tasks(NAME, tasks, _dispatch, b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root)
+    keys = list(per_rep)
+    result = PrimitivesResult(
+        cv=out["cv"], targets=grid_targets(),
+        reached={m: np.stack([out[k][f"reached_{m}"] for k in keys]) for m in ("cbo", "prim")},
+        theta={m: np.stack([out[k][f"theta_{m}"] for k in keys]) for m in ("cbo", "prim")},
+        n_train=len(X), budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start)
+    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    return result
+
+
+def _dispatch(config: dict, seed: int) -> dict:
+    return _compare_task(config, seed) if "C" in config else _cv_task(config, seed)
+
+
+def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None) -> LocomotionPrimitives:
+    """The primitive model fitted on every (non-diverged) evaluation of notebook 05."""
+    b = resolve_budget(budget)
+    X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root).samples())
+    return LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed).fit(X, Y)
+
+
+def claims(result: PrimitivesResult) -> list[Claim]:
+    """Claim 7: median error over the grid, primitives against cBO, same data."""
+    e_cbo, e_prim = np.median(result.errors("cbo")), np.median(result.errors("prim"))
+    ratio = e_prim / e_cbo
+    new = ~np.isin(np.round(result.targets, 9), np.round(curving_cbo.targets(), 9)).all(axis=1)
+    new_ratio = np.median(result.errors("prim")[:, new]) / np.median(result.errors("cbo")[:, new])
+    return [Claim(7, "Primitives learned from the cBO data hit targets more accurately than cBO itself, with the same data.",
+                  f"median error over {len(result.targets)} grid targets and {result.errors('cbo').shape[0]} "
+                  f"repetitions: primitives {1e3 * e_prim:.2f} mm vs cBO {1e3 * e_cbo:.2f} mm, ratio {ratio:.2f} "
+                  f"(on the {int(new.sum())} targets that were never a context: {new_ratio:.2f})", bool(ratio < 1.0), NAME)]
+
+
+def summary(result: PrimitivesResult) -> dict:
+    """Headline figures and the claim."""
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "n_train": result.n_train,
+            "outputs": list(OUTPUTS), "cv_rmse": dict(zip(OUTPUTS, result.cv_rmse().tolist())),
+            "cv_coverage_1sd": dict(zip(OUTPUTS, result.cv_coverage(1.0).tolist())),
+            "cv_coverage_2sd": dict(zip(OUTPUTS, result.cv_coverage(2.0).tolist())),
+            "targets_m": result.targets.tolist(),
+            "median_error_m": {"cbo": float(np.median(result.errors("cbo"))), "prim": float(np.median(result.errors("prim")))},
+            "median_error_by_target_m": {m: np.median(result.errors(m), axis=0).tolist() for m in ("cbo", "prim")},
+            "claims": [c.as_dict() for c in claims(result)]}
+
+
+def cv_table(result: PrimitivesResult) -> str:
+    """Cross-validated RMSE and coverage per output."""
+    units = {"dx_m": (1e3, "mm"), "dy_m": (1e3, "mm"), "heading_change_rad": (np.degrees(1.0), "deg")}
+    lines = [f"{N_FOLDS}-fold cross-validation on {result.n_train} evaluations of notebook 05",
+             f"{'output':20s} {'RMSE':>12s} {'within 1 sd':>12s} {'within 2 sd':>12s}   (Gaussian: 68%, 95%)"]
+    for k, name in enumerate(OUTPUTS):
+        f, u = units[name]
+        lines.append(f"{name:20s} {f * result.cv_rmse()[k]:8.3f} {u:3s} {100 * result.cv_coverage(1)[k]:11.0f}% "
+                     f"{100 * result.cv_coverage(2)[k]:11.0f}%")
+    return "\n".join(lines)
+
+
+def plot_cv(result: PrimitivesResult):
+    """Cross-validated predictions against observations, with ±1 sd, per output."""
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+    scale = (1e3, 1e3, np.degrees(1.0))
+    labels = ("Δx (mm)", "Δy (mm)", "Δψ (deg)")
+    for k, ax in enumerate(axes):
+        o, m, s = (scale[k] * result.cv[key][:, k] for key in ("observed", "mean", "std"))
+        ax.errorbar(o, m, yerr=s, fmt=".", ms=2, alpha=0.3, elinewidth=0.5)
+        lim = [min(o.min(), m.min()), max(o.max(), m.max())]
+        ax.plot(lim, lim, "k--", lw=1)
+        ax.set_xlabel(f"observed {labels[k]}")
+        ax.set_ylabel(f"predicted {labels[k]}")
+        ax.set_title(f"RMSE {scale[k] * result.cv_rmse()[k]:.2f}, {100 * result.cv_coverage(1)[k]:.0f}% within 1 sd")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_accuracy_maps(result: PrimitivesResult):
+    """Fig. 7: median final error at each grid target, cBO beside primitives (darker = more accurate)."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    errs = {m: 1e3 * np.median(result.errors(m), axis=0) for m in ("cbo", "prim")}
+    vmax = max(e.max() for e in errs.values())
+    for ax, (m, title) in zip(axes, (("cbo", "cBO recommend(target)"), ("prim", "learned primitives (shooting)"))):
+        sc = ax.scatter(1e3 * result.targets[:, 0], 1e3 * result.targets[:, 1], c=errs[m], cmap="viridis", vmin=0,
+                        vmax=vmax, s=260, marker="s", edgecolor="k")
+        train = curving_cbo.targets()
+        ax.scatter(1e3 * train[:, 0], 1e3 * train[:, 1], marker="x", color="w", s=40, label="context in 05")
+        ax.set_title(f"{title}: median {np.median(errs[m]):.2f} mm")
+        ax.set_xlabel("target Δx (mm)")
+        ax.set_aspect("equal")
+    axes[0].set_ylabel("target Δy (mm)")
+    axes[0].legend(fontsize=8, loc="lower left")
+    fig.colorbar(sc, ax=axes, label="median final error (mm)")
+    return fig

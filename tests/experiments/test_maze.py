@@ -1,0 +1,35 @@
+import numpy as np
+
+from hexlib.experiments import maze
+from hexlib.planning import path_hits_walls
+from hexlib.robot import Scene, build_model
+from hexlib.robot.scene import load_maze
+from hexlib.storage import save_json
+
+
+def test_generated_mazes_are_seeded_corridors_the_start_and_goal_fit_in(tmp_path):
+    a, b = maze.generate_layout(3), maze.generate_layout(3)
+    assert a == b and a != maze.generate_layout(4)
+    walls = np.array(a["walls"])
+    start, goal = np.zeros(2), np.array(a["goal_xy_m"])
+    for p in (start, goal):  # both lie at least the clearance away from every wall
+        assert not path_hits_walls(np.stack([p, p]), walls, maze.CLEARANCE_M)
+    path = save_json(tmp_path / "m.json", a)
+    m = build_model(Scene("maze", maze=str(path)))
+    assert sum(m.geom(k).name.startswith("wall") for k in range(m.ngeom)) == len(walls)
+
+
+def test_walking_primitives_is_deterministic_and_detects_wall_contact():
+    scene = Scene("maze")
+    seq = np.array([[40.0, 1.2, 1.0, 1.0]] * 3)
+    one = maze.walk(scene, lambda k, pose: seq[k] if k < len(seq) else None)
+    two = maze.walk(scene, lambda k, pose: seq[k] if k < len(seq) else None)
+    assert np.array_equal(one.path, two.path) and one.poses.shape == (4, 3)
+    assert one.poses[-1, 0] > 0.02 and not one.wall_contact  # about 3 x 9 mm east, inside the corridor
+    backwards = maze.walk(scene, lambda k, pose: [40.0, -1.2, 1.0, 1.0] if k < 3 else None)
+    assert backwards.wall_contact  # the back wall is 15 mm behind the start
+
+
+def test_the_paper_maze_needs_several_primitives():
+    layout = load_maze(Scene("maze").maze)
+    assert np.linalg.norm(layout["goal_xy_m"]) > 5 * 0.006  # farther than five 6 mm primitives
