@@ -30,9 +30,10 @@ bench: $(VENV)/.installed
 lab: $(VENV)/.installed
 	$(VENV)/bin/jupyter lab notebooks/
 
-# Regenerate the lock after editing pyproject.toml (needs uv: `pip install uv`).
+# Regenerate the lock after editing pyproject.toml (needs uv: `pip install uv`). The lock holds the
+# runtime, the test tools and the optional `cluster` extra (its test runs in `make test`).
 lock:
-	uv pip compile pyproject.toml --python-version 3.11 --generate-hashes \
+	uv pip compile pyproject.toml --extra cluster --python-version 3.11 --generate-hashes \
 	    --custom-compile-command "make lock" -o environment.lock
 
 clean:

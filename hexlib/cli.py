@@ -4,7 +4,8 @@
     python -m hexlib evaluate --gait tripod --incline 10 --duration 2
     python -m hexlib model-info --json
     python -m hexlib video --gait ripple -o ripple.mp4
-    python -m hexlib reproduce --budget smoke
+    python -m hexlib reproduce --budget smoke --only 00,01
+    python -m hexlib reproduce --cluster tcp://scheduler:8786
 
 Bad arguments print a one-line error and exit with status 2.
 """
@@ -41,6 +42,8 @@ def _parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="execute the notebooks headless into build/")
     rep.add_argument("--budget", default=None, help="paper (default) or smoke")
     rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")
+    rep.add_argument("--cluster", default=None, metavar="ADDRESS",
+                     help="Dask scheduler for the repetitions (default: $HEXLIB_DASK_SCHEDULER, else local cores)")
     return top
 
 
@@ -95,7 +98,7 @@ def _video(args) -> int:
 def _reproduce(args) -> int:
     from hexlib.reproduce import reproduce
 
-    return reproduce(budget=args.budget, only=args.only.split(",") if args.only else None)
+    return reproduce(budget=args.budget, only=args.only.split(",") if args.only else None, cluster=args.cluster)
 
 
 _COMMANDS = {"evaluate": _evaluate, "model-info": _model_info, "video": _video, "reproduce": _reproduce}

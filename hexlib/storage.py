@@ -21,15 +21,20 @@ class ResultFileError(ValueError):
     """A result file that cannot be read: corrupt, truncated or not ours. The message names it."""
 
 
-def _atomic_write(path: Path, write) -> Path:
+def _atomic_write(path: Path, write, durable: bool = True) -> Path:
+    """Write via a temporary file and ``os.replace``: a killed process leaves the old or the new file.
+
+    ``durable`` also flushes to disk before the rename (survives a power cut, costs milliseconds).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
-            f.flush()
-            os.fsync(f.fileno())
+            if durable:
+                f.flush()
+                os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -37,13 +42,13 @@ def _atomic_write(path: Path, write) -> Path:
     return path
 
 
-def save_npz(path: "str | Path", meta: dict, **arrays) -> Path:
-    """Write ``arrays`` and the JSON-able ``meta`` to ``path`` atomically."""
+def save_npz(path: "str | Path", meta: dict, durable: bool = True, **arrays) -> Path:
+    """Write ``arrays`` and the JSON-able ``meta`` to ``path`` atomically (see ``_atomic_write``)."""
     for key, value in arrays.items():
         if np.asarray(value).dtype == object:
             raise ValueError(f"array {key!r} has dtype object; results must be plain numeric or string arrays")
     payload = {META_KEY: np.array(json.dumps(meta, sort_keys=True)), **{k: np.asarray(v) for k, v in arrays.items()}}
-    return _atomic_write(path, lambda f: np.savez(f, **payload))
+    return _atomic_write(path, lambda f: np.savez(f, **payload), durable)
 
 
 def load_npz(path: "str | Path") -> tuple[dict, dict[str, np.ndarray]]:

@@ -24,6 +24,9 @@ Two tables:
    observations known. The contenders are interleaved per seed, so a busy
    machine slows them alike.
 
+The optimisation runs are independent and deterministic, so they share the
+cores (``--jobs``, one thread per run); the timing runs alone.
+
 The peers are optional (``pip install 'hexlib[bench]'``); a missing one is
 reported and skipped. The run ends with the requirements of the project
 (hexlib's median best at least as good as both peers' on both problems,
@@ -35,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import platform
 import time
 import warnings
@@ -44,7 +48,6 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from hexlib.bo import BayesOpt
-from hexlib.bo.optimize import sobol
 from hexlib.bo.testfunctions import Branin, Hartmann6, Shekel
 
 N_INITIAL = 10
@@ -69,12 +72,14 @@ def _peer_status() -> dict[str, str | None]:
 
 
 def _versions() -> str:
+    from importlib import metadata
+
     parts = [f"python {platform.python_version()}"]
-    for m in ("numpy", "scipy", "sklearn", "skopt", "torch", "botorch", "gpytorch"):
+    for dist in ("numpy", "scipy", "scikit-learn", "scikit-optimize", "torch", "botorch", "gpytorch"):
         try:
-            parts.append(f"{m} {importlib.import_module(m).__version__}")
-        except Exception:
-            parts.append(f"{m} -")
+            parts.append(f"{dist} {metadata.version(dist)}")
+        except metadata.PackageNotFoundError:
+            parts.append(f"{dist} -")
     return ", ".join(parts)
 
 
@@ -163,6 +168,20 @@ def run_botorch(f, bounds, n, seed) -> float:
 RUNNERS: dict[str, Callable] = {
     "hexlib": run_hexlib, "random": run_random, "skopt": run_skopt, "botorch": run_botorch,
 }
+PROBLEMS = {"Branin": Branin, "Hartmann-6": Hartmann6}
+
+
+def _job(pname: str, method: str, n: int, seed: int) -> tuple[str, str, float]:
+    """One optimisation run in a worker process, on one thread."""
+    from threadpoolctl import threadpool_limits
+
+    if method == "botorch":
+        import torch
+
+        torch.set_num_threads(1)
+    f = PROBLEMS[pname]()
+    with threadpool_limits(1):
+        return pname, method, RUNNERS[method](f, f.bounds, n, seed)
 
 
 # ------------------------------------------------------------------ timing
@@ -247,6 +266,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true",
                         help="fast check: 2 seeds, fewer evaluations, smaller timing sizes")
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds (default 5, quick 2)")
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                        help="worker processes for the optimisation runs (the timing runs alone)")
     parser.add_argument("--methods", default=",".join(METHODS),
                         help=f"comma-separated subset of {','.join(METHODS)}")
     args = parser.parse_args(argv)
@@ -269,10 +290,20 @@ def main(argv: list[str] | None = None) -> int:
         if status.get(m) is not None:
             print(f"  {TITLES[m]}: skipped, {BENCH_HINT} ({status[m]})")
 
+    # Quality: the runs are independent, so they share the cores (one thread
+    # each, longest first); only the timing below runs alone.
     best: dict[tuple[str, str], list[float]] = {}
-    jobs = [(p, m, s) for p in problems for s in seeds for m in active]
-    for (pname, f, n), m, s in tqdm(jobs, desc="optimisation runs"):
-        best.setdefault((pname, m), []).append(RUNNERS[m](f, f.bounds, n, s))
+    cost = {"random": 0, "hexlib": 1, "botorch": 2, "skopt": 3}
+    jobs = sorted(((p[0], m, p[2], s) for p in problems for s in seeds for m in active),
+                  key=lambda j: (-j[2], -cost[j[1]]))
+    if args.jobs > 1:
+        from joblib import Parallel, delayed
+
+        results = Parallel(n_jobs=args.jobs, return_as="generator_unordered")(delayed(_job)(*j) for j in jobs)
+    else:
+        results = (_job(*j) for j in jobs)
+    for pname, m, value in tqdm(results, total=len(jobs), desc="optimisation runs"):
+        best.setdefault((pname, m), []).append(value)
 
     secs: dict[tuple[str, str], list[float]] = {}
     tjobs = [(t, s) for t in timings for s in seeds]

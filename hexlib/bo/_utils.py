@@ -16,6 +16,7 @@ import numpy as np
 __all__ = [
     "as_generator",
     "check_bounds",
+    "check_float",
     "check_point",
     "check_points",
     "check_positive_int",

@@ -277,8 +277,12 @@ class GPSurrogate:
         self.theta_ = theta
 
     @single_threaded_blas
-    def restore(self, U: np.ndarray, y: np.ndarray, theta: np.ndarray, jitter: float) -> "GPSurrogate":
-        """Rebuild a fitted state exactly from saved hyperparameters (no optimisation)."""
+    def restore(self, U: np.ndarray, y: np.ndarray, theta: np.ndarray | None, jitter: float) -> "GPSurrogate":
+        """Rebuild a fitted state exactly from saved hyperparameters (no optimisation).
+
+        ``theta`` may be None only for constant targets (fitted with the
+        default hyperparameters).
+        """
         U = np.ascontiguousarray(U, dtype=float)
         ys = self._standardise(np.asarray(y, dtype=float))
         if not np.any(ys):

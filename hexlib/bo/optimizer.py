@@ -21,7 +21,6 @@ from __future__ import annotations
 import copy
 import inspect
 import json
-import numbers
 import os
 import time
 from dataclasses import dataclass
@@ -349,11 +348,12 @@ class BaseOptimizer:
     def _set_extra_state(self, meta: dict, arrays: dict) -> None:
         pass
 
-    def save(self, path: str | os.PathLike) -> None:
+    def save(self, path) -> None:
         """Save the full state to ``path`` (an ``.npz`` file, no pickles).
 
         Args:
-            path: Destination file; numpy appends ``.npz`` if missing.
+            path: Destination file name (numpy appends ``.npz`` if missing)
+                or a writable binary file object.
         """
         params = self.get_params()
         for name in ("bounds", "context_bounds"):
@@ -370,8 +370,13 @@ class BaseOptimizer:
             "rng": generator_state(self.rng_),
             "n_design_asked": self.n_design_asked_,
             "n_asks": self.n_asks_,
-            "gp": {"n_fits": gp.n_fits_, "jitter": gp.jitter_, "fit_key": self._fit_key if (
-                gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None},
+            "gp": {  # warm start of the next fit; floats round-trip exactly through JSON
+                "theta": None if gp.theta_ is None else [float(v) for v in gp.theta_],
+                "n_fits": gp.n_fits_,
+                "jitter": gp.jitter_,
+                "fit_key": self._fit_key if (
+                    gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None,
+            },
             "extra": extra_meta,
         }
         arrays = {
@@ -389,28 +394,31 @@ class BaseOptimizer:
             "pending_C": np.array([p[1] for p in self.pending_], dtype=float).reshape(
                 len(self.pending_), self._context_dim),
             "pending_t": np.array([p[2] for p in self.pending_], dtype=float),
-            "gp_theta": gp.theta_ if gp.theta_ is not None else np.empty(0),
         }
         arrays.update({f"extra_{k}": v for k, v in extra_arrays.items()})
         np.savez(path, **arrays)
 
     @classmethod
-    def load(cls, path: str | os.PathLike):
+    def load(cls, path):
         """Load an optimiser saved by :meth:`save`; it continues exactly.
+
+        Args:
+            path: File name or readable binary file object.
 
         Raises:
             ValueError: If the file is not a hexlib.bo save of this class.
         """
+        name = repr(os.fspath(path)) if isinstance(path, (str, os.PathLike)) else "the file"
         with np.load(path, allow_pickle=False) as f:
             arrays = {k: f[k] for k in f.files}
         try:
             meta = json.loads(str(arrays.pop("meta")))
         except (KeyError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{os.fspath(path)!r} is not a hexlib.bo save file") from exc
+            raise ValueError(f"{name} is not a hexlib.bo save file") from exc
         if meta.get("format") != _FORMAT or meta.get("version") != _VERSION:
-            raise ValueError(f"{os.fspath(path)!r}: unsupported format {meta.get('format')!r} v{meta.get('version')!r}")
+            raise ValueError(f"{name}: unsupported format {meta.get('format')!r} v{meta.get('version')!r}")
         if meta["class"] != cls.__name__:
-            raise ValueError(f"{os.fspath(path)!r} holds a {meta['class']}, not a {cls.__name__}")
+            raise ValueError(f"{name} holds a {meta['class']}, not a {cls.__name__}")
         params = dict(meta["params"])
         params["bounds"] = arrays["bounds"]
         if "context_bounds" in cls._param_names():
@@ -431,11 +439,11 @@ class BaseOptimizer:
             {k[len("extra_"):]: v for k, v in arrays.items() if k.startswith("extra_")},
         )
         gmeta = meta["gp"]
-        theta = arrays["gp_theta"]
+        theta = None if gmeta["theta"] is None else np.array(gmeta["theta"], dtype=float)
         obj.gp_.n_fits_ = int(gmeta["n_fits"])
         obj.gp_.jitter_ = float(gmeta["jitter"])
-        obj.gp_.theta_ = theta.copy() if theta.size else None
-        if gmeta["fit_key"] is not None and theta.size:
+        obj.gp_.theta_ = theta
+        if gmeta["fit_key"] is not None:
             # The saved GP was fitted on exactly this data: rebuild it without
             # optimisation (and without touching the RNG), as it was.
             obj.gp_.restore(obj._inputs(), obj._targets(), theta, obj.gp_.jitter_)

@@ -19,7 +19,7 @@ import numpy as np
 
 from hexlib.bo import BayesOpt
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.common import Claim, resumable_loop, run_tasks, write_summary
 from hexlib.experiments.objectives import DRIFT_PENALTY, DURATION_S, walking_speed
 from hexlib.gaits import NAMED_GAITS, param_bounds, param_names
 from hexlib.sim import Trial, evaluate, evaluate_batch
@@ -40,30 +40,26 @@ def objective(trial: Trial) -> float:
     return float(walking_speed(trial.speed_m_s, trial.dy_m))
 
 
-def _record(trials: list[Trial], X: np.ndarray) -> dict[str, np.ndarray]:
-    out = {"X": np.asarray(X, dtype=float)}
-    out["objective"] = np.array([objective(t) for t in trials])
-    for f in FIELDS[1:]:
-        out[f] = np.array([getattr(t, f) for t in trials])
-    return out
+def _row(trial: Trial, x: np.ndarray) -> dict:
+    return {"X": np.asarray(x, dtype=float), "objective": objective(trial), **{f: getattr(trial, f) for f in FIELDS[1:]}}
 
 
-def _bo_task(config: dict, seed: int) -> dict:
-    opt = BayesOpt(param_bounds(config["gait"]), n_initial=config["n_initial"], seed=seed)
-    X, trials = [], []
-    for _ in range(config["iters"]):
+def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
+    def step(opt, i):
         x = opt.ask()
         t = evaluate(config["gait"], x, duration=DURATION_S)
         opt.tell(x, -objective(t))
-        X.append(x)
-        trials.append(t)
-    return _record(trials, np.array(X))
+        return _row(t, x)
+
+    make = lambda: BayesOpt(param_bounds(config["gait"]), n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    return resumable_loop(make, step, config["iters"], checkpoint)[0]
 
 
-def _random_task(config: dict, seed: int) -> dict:
+def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
     b = param_bounds(config["gait"])
     X = np.random.default_rng(seed).uniform(b[:, 0], b[:, 1], size=(config["iters"], len(b)))
-    return _record(evaluate_batch(config["gait"], X, duration=DURATION_S, n_threads=1), X)
+    rows = [_row(t, x) for t, x in zip(evaluate_batch(config["gait"], X, duration=DURATION_S, n_threads=1), X)]
+    return {k: np.array([r[k] for r in rows]) for k in rows[0]}
 
 
 @dataclass(frozen=True)

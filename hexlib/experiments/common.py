@@ -1,17 +1,24 @@
 """What every experiment shares: where results go, seeding, resumable parallel repetitions, claims.
 
 An experiment is a set of independent *tasks* (a repetition of one optimiser on one gait, say), each a
-top-level function ``fn(config, seed) -> dict of arrays``. :func:`run_tasks` runs the missing ones in
-parallel on the machine's cores (joblib), saves each to ``<root>/results/<experiment>/<key>.npz`` as
-soon as it finishes, and on a rerun loads the finished ones instead of recomputing them. A file
-written for another budget, seed, configuration or hexlib version is not mixed in: it is reported
-and recomputed.
+top-level function ``fn(config, seed, checkpoint) -> dict of arrays``. :func:`run_tasks` runs the
+missing ones in parallel on the machine's cores (joblib), saves each to
+``<root>/results/<experiment>/<key>.npz`` as soon as it finishes, and on a rerun loads the finished
+ones instead of recomputing them. Inside a task, :func:`resumable_loop` checkpoints after every
+evaluation (``<key>.partial.npz``: the rows so far and the optimiser's full state, written
+atomically), so a task killed part-way continues from its last evaluation and ends bit-identical to
+an uninterrupted run. A file written for another budget, seed, configuration or hexlib version is
+not mixed in: it is reported and recomputed.
 
 The root is ``data/`` for the paper budget (the committed results) and ``build/smoke/`` for the smoke
 budget, so a test run never touches the paper's results.
 """
 from __future__ import annotations
 
+import contextlib
+import functools
+import io
+import os
 import time
 import warnings
 import zlib
@@ -20,7 +27,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from joblib import Parallel, delayed
+from joblib import Parallel, delayed, parallel_config
 from tqdm.auto import tqdm
 
 import hexlib
@@ -29,6 +36,37 @@ from hexlib.robot.scene import DATA_DIR
 from hexlib.storage import ResultFileError, load_npz, provenance, save_json, save_npz
 
 BUILD_DIR = DATA_DIR.parent / "build"
+#: A Dask scheduler address here sends every experiment's tasks to that cluster (joblib's dask backend).
+DASK_ENV = "HEXLIB_DASK_SCHEDULER"
+
+
+def _dask_client(address: str):
+    """The running client of that scheduler, or a new one (kept for the life of the process)."""
+    try:
+        from distributed import Client, default_client
+    except ImportError as err:
+        raise ValueError(f"{DASK_ENV}={address!r} needs dask.distributed: pip install 'hexlib[cluster]'") from err
+    try:
+        client = default_client()
+        if client.scheduler.address == address:
+            return client
+    except ValueError:  # no client yet
+        pass
+    return _new_client(address, Client)
+
+
+@functools.lru_cache(maxsize=4)
+def _new_client(address: str, client_class):
+    return client_class(address)
+
+
+def _backend(n_jobs: int | None):
+    """Dask when ``$HEXLIB_DASK_SCHEDULER`` names a scheduler (and the tasks may leave this process)."""
+    address = os.environ.get(DASK_ENV)
+    if not address or n_jobs == 1:
+        return contextlib.nullcontext()
+    _dask_client(address)
+    return parallel_config(backend="dask")
 
 
 def output_root(budget: Budget, root: "str | Path | None" = None) -> Path:
@@ -99,22 +137,86 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
     bar = tqdm(total=len(tasks) * units, initial=len(done) * units, desc=desc or name, unit="it")
     bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     if todo:
-        jobs = (delayed(_run_one)(key, tasks[key], fn, task_seed(seed, key)) for key in todo)
-        for key, arrays, seconds in Parallel(n_jobs=n_jobs or -1, return_as="generator_unordered")(jobs):
-            meta = {**_expected_meta(name, key, budget, seed, tasks[key]), "task_seed": task_seed(seed, key),
-                    "wall_time_s": seconds, "provenance": provenance()}
-            save_npz(out_dir / f"{key}.npz", meta, **arrays)
-            done[key] = arrays
-            bar.update(units)
-            bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
+        jobs = (delayed(_run_one)(key, tasks[key], fn, task_seed(seed, key),
+                                  Checkpoint(out_dir / f"{key}.partial.npz", _expected_meta(name, key, budget, seed, tasks[key])))
+                for key in todo)
+        with _backend(n_jobs):
+            finished = Parallel(n_jobs=n_jobs or -1, return_as="generator_unordered")(jobs)
+            for key, arrays, seconds in finished:
+                meta = {**_expected_meta(name, key, budget, seed, tasks[key]), "task_seed": task_seed(seed, key),
+                        "wall_time_s": seconds, "provenance": provenance()}
+                save_npz(out_dir / f"{key}.npz", meta, **arrays)
+                (out_dir / f"{key}.partial.npz").unlink(missing_ok=True)
+                done[key] = arrays
+                bar.update(units)
+                bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     bar.close()
     return {key: done[key] for key in tasks}
 
 
-def _run_one(key: str, config: dict, fn, seed: int):
+def _run_one(key: str, config: dict, fn, seed: int, checkpoint: "Checkpoint"):
     start = time.perf_counter()
-    arrays = fn(config, seed)
+    arrays = fn(config, seed, checkpoint)
     return key, arrays, time.perf_counter() - start
+
+
+class Checkpoint:
+    """The partial state of one task, replaced atomically after every evaluation.
+
+    Args:
+        path: the ``<key>.partial.npz`` file.
+        meta: what identifies the task (experiment, key, budget, seed, config, version); a partial
+            file with other metadata is ignored with a warning.
+    """
+
+    def __init__(self, path: Path, meta: dict):
+        self.path = Path(path)
+        self.meta = meta
+
+    def load(self) -> tuple[dict[str, list], bytes | None] | None:
+        """(rows so far, the optimiser's saved state) or None when there is nothing to resume."""
+        arrays = _load_if_current(self.path, self.meta)
+        if arrays is None:
+            return None
+        opt = arrays.pop("__optimizer__", None)
+        rows = {k[len("row_"):]: list(v) for k, v in arrays.items() if k.startswith("row_")}
+        return rows, (opt.tobytes() if opt is not None else None)
+
+    def save(self, rows: dict[str, list], optimizer=None) -> None:
+        """Write the rows so far and, if given, the optimiser's full state (its own npz, as bytes)."""
+        arrays = {f"row_{k}": np.asarray(v) for k, v in rows.items()}
+        if optimizer is not None:
+            buf = io.BytesIO()
+            optimizer.save(buf)
+            arrays["__optimizer__"] = np.frombuffer(buf.getvalue(), dtype=np.uint8)
+        save_npz(self.path, self.meta, durable=False, **arrays)
+
+
+def resumable_loop(make, step, iters: int, checkpoint: "Checkpoint | None"):
+    """Run ``step(optimizer, i) -> row`` for i < iters, checkpointing after each step.
+
+    Args:
+        make: builds a fresh optimiser (anything with ``save(file)`` and a class ``load(file)``).
+        step: one ask–evaluate–tell; returns a dict of scalars or arrays for this evaluation.
+        iters: number of evaluations.
+        checkpoint: where to save and resume (None: no checkpoints).
+
+    Returns:
+        (rows as field → stacked array, the optimiser).
+    """
+    opt, rows = make(), {}
+    state = checkpoint.load() if checkpoint is not None else None
+    if state is not None:
+        rows, blob = state
+        if blob is not None:
+            opt = type(opt).load(io.BytesIO(blob))
+    done = len(next(iter(rows.values()))) if rows else 0
+    for i in range(done, iters):
+        for k, v in step(opt, i).items():
+            rows.setdefault(k, []).append(v)
+        if checkpoint is not None:
+            checkpoint.save(rows, opt)
+    return {k: np.asarray(v) for k, v in rows.items()}, opt
 
 
 @dataclass(frozen=True)

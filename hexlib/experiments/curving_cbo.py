@@ -21,7 +21,7 @@ from scipy.stats import qmc
 
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.common import Claim, resumable_loop, run_tasks, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES
 from hexlib.sim import evaluate, evaluate_batch
@@ -51,25 +51,26 @@ def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0))
     return {float(a): float(dist[np.abs(ang - a) <= tolerance_rad].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
 
 
-def _reach_task(config: dict, seed: int) -> dict:
+def _reach_task(config: dict, seed: int, checkpoint=None) -> dict:
     r = reach(config["n_samples"], seed)
     return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values()))}
 
 
-def _curve_task(config: dict, seed: int) -> dict:
+def _curve_task(config: dict, seed: int, checkpoint=None) -> dict:
     tg = np.array(config["targets"])
-    cbo = ContextualBO(PARAM_BOUNDS, CONTEXT_BOUNDS_M, n_initial=config["n_initial"], seed=seed)
-    rows, X, C = [], [], []
-    for i in range(config["iters"]):
+
+    def step(cbo, i):
         c = tg[i % len(tg)]
         x = cbo.ask(context=c)
         t = evaluate(GAIT, x, duration=DURATION_S)
         d = float(np.hypot(t.dx_m - c[0], t.dy_m - c[1]))
         cbo.tell(x, c, d)
-        X.append(x), C.append(c), rows.append({**{f: getattr(t, f) for f in FIELDS}, "distance_m": d})
+        return {"X": x, "C": c, **{f: getattr(t, f) for f in FIELDS}, "distance_m": d}
+
+    make = lambda: ContextualBO(PARAM_BOUNDS, CONTEXT_BOUNDS_M, n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    out, cbo = resumable_loop(make, step, config["iters"], checkpoint)
     rec_X = np.array([cbo.recommend(c) for c in tg])
     rec = [evaluate(GAIT, x, duration=DURATION_S) for x in rec_X]
-    out = {"X": np.array(X), "C": np.array(C), **{k: np.array([r[k] for r in rows]) for k in rows[0]}}
     out.update(rec_X=rec_X, rec_dx_m=np.array([t.dx_m for t in rec]), rec_dy_m=np.array([t.dy_m for t in rec]),
                rec_heading_change_rad=np.array([t.heading_change_rad for t in rec]),
                rec_x_path_m=np.stack([t.x_m for t in rec]), rec_y_path_m=np.stack([t.y_m for t in rec]))

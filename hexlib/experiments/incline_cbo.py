@@ -22,7 +22,7 @@ import numpy as np
 
 from hexlib.bo import BayesOpt, ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.common import Claim, resumable_loop, run_tasks, write_summary
 from hexlib.experiments.objectives import DURATION_S, walking_speed
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.sim import evaluate
@@ -53,40 +53,42 @@ def uphill_speed(theta, angle_deg: float) -> tuple[float, dict]:
     return float(walking_speed(t.speed_m_s, t.dy_m)), t.metrics()
 
 
-def _train_task(config: dict, seed: int) -> dict:
-    cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
-    X, C, y = [], [], []
-    for i in range(config["iters"]):
-        c = TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)]
+def _contextual_step(angle_of):
+    def step(cbo, i):
+        c = angle_of(i)
         x = cbo.ask(context=[c])
         f, _ = uphill_speed(x, c)
         cbo.tell(x, [c], -f)
-        X.append(x), C.append(c), y.append(f)
+        return {"X": x, "C": c, "objective": f}
+    return step
+
+
+def _train_task(config: dict, seed: int, checkpoint=None) -> dict:
+    make = lambda: ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    rows, cbo = resumable_loop(make, _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)]),
+                               config["iters"], checkpoint)
     rec = np.array([cbo.recommend([a]) for a in config["angles"]])
     rec_speed = np.array([uphill_speed(x, a)[0] for x, a in zip(rec, config["angles"])])
-    return {"X": np.array(X), "C": np.array(C), "objective": np.array(y), "rec_X": rec, "rec_objective": rec_speed}
+    return {**rows, "rec_X": rec, "rec_objective": rec_speed}
 
 
-def _transfer_task(config: dict, seed: int) -> dict:
-    a = config["angle"]
-    cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
-    cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
-    return _loop(lambda: cbo.ask(context=[a]), lambda x, f: cbo.tell(x, [a], -f), a, config["iters"])
+def _transfer_task(config: dict, seed: int, checkpoint=None) -> dict:
+    def make():
+        cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
+        cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
+        return cbo
+    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"]), config["iters"], checkpoint)
+    return {"X": rows["X"], "objective": rows["objective"]}
 
 
-def _bo_task(config: dict, seed: int) -> dict:
-    opt = BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed)
-    return _loop(opt.ask, lambda x, f: opt.tell(x, -f), config["angle"], config["iters"])
-
-
-def _loop(ask, tell, angle: float, iters: int) -> dict:
-    X, y = [], []
-    for _ in range(iters):
-        x = ask()
-        f, _ = uphill_speed(x, angle)
-        tell(x, f)
-        X.append(x), y.append(f)
-    return {"X": np.array(X), "objective": np.array(y)}
+def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
+    def step(opt, i):
+        x = opt.ask()
+        f, _ = uphill_speed(x, config["angle"])
+        opt.tell(x, -f)
+        return {"X": x, "objective": f}
+    return resumable_loop(lambda: BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed), step,
+                          config["iters"], checkpoint)[0]
 
 
 @dataclass(frozen=True)

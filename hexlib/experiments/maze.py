@@ -171,7 +171,7 @@ def library(model, n: int, seed: int) -> Library:
     return Library(theta[keep], mean[keep], std[keep])
 
 
-def _maze_task(config: dict, seed: int, lib: Library) -> dict:
+def _maze_task(config: dict, seed: int, checkpoint=None, lib: Library | None = None) -> dict:
     layout = load_maze(config["layout"])
     walls, goal, radius = layout["walls"], np.asarray(layout["goal_xy_m"]), float(layout["goal_radius_m"])
     scene = Scene("maze", maze=config["layout"])

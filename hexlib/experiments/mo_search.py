@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from hexlib.bo import ParEGO, pareto_front
+from hexlib.experiments.common import resumable_loop
 from hexlib.experiments.objectives import DURATION_S, straight_speed, walking_speed
 from hexlib.gaits import param_bounds
 from hexlib.sim import evaluate
@@ -17,19 +18,18 @@ SPEEDS = {"walking": lambda d: walking_speed(d["speed_m_s"], d["dy_m"]),
           "straight": lambda d: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"])}
 
 
-def parego_task(config: dict, seed: int) -> dict:
+def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
     """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``."""
-    opt = ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"], seed=seed)
-    X, rows = [], []
-    for _ in range(config["iters"]):
+    def step(opt, i):
         x = opt.ask()
         t = evaluate(config["gait"], x, duration=DURATION_S)
         row = {f: getattr(t, f) for f in FIELDS}
         speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}))
         opt.tell(x, [-speed, t.energy_j])
-        X.append(x)
-        rows.append(row)
-    return {"X": np.array(X), **{f: np.array([r[f] for r in rows]) for f in FIELDS}}
+        return {"X": x, **row}
+
+    make = lambda: ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    return resumable_loop(make, step, config["iters"], checkpoint)[0]
 
 
 def front(speed: np.ndarray, energy: np.ndarray) -> np.ndarray:

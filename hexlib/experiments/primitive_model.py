@@ -44,7 +44,7 @@ def _clean(samples: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
     return samples["X"][ok], samples["C"][ok], samples["distance_m"][ok], Y[ok]
 
 
-def _cv_task(config: dict, seed: int) -> dict:
+def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
     X, Y = np.array(config["X"]), np.array(config["Y"])
     folds = np.random.default_rng(seed).permutation(len(X)) % N_FOLDS
     mean, std = np.empty_like(Y), np.empty_like(Y)
@@ -55,7 +55,7 @@ def _cv_task(config: dict, seed: int) -> dict:
     return {"observed": Y, "mean": mean, "std": std}
 
 
-def _compare_task(config: dict, seed: int) -> dict:
+def _compare_task(config: dict, seed: int, checkpoint=None) -> dict:
     X, C, d, Y = (np.array(config[k]) for k in ("X", "C", "distance", "Y"))
     targets = grid_targets()
     cbo = ContextualBO(PARAM_BOUNDS, curving_cbo.CONTEXT_BOUNDS_M, seed=seed)
@@ -133,7 +133,7 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     return result
 
 
-def _dispatch(config: dict, seed: int) -> dict:
+def _dispatch(config: dict, seed: int, checkpoint=None) -> dict:
     return _compare_task(config, seed) if "C" in config else _cv_task(config, seed)
 
 

@@ -123,6 +123,7 @@ def test_save_file_has_no_pickles_and_json_metadata(tmp_path):
     assert meta["class"] == "BayesOpt"
     assert meta["rng"]["bit_generator"] == "PCG64"
     assert meta["params"]["n_initial"] == 10
+    np.testing.assert_array_equal(np.array(meta["gp"]["theta"]), opt.gp_.theta_)
     with pytest.raises(ValueError, match="holds a BayesOpt"):
         from hexlib.bo import ParEGO
 
@@ -274,3 +275,29 @@ def test_bad_tell():
     assert opt.n_observations == 0  # nothing half-recorded
     opt.tell([1.0 + 1e-12, 5.0], 1.0)  # rounding at the boundary is accepted (clipped)
     assert opt.X_[0, 0] == 1.0
+
+
+def test_save_load_after_ask_on_constant_data(tmp_path):
+    ref = BayesOpt([[0, 1], [0, 1]], seed=0, n_initial=3)
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0, n_initial=3)
+    for o in (ref, opt):
+        o.minimize(lambda x: 1.0, 5)
+        o.ask()
+    opt.save(tmp_path / "k.npz")
+    np.testing.assert_array_equal(BayesOpt.load(tmp_path / "k.npz").ask(), ref.ask())
+
+
+def test_save_load_through_a_file_object():
+    import io
+
+    f = Branin()
+    ref = _run(f, 12, 2)
+    opt = _run(f, 12, 2)
+    buf = io.BytesIO()
+    opt.save(buf)
+    loaded = BayesOpt.load(io.BytesIO(buf.getvalue()))
+    np.testing.assert_array_equal(_sequence(loaded, f, 2), _sequence(ref, f, 2))
+    with pytest.raises(ValueError, match="not a hexlib.bo save file"):
+        empty = io.BytesIO()
+        np.savez(empty, x=np.zeros(2))
+        BayesOpt.load(io.BytesIO(empty.getvalue()))

@@ -8,7 +8,7 @@ from hexlib.storage import load_npz, save_npz
 SMOKE = BUDGETS["smoke"]
 
 
-def _draw(config, seed):
+def _draw(config, seed, checkpoint=None):
     return {"x": np.random.default_rng(seed).random(config["n"])}
 
 
@@ -48,3 +48,35 @@ def test_a_file_from_another_run_is_not_mixed_in(tmp_path):
 def test_claims_table_says_whether_each_holds():
     text = claims_table([Claim(1, "p", "m", True, "nb"), Claim(2, "q", "n", False, "nb")])
     assert "Claim 1 [holds]" in text and "Claim 2 [does NOT hold]" in text
+
+
+def _quadratic_step(opt, i):
+    x = opt.ask()
+    y = float(np.sum((x - 0.3) ** 2))
+    opt.tell(x, y)
+    return {"X": x, "y": y}
+
+
+class _Killed(Exception):
+    pass
+
+
+def test_a_loop_killed_mid_way_resumes_to_the_uninterrupted_result(tmp_path):
+    from hexlib.bo import BayesOpt
+    from hexlib.experiments.common import Checkpoint, resumable_loop
+
+    make = lambda: BayesOpt([[0, 1], [0, 1]], n_initial=3, seed=5)  # noqa: E731
+    full, _ = resumable_loop(make, _quadratic_step, 9, None)
+    ckpt = Checkpoint(tmp_path / "t.partial.npz", {"key": "t"})
+
+    def dying(opt, i):
+        if i == 6:
+            raise _Killed
+        return _quadratic_step(opt, i)
+
+    with pytest.raises(_Killed):
+        resumable_loop(make, dying, 9, ckpt)
+    rows, _ = ckpt.load()
+    assert len(rows["y"]) == 6
+    resumed, _ = resumable_loop(make, _quadratic_step, 9, ckpt)
+    assert np.array_equal(full["X"], resumed["X"]) and np.array_equal(full["y"], resumed["y"])
