@@ -23,8 +23,11 @@ reproduce: $(VENV)/.installed
 test: $(VENV)/.installed
 	HEXLIB_BUDGET=smoke $(PY) -m pytest -q --nbval-lax -p no:cacheprovider
 
+# The BO benchmark's peers (scikit-optimize, BoTorch) are the `bench` extra, not in the lock;
+# torch==2.13.0 takes the CPU build that lies on these machines.
 bench: $(VENV)/.installed
 	$(PY) -m hexlib.bench sim
+	$(PY) -m pip install --quiet torch==2.13.0 botorch scikit-optimize
 	$(PY) -m hexlib.bench bo
 
 lab: $(VENV)/.installed

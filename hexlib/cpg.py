@@ -12,7 +12,12 @@ offset x follow the critically damped law  r'' = a (a/4 (R − r) − r')  with 
 with constant targets it is evaluated in closed form (the exact solution Euler approximates).
 
 The CPG has no sensory input, so a whole trial's commands are integrated at once, vectorised over
-a batch of parameter vectors, after a start-up transient of ``transient_updates`` updates.
+a batch of parameter vectors, after a start-up transient. The authors ran 1000 updates of their
+50 ms loop (50 s) so that the network locks to its gait; for consistent phase biases the locked
+pattern θ_v = g, θ_h = g − X (up to a common phase) is the network's only stable state, so by default
+we start there — where that long transient ends — and integrate on from it. The amplitudes still
+rise from zero through their 1 s transient. ``integrate(theta0=THETA0_GENERIC)`` starts from a
+generic state instead and shows the coupling pulling it into the pattern.
 
 The motor mapping is piecewise: each oscillator's output x + r cos θ is saturated at x ± r after
 scaling the cosine by √2, so a motor moves only while its phase is within π/4 of a zero crossing and
@@ -42,10 +47,15 @@ TRANSIENT_UPDATES = 100
 #: remaining deviation, about rate / λ ≈ 6e-6 rad for the slowest mode here (λ ≈ 18 /s at R = 1):
 #: a few nanometres of motor stroke.
 LOCK_TOL_RAD_S = 1e-4
-LOCK_CHECK_EVERY = 5
-#: Start phases: a fixed, generic spread (golden-ratio sequence). A symmetric start (all equal)
-#: would sit on an unstable equilibrium of the tripod's coupling; the transient erases this choice.
-THETA0 = 2 * np.pi * ((np.arange(N_OSC) * 0.6180339887498949) % 1.0)
+LOCK_CHECK_EVERY = 10
+#: A generic start (golden-ratio spread), for showing convergence. A symmetric start (all equal)
+#: would sit on an unstable equilibrium of the tripod's coupling.
+THETA0_GENERIC = 2 * np.pi * ((np.arange(N_OSC) * 0.6180339887498949) % 1.0)
+
+
+def locked_phases(leg_phases: np.ndarray, phase_vh: np.ndarray) -> np.ndarray:
+    """(n, 12) the phase-locked state of the network: θ_v = g, θ_h = g − X."""
+    return np.concatenate([leg_phases, leg_phases - phase_vh[:, None]], axis=1)
 
 
 def coupling_weights() -> np.ndarray:
@@ -107,6 +117,21 @@ def critically_damped(target: np.ndarray, t: np.ndarray, gain: float = GAIN) -> 
     return target[:, None, :] * s[None, :, None]
 
 
+def _interpolate(kept: np.ndarray, update_dt_s: float, sample_dt_s: float, n_samples: int) -> np.ndarray:
+    """Linear interpolation of (n, K, 12) update-rate phases at ``n_samples`` sample times."""
+    ratio = update_dt_s / sample_dt_s
+    m = int(round(ratio))
+    if abs(ratio - m) < 1e-9 and m >= 1:  # samples divide the update step: broadcast, no gathering
+        frac = np.arange(m) / m
+        step = kept[:, 1:] - kept[:, :-1]
+        fine = kept[:, :-1, None, :] + frac[None, None, :, None] * step[:, :, None, :]
+        return fine.reshape(kept.shape[0], -1, kept.shape[2])[:, :n_samples]
+    pos = sample_dt_s * np.arange(n_samples) / update_dt_s
+    i0 = np.floor(pos).astype(int)
+    frac = (pos - i0)[None, :, None]
+    return kept[:, i0] + frac * (kept[:, i0 + 1] - kept[:, i0])
+
+
 @dataclass(frozen=True)
 class CPGTrace:
     """Oscillator states over the commanded window (after the transient).
@@ -131,13 +156,15 @@ class CPGTrace:
     @property
     def motor_commands(self) -> np.ndarray:
         """(n, T, 12) piecewise motor commands in [x − r, x + r] (normalised stroke units)."""
-        r = self.amplitude
         shaped = np.clip(SATURATION * np.cos(self.theta), -1.0, 1.0)
-        return self.offset + r * shaped
+        shaped *= self.amplitude
+        shaped += self.offset
+        return shaped
 
 
 def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, sample_dt_s: float,
-              update_dt_s: float = UPDATE_DT_S, transient_updates: int = TRANSIENT_UPDATES) -> CPGTrace:
+              update_dt_s: float = UPDATE_DT_S, transient_updates: int = TRANSIENT_UPDATES,
+              theta0: np.ndarray | None = None) -> CPGTrace:
     """Integrate the CPG for a batch of parameter vectors.
 
     The network is Euler-updated every ``update_dt_s``; the commands are sampled every
@@ -153,6 +180,7 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
         sample_dt_s: sampling interval of the kept samples (s).
         update_dt_s: Euler step of the network (s).
         transient_updates: updates run and discarded first.
+        theta0: (12,) or (n, 12) start phases; default the locked pattern (see the module docstring).
 
     Returns:
         The trace of the ``n_samples`` samples after the transient.
@@ -164,15 +192,17 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
     # A_ij = w_ij R_j e^{-i phi_ij}, so the coupling sum is s(t) Im(e^{-i theta_i} (A e^{i theta})_i).
     a = _WEIGHTS[None] * targets[:, None, :] * np.exp(
         -1j * phase_biases(np.asarray(leg_phases, float), np.asarray(phase_vh, float)))
+
     t_keep = sample_dt_s * np.arange(n_samples)
     n_kept_updates = int(np.ceil(t_keep[-1] / update_dt_s)) + 2 if n_samples else 1
     total = transient_updates + n_kept_updates
     t_transient = transient_updates * update_dt_s
-    ramp = critically_damped(np.ones((1, 1)), update_dt_s * np.arange(total))[0, :, 0]
+    ramp_dt = update_dt_s * critically_damped(np.ones((1, 1)), update_dt_s * np.arange(total))[0, :, 0]
     history = np.empty((total, n, N_OSC))
     drive = omega[:, None] * update_dt_s
     locked_at = np.full(n, total)
-    history[0] = THETA0
+    leg_phases, phase_vh = np.asarray(leg_phases, float), np.asarray(phase_vh, float)
+    history[0] = locked_phases(leg_phases, phase_vh) if theta0 is None else theta0
     for k in range(total):
         theta = history[k]
         e = np.exp(1j * theta)
@@ -182,16 +212,13 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
             if (locked_at < total).all():
                 break
         if k + 1 < total:
-            np.add(theta, drive + (update_dt_s * ramp[k]) * pull, out=history[k + 1])
+            np.add(theta, drive + ramp_dt[k] * pull, out=history[k + 1])
     # Phase-locked: the coupling vanishes and every phase advances at ω from then on.
     steps = np.arange(total)[:, None] - locked_at[None, :]
     lock_phase = history[np.minimum(locked_at, k), np.arange(n)]
     extrapolated = lock_phase[None] + np.maximum(steps, 0)[..., None] * drive[None]
     history = np.where((steps > 0)[..., None], extrapolated, history)
     kept = history[transient_updates:].transpose(1, 0, 2)
-    pos = t_keep / update_dt_s
-    i0 = np.floor(pos).astype(int)
-    frac = (pos - i0)[None, :, None]
-    theta_s = kept[:, i0] + frac * (kept[:, i0 + 1] - kept[:, i0])
+    theta_s = _interpolate(kept, update_dt_s, sample_dt_s, n_samples)
     amp = critically_damped(targets, t_transient + t_keep)
     return CPGTrace(t_s=t_keep, theta=theta_s, amplitude=amp, offset=np.zeros_like(amp))

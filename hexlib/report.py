@@ -105,7 +105,7 @@ def claims_markdown(claims: list[dict]) -> str:
     lines = ["| # | the paper | measured here | holds? |", "|---|---|---|---|"]
     for c in claims:
         verdict = {True: "yes", False: "no", None: "not measured"}[c["holds"]]
-        lines.append(f"| {c['number']} | {c['paper']} | {c['measured'].replace('|', '/')} | {verdict} |")
+        lines.append(f"| {c['number']} | {c['paper']} | {c['measured'].replace('|', chr(92) + '|')} | {verdict} |")
     return "\n".join(lines)
 
 

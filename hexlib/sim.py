@@ -96,7 +96,7 @@ def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: fl
     p = default_params(check_gait(gait)) if params is None else np.asarray(params, dtype=float)
     if p.ndim != 1:
         raise ValueError(f"params must be one parameter vector (1-D); got shape {p.shape}")
-    return evaluate_batch(gait, check_params(gait, p), scene, duration, incline_deg=incline_deg, n_threads=1)[0]
+    return _run(gait, check_params(gait, p), as_scene(scene, incline_deg), _check_duration(duration), 1)[0]
 
 
 def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: float = 1.0,
@@ -113,11 +113,13 @@ def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: f
         n trials, each identical to :func:`evaluate` of the same vector.
     """
     check_gait(gait)
-    p = check_params(gait, params)
-    scene = as_scene(scene, incline_deg)
-    duration = _check_duration(duration)
+    return _run(gait, check_params(gait, params), as_scene(scene, incline_deg), _check_duration(duration), n_threads)
+
+
+def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, n_threads: int | None) -> list[Trial]:
+    """Trials of validated inputs: controls, one rollout, metrics."""
     model = build_model(scene)
-    controls, n_settle = trial_controls(gait, p, model.opt.timestep, duration)
+    controls, n_settle = trial_controls(gait, params, model.opt.timestep, duration)
     states, sensors = _rollout(model, controls, n_threads)
     return [_measure(scene, model, s, y, n_settle) for s, y in zip(states, sensors)]
 
@@ -137,11 +139,12 @@ def trial_controls(gait: str, params: np.ndarray, timestep_s: float, duration: f
     n_settle = int(round(SETTLE_S / timestep_s))
     n_walk = int(round(duration / timestep_s))
     trace = cpg.integrate(*leg_phases_and_amps(gait, params), n_samples=n_walk, sample_dt_s=timestep_s)
-    walk = trace.motor_commands * _STROKES
+    controls = np.empty((params.shape[0], n_settle + n_walk, len(_STROKES)))
+    np.multiply(trace.motor_commands, _STROKES, out=controls[:, n_settle:])
     ramp = np.linspace(0.0, 1.0, n_settle, endpoint=False)
     ramp = ramp * ramp * (3.0 - 2.0 * ramp)  # smoothstep: no jerk at either end
-    settle = ramp[None, :, None] * walk[:, :1, :]
-    return np.concatenate([settle, walk], axis=1), n_settle
+    np.multiply(ramp[None, :, None], controls[:, n_settle:n_settle + 1, :], out=controls[:, :n_settle])
+    return controls, n_settle
 
 
 _STROKES = np.array([VERTICAL_STROKE_M] * 6 + [HORIZONTAL_STROKE_M] * 6)
@@ -197,18 +200,18 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     time = state[:, 0]
     height = state[:, 1:4] @ normal
     # A NaN or inf anywhere propagates through the row sums; MuJoCo resets time when unstable.
-    checks = {
-        "nonfinite": np.isfinite(state @ np.ones(state.shape[1]) + sens @ np.ones(sens.shape[1])),
-        "reset": np.concatenate([[True], np.diff(time) > 0]),
-        "flipped": sens[:, C.SENSOR_ZAXIS] @ normal > 0.0,
-        "thrown": height < FLY_HEIGHT_M,
-    }
     start = n_settle - 1  # the sample at the end of settling: the pose where the walk starts
-    first_bad = {k: np.flatnonzero(~ok[start:]) for k, ok in checks.items()}
-    first_bad = {k: v[0] for k, v in first_bad.items() if v.size}
-    divergence = min(first_bad, key=first_bad.get) if first_bad else ""
-    diverged = bool(divergence)
-    end = max(start, start + first_bad[divergence] - 1) if diverged else len(time) - 1
+    checks = (
+        ("nonfinite", np.isfinite(state[start:] @ np.ones(state.shape[1]) + sens[start:] @ np.ones(sens.shape[1]))),
+        ("reset", np.diff(time[start - 1:]) > 0),
+        ("flipped", sens[start:, C.SENSOR_ZAXIS] @ normal > 0.0),
+        ("thrown", height[start:] < FLY_HEIGHT_M),
+    )
+    sound = checks[0][1] & checks[1][1] & checks[2][1] & checks[3][1]
+    bad = np.flatnonzero(~sound)
+    diverged = bool(bad.size)
+    divergence = next(name for name, ok in checks if not ok[bad[0]]) if diverged else ""
+    end = max(start, start + bad[0] - 1) if diverged else len(time) - 1
 
     stride = max(1, int(round(1.0 / (TRAJECTORY_HZ * dt))))
     samples = np.arange(start, end + 1, stride)

@@ -7,9 +7,9 @@ from hexlib.gaits import GAITS, NAMED_GAITS, check_params, default_params, leg_p
 DT = 1e-3
 
 
-def _trace(gait, params=None, seconds=1.0):
+def _trace(gait, params=None, seconds=1.0, theta0=None):
     p = check_params(gait, default_params(gait) if params is None else params)
-    return cpg.integrate(*leg_phases_and_amps(gait, p), n_samples=int(seconds / DT), sample_dt_s=DT)
+    return cpg.integrate(*leg_phases_and_amps(gait, p), n_samples=int(seconds / DT), sample_dt_s=DT, theta0=theta0)
 
 
 def _signal_phase(signal, omega, t):
@@ -21,10 +21,11 @@ def _wrap(a):
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
+@pytest.mark.parametrize("theta0", [None, cpg.THETA0_GENERIC], ids=["locked start", "generic start"])
 @pytest.mark.parametrize("gait", NAMED_GAITS)
-def test_steady_state_leg_phases_match_the_gait_table(gait):
+def test_steady_state_leg_phases_match_the_gait_table(gait, theta0):
     omega = GAITS[gait].omega_rad_s
-    trace = _trace(gait)
+    trace = _trace(gait, theta0=theta0)  # from a generic start, the coupling locks it within the transient
     commands = trace.motor_commands[0]
     # Measured from the motor commands themselves, over whole periods of the steady state.
     n = int(round(2 * np.pi / omega * np.floor(omega * 1.0 / (2 * np.pi)) / DT))
@@ -37,13 +38,13 @@ def test_steady_state_leg_phases_match_the_gait_table(gait):
 
 def test_free_gait_leg_phases_are_its_parameters():
     g = np.array([0.3, 2.0, 4.0, 1.0, 5.5, 3.3])
-    trace = _trace("free", [20.0, np.pi / 2, *g])
+    trace = _trace("free", [20.0, np.pi / 2, *g], theta0=cpg.THETA0_GENERIC)
     theta = trace.theta[0, -1]
     np.testing.assert_array_less(np.abs(_wrap((theta[:6] - theta[0]) - (g - g[0]))), 0.05)
 
 
 def test_phases_advance_at_omega_once_locked():
-    trace = _trace("tripod", [17.0, 1.0, 0.7, 0.9])
+    trace = _trace("tripod", [17.0, 1.0, 0.7, 0.9], theta0=cpg.THETA0_GENERIC)
     rate = np.diff(trace.theta[0], axis=0) / DT
     np.testing.assert_allclose(rate[-500:], 17.0, atol=1e-3)
 
@@ -75,10 +76,28 @@ def test_with_x_half_pi_only_one_motor_of_a_leg_moves_at_a_time():
     assert moving[:, :6].mean() == pytest.approx(0.5, abs=0.05)  # each moves half the cycle
 
 
+def test_the_locked_pattern_is_a_fixed_point_of_the_coupling():
+    rng = np.random.default_rng(1)
+    g, x = rng.uniform(0, 2 * np.pi, (5, 6)), rng.uniform(-np.pi, np.pi, 5)
+    theta = cpg.locked_phases(g, x)
+    phi = cpg.phase_biases(g, x)
+    pull = (cpg.coupling_weights() * np.sin(theta[:, None, :] - theta[:, :, None] - phi)).sum(axis=2)
+    np.testing.assert_allclose(pull, 0.0, atol=1e-12)
+
+
+def test_a_generic_start_converges_to_the_locked_start():
+    locked = _trace("wave", theta0=None).theta[0]
+    generic = _trace("wave", theta0=cpg.THETA0_GENERIC).theta[0]
+    rel = (generic - generic[:, :1]) - (locked - locked[:, :1])  # phases relative to FL's vertical
+    np.testing.assert_allclose(_wrap(rel[-100:]), 0.0, atol=1e-3)
+
+
 def test_batch_equals_single_bit_for_bit():
     rng = np.random.default_rng(0)
     p = np.column_stack([rng.uniform(1, 60, 8), rng.uniform(-np.pi, np.pi, 8), rng.uniform(0, 1, (8, 2))])
-    batch = cpg.integrate(*leg_phases_and_amps("ripple", p), n_samples=500, sample_dt_s=DT)
-    for k in range(8):
-        one = cpg.integrate(*leg_phases_and_amps("ripple", p[k:k + 1]), n_samples=500, sample_dt_s=DT)
-        assert np.array_equal(one.theta[0], batch.theta[k])
+    for theta0 in (None, cpg.THETA0_GENERIC):
+        batch = cpg.integrate(*leg_phases_and_amps("ripple", p), n_samples=500, sample_dt_s=DT, theta0=theta0)
+        for k in range(8):
+            one = cpg.integrate(*leg_phases_and_amps("ripple", p[k:k + 1]), n_samples=500, sample_dt_s=DT,
+                                theta0=theta0)
+            assert np.array_equal(one.theta[0], batch.theta[k])

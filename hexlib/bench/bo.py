@@ -21,8 +21,10 @@ Two tables:
    makes warm-up iterations up to n - 1 observations (hexlib 3, past the
    first fits that spend marginal-likelihood restarts; the peers, which
    refit from scratch every iteration, 1), then one timed iteration with n
-   observations known. The contenders are interleaved per seed, so a busy
-   machine slows them alike.
+   observations known. Every contender runs on one thread (BLAS and torch:
+   the matrices are small, and multi-threaded BLAS/torch on a busy machine
+   stalls at random) and they are interleaved per seed, so a busy machine
+   slows them alike.
 
 The optimisation runs are independent and deterministic, so they share the
 cores (``--jobs``, one thread per run); the timing runs alone.
@@ -305,12 +307,28 @@ def main(argv: list[str] | None = None) -> int:
     for pname, m, value in tqdm(results, total=len(jobs), desc="optimisation runs"):
         best.setdefault((pname, m), []).append(value)
 
+    # Timing: every contender on one thread (BLAS and torch), interleaved per
+    # seed. Their matrices are small, and multi-threaded BLAS/torch on a busy
+    # 2-core machine stalls for seconds at random, which would time the load.
+    from threadpoolctl import threadpool_limits
+
     secs: dict[tuple[str, str], list[float]] = {}
     tjobs = [(t, s) for t in timings for s in seeds]
-    for (tname, f, d, n), s in tqdm(tjobs, desc="timing"):
-        U, y = _preload(f, f.bounds, n, s)
-        for m in active:  # interleaved per seed
-            secs.setdefault((f"{tname}:{n}", m), []).append(TIMERS[m](f, f.bounds, U, y, s))
+    torch_threads = None
+    if "botorch" in active:
+        import torch
+
+        torch_threads = torch.get_num_threads()
+        torch.set_num_threads(1)
+    try:
+        with threadpool_limits(1):
+            for (tname, f, d, n), s in tqdm(tjobs, desc="timing"):
+                U, y = _preload(f, f.bounds, n, s)
+                for m in active:
+                    secs.setdefault((f"{tname}:{n}", m), []).append(TIMERS[m](f, f.bounds, U, y, s))
+    finally:
+        if torch_threads is not None:
+            torch.set_num_threads(torch_threads)
 
     def med(table, key, m):
         return float(np.median(table[(key, m)])) if (key, m) in table else None
@@ -325,8 +343,8 @@ def main(argv: list[str] | None = None) -> int:
         row = "".join(f"{_fmt(med(best, pname, m)):>{w + 4}}" for m in methods)
         print(f"{pname:<14}{f.optimum_value:>12.6g}{n:>5}{row}")
     print()
-    print(f"Median seconds per iteration (one ask + evaluation + tell with n observations known), "
-          f"{len(seeds)} seeds")
+    print(f"Median seconds per iteration (one ask + evaluation + tell with n observations known; "
+          f"one thread each), {len(seeds)} seeds")
     print(f"{'problem':<14}{'d':>12}{'n':>5}{head}")
     for tname, f, d, n in timings:
         row = "".join(f"{_fmt_s(med(secs, f'{tname}:{n}', m)):>{w + 4}}" for m in methods)

@@ -33,9 +33,11 @@ def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
 
 
 def front(speed: np.ndarray, energy: np.ndarray) -> np.ndarray:
-    """Indices of the non-dominated evaluations (max speed, min energy), sorted by speed."""
+    """Indices of the non-dominated evaluations (max speed, min energy), sorted by speed; one per point."""
     idx = np.flatnonzero(pareto_front(np.column_stack([-speed, energy])))
-    return idx[np.argsort(speed[idx])]
+    _, first = np.unique(np.column_stack([speed[idx], energy[idx]]), axis=0, return_index=True)
+    idx = idx[np.sort(first)]
+    return idx[np.argsort(speed[idx], kind="stable")]
 
 
 def energy_to_reach(speed: np.ndarray, energy: np.ndarray, levels: np.ndarray) -> np.ndarray:

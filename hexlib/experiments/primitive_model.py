@@ -200,18 +200,20 @@ def plot_cv(result: PrimitivesResult):
 
 def plot_accuracy_maps(result: PrimitivesResult):
     """Fig. 7: median final error at each grid target, cBO beside primitives (darker = more accurate)."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6), sharey=True)
     errs = {m: 1e3 * np.median(result.errors(m), axis=0) for m in ("cbo", "prim")}
     vmax = max(e.max() for e in errs.values())
-    for ax, (m, title) in zip(axes, (("cbo", "cBO recommend(target)"), ("prim", "learned primitives (shooting)"))):
+    for ax, (m, title) in zip(axes, (("cbo", "cBO: recommend(target)"), ("prim", "primitives: shooting method"))):
         sc = ax.scatter(1e3 * result.targets[:, 0], 1e3 * result.targets[:, 1], c=errs[m], cmap="viridis", vmin=0,
                         vmax=vmax, s=260, marker="s", edgecolor="k")
         train = curving_cbo.targets()
-        ax.scatter(1e3 * train[:, 0], 1e3 * train[:, 1], marker="x", color="w", s=40, label="context in 05")
-        ax.set_title(f"{title}: median {np.median(errs[m]):.2f} mm")
+        ax.scatter(1e3 * train[:, 0], 1e3 * train[:, 1], marker="x", color="w", s=40, linewidths=1.5,
+                   label="a context in 05")
+        ax.set_title(f"{title}\nmedian error {1e3 * np.median(result.errors(m)):.2f} mm", fontsize=10)
         ax.set_xlabel("target Δx (mm)")
         ax.set_aspect("equal")
     axes[0].set_ylabel("target Δy (mm)")
-    axes[0].legend(fontsize=8, loc="lower left")
+    legend = axes[0].legend(fontsize=8, loc="lower left", facecolor="0.6")
+    legend.get_frame().set_alpha(1.0)
     fig.colorbar(sc, ax=axes, label="median final error (mm)")
     return fig

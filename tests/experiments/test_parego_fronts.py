@@ -44,3 +44,9 @@ def test_claim_3_is_computed_from_the_winners(result):
 def test_segments_group_runs_of_the_same_winner():
     levels = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
     assert pf.segments(levels, ["a", "a", "b", "b", "a"]) == [("a", 1.0, 2.0), ("b", 3.0, 4.0), ("a", 5.0, 5.0)]
+
+
+def test_identical_evaluations_appear_once_on_the_front():
+    speed = np.array([0.0, 0.0, 1.0])
+    energy = np.array([0.5, 0.5, 2.0])
+    np.testing.assert_array_equal(front(speed, energy), [0, 2])
