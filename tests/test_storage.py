@@ -43,3 +43,13 @@ def test_writes_leave_no_temporary_files(tmp_path):
 def test_provenance_names_the_versions():
     p = provenance(seed=1)
     assert {"hexlib", "mujoco", "numpy", "git_commit", "seed"} <= set(p)
+
+
+def test_result_files_get_ordinary_permissions(tmp_path):
+    import os
+    import stat
+
+    path = save_npz(tmp_path / "p.npz", {}, x=np.zeros(2))
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask

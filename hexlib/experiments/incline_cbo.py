@@ -193,7 +193,7 @@ def claims(result: InclineResult) -> list[Claim]:
         target, n = result.evaluations_to_reach(a)
         c, s = n["cBO (warm start)"], n["BO (scratch)"]
         ok_transfer &= c is not None and (s is None or c < s)
-        says = {k: f"{v} evaluations" if v else "never" for k, v in (("cBO", c), ("BO", s))}
+        says = {k: f"{v} evaluation{'s' if v > 1 else ''}" if v else "never" for k, v in (("cBO", c), ("BO", s))}
         transfer.append(f"{a:g}° (target {1e3 * target:.2f} mm/s): cBO {says['cBO']}, BO {says['BO']}")
     holds = (all(r >= INTERPOLATION_RATIO for r in inter.values()) and
              all(r >= GENERALISATION_RATIO for r in extra.values()) and ok_transfer)
