@@ -341,6 +341,18 @@ class BaseOptimizer:
         return u
 
     # ------------------------------------------------------------ persistence
+    def _ask_tell_loop(self, f: Callable, n_iter: int, progress: bool) -> None:
+        """``n_iter`` rounds of ask, evaluate ``f``, tell (the body of ``minimize``)."""
+        n_iter = check_positive_int(n_iter, "n_iter", 0)
+        it = range(n_iter)
+        if progress:
+            from tqdm.auto import tqdm
+
+            it = tqdm(it, desc=type(self).__name__, leave=False)
+        for _ in it:
+            x = self.ask()
+            self.tell(x, f(x))
+
     def _extra_state(self) -> tuple[dict, dict]:
         """Subclass state: (JSON-able dict, dict of arrays)."""
         return {}, {}
@@ -538,15 +550,7 @@ class BayesOpt(BaseOptimizer):
         Returns:
             :attr:`best`, the ``(x, y)`` best observed.
         """
-        n_iter = check_positive_int(n_iter, "n_iter", 0)
-        it = range(n_iter)
-        if progress:
-            from tqdm.auto import tqdm
-
-            it = tqdm(it, desc="BayesOpt", leave=False)
-        for _ in it:
-            x = self.ask()
-            self.tell(x, f(x))
+        self._ask_tell_loop(f, n_iter, progress)
         return self.best
 
     def recommend(self) -> np.ndarray:

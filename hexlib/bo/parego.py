@@ -120,15 +120,7 @@ class ParEGO(BaseOptimizer):
 
     def minimize(self, f, n_iter: int, progress: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """Run ``n_iter`` evaluations of the vector objective ``f``; returns :meth:`pareto`."""
-        n_iter = check_positive_int(n_iter, "n_iter", 0)
-        it = range(n_iter)
-        if progress:
-            from tqdm.auto import tqdm
-
-            it = tqdm(it, desc="ParEGO", leave=False)
-        for _ in it:
-            x = self.ask()
-            self.tell(x, f(x))
+        self._ask_tell_loop(f, n_iter, progress)
         return self.pareto()
 
     def pareto(self) -> tuple[np.ndarray, np.ndarray]:
