@@ -98,8 +98,9 @@ class BOWalkResult:
         return sorted(self.gaits, key=lambda g: -self.best(g)["objective_m_s"])
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> BOWalkResult:
-    """Run (or resume) experiment 1 and write its summary; returns every evaluation."""
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        record: bool = True) -> BOWalkResult:
+    """Run (or resume) experiment 1 and, with ``record``, write its summary; returns every evaluation."""
     b = resolve_budget(budget)
     start = time.perf_counter()
     config = {"iters": b.walk_iters, "n_initial": b.n_initial}
@@ -110,7 +111,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         data[method] = {f: np.stack([np.stack([out[f"{method}_{g}_rep{r:02d}"][f] for r in range(b.walk_reps)])
                                      for g in NAMED_GAITS]) for f in ("X",) + FIELDS}
     result = BOWalkResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    if record:  # a later experiment that only needs these results leaves the summary as it was
+        write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
     return result
 
 
@@ -126,14 +128,12 @@ def claims(result: BOWalkResult) -> list[Claim]:
         parts.append(f"{gait} {1e3 * med:.2f} mm/s (best {1e3 * best_any:.2f}, random {1e3 * med_rnd:.2f})")
     rank = result.ranking()
     return [
-        Claim(1, "BO learns to walk from scratch within 50 iterations, for all four gaits.",
-              f"median best-so-far after {n} evaluations [learned = within {LEARNED_WITHIN:.0%} of the best any "
+        Claim.of(1, f"median best-so-far after {n} evaluations [learned = within {LEARNED_WITHIN:.0%} of the best any "
               f"repetition found and {BEATS_RANDOM_BY:.0%} above random search]: " + "; ".join(parts),
-              all(learned), NAME),
-        Claim(2, "After optimisation, wave and ripple are the fastest gaits (about 1 cm/s).",
-              "ranking by best speed − 0.1|Δy|: " + " > ".join(f"{g} {1e3 * result.best(g)['objective_m_s']:.1f} mm/s"
+              all(learned)),
+        Claim.of(2, "ranking by best speed − 0.1|Δy|: " + " > ".join(f"{g} {1e3 * result.best(g)['objective_m_s']:.1f} mm/s"
                                                               for g in rank),
-              set(rank[:2]) == {"wave", "ripple"}, NAME),
+              set(rank[:2]) == {"wave", "ripple"}),
     ]
 
 

@@ -219,6 +219,22 @@ def resumable_loop(make, step, iters: int, checkpoint: "Checkpoint | None"):
     return {k: np.asarray(v) for k, v in rows.items()}, opt
 
 
+#: The paper's claims, as REPRODUCTION.md states them, and the notebook that measures each.
+PAPER_CLAIMS = {
+    1: ("BO learns to walk from scratch within 50 iterations, for all four gaits.", "01_bo_walk"),
+    2: ("After optimisation, wave and ripple are the fastest gaits (about 1 cm/s).", "01_bo_walk"),
+    3: ("In the speed–energy fronts, tripod dominates below about 0.6 cm/s and ripple above it.", "02_parego_fronts"),
+    4: ("The fastest gait found without predefined gait phases beats ripple, the fastest nature-inspired gait, "
+        "by almost 50%, even while curved paths are penalised.", "03_free_gait"),
+    5: ("cBO interpolates smoothly between the training inclines and generalises over a wider interval; on a new "
+        "incline it reaches high speed in fewer experiments than BO from scratch.", "04_incline_cbo"),
+    6: ("With contextual BO the walker learns to reach all five target points within 250 iterations.", "05_curving_cbo"),
+    7: ("Primitives learned from the cBO data hit targets more accurately than cBO itself, with the same data.",
+        "06_primitive_model"),
+    8: ("A sequence of learned primitives, planned with the model, navigates the maze in simulation.", "07_maze"),
+}
+
+
 @dataclass(frozen=True)
 class Claim:
     """One of the paper's claims, measured.
@@ -236,6 +252,12 @@ class Claim:
     measured: str
     holds: bool
     notebook: str
+
+    @classmethod
+    def of(cls, number: int, measured: str, holds: bool) -> "Claim":
+        """Claim ``number`` of :data:`PAPER_CLAIMS` with what we measured."""
+        paper, notebook = PAPER_CLAIMS[number]
+        return cls(number, paper, measured, bool(holds), notebook)
 
     def as_dict(self) -> dict:
         """JSON-ready form."""

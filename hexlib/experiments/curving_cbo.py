@@ -7,8 +7,9 @@ taken in turn. Every evaluation records θ, the target, and the observed Δx, Δ
 notebook 06 learns its locomotion primitives from exactly these data.
 
 The radius: the robot turns only by walking its sides at different amplitudes, so its reach in one
-trial shrinks with the direction. :func:`reach` measures it on random θ; the radius is the largest
-whole millimetre that some sampled θ reaches (or passes) in every target direction.
+trial shrinks with the direction. :func:`reach` measures it on random θ (the notebook prints it):
+with 2048 Sobol θ the farthest samples within 5° of ±45° land at 6.5 and 7.0 mm, so ``RADIUS_M`` is
+6 mm, the largest whole millimetre reached in every target direction.
 """
 from __future__ import annotations
 
@@ -115,7 +116,8 @@ class CurvingResult:
                 **{f: self.data[f].reshape(-1) for f in ("dx_m", "dy_m", "heading_change_rad", "distance_m", "diverged")}}
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> CurvingResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        record: bool = True) -> CurvingResult:
     """Run (or resume) experiment 5 and write its summary."""
     b = resolve_budget(budget)
     start = time.perf_counter()
@@ -132,7 +134,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
                            {f: np.stack([out[k][f] for k in keys]) for f in rec_fields},
                            dict(zip(reached["angle_rad"].tolist(), reached["reach_m"].tolist())), b.name, seed,
                            time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    if record:  # a later experiment that only needs these results leaves the summary as it was
+        write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
     return result
 
 
@@ -144,10 +147,9 @@ def claims(result: CurvingResult) -> list[Claim]:
     n = result.data["distance_m"].shape[1]
     words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.0f}% (recommendation {100 * q:.0f}%)"
                       for a, e, q in zip(TARGET_ANGLES_RAD, best, rec))
-    return [Claim(6, "With contextual BO the walker learns to reach all five target points within 250 iterations.",
-                  f"final error as a fraction of the target distance ({1e3 * RADIUS_M:.0f} mm), median over "
+    return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * RADIUS_M:.0f} mm), median over "
                   f"repetitions, best of the evaluations within {n} iterations: {words} [reached if ≤ "
-                  f"{100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)), NAME)]
+                  f"{100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)))]
 
 
 def summary(result: CurvingResult) -> dict:

@@ -7,7 +7,7 @@ objective is ``straight_speed`` = speed − 0.1|Δy| − 0.01 m/s per radian of 
 
 Budget: the paper does not state one (the original code allowed up to 1250 evaluations). We use
 3 repetitions × 300 evaluations: 300 is six times the 50 evaluations the 4-parameter searches got,
-for twice the dimensions, and the ParEGO fronts change little in their last hundred evaluations.
+for twice the dimensions.
 
 The comparison (Fig. 4, claim 4) is against the nature-inspired gaits' best evaluations from
 notebooks 01 (BO for speed) and 02 (ParEGO), scored with the same straight-speed objective.
@@ -99,7 +99,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     """Run (or resume) experiment 3 — and 01/02 if their results are missing — and write its summary."""
     b = resolve_budget(budget)
     start = time.perf_counter()
-    named = _named_best(bo_walk.run(b, seed, n_jobs, root), parego_fronts.run(b, seed, n_jobs, root))
+    named = _named_best(bo_walk.run(b, seed, n_jobs, root, record=False),
+                        parego_fronts.run(b, seed, n_jobs, root, record=False))
     config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED}
     tasks = {f"free_rep{r:02d}": config for r in range(b.free_reps)}
     out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.free_iters, desc=NAME, n_jobs=n_jobs, root=root)
@@ -114,12 +115,10 @@ def claims(result: FreeGaitResult) -> list[Claim]:
     free = result.fastest()
     gait, best = result.fastest_named()
     gain = free["speed_m_s"] / best["speed_m_s"] - 1 if best["speed_m_s"] > 0 else np.inf
-    return [Claim(4, "The fastest gait found without predefined phases beats ripple, the fastest nature-inspired "
-                     "gait, by almost 50%, even while curved paths are penalised.",
-                  f"fastest free gait {1e3 * free['speed_m_s']:.2f} mm/s vs the fastest nature-inspired gait, {gait}, "
+    return [Claim.of(4, f"fastest free gait {1e3 * free['speed_m_s']:.2f} mm/s vs the fastest nature-inspired gait, {gait}, "
                   f"{1e3 * best['speed_m_s']:.2f} mm/s (from {best['source']}), both scored as speed − 0.1|Δy| − "
                   f"0.01 m/s/rad·|Δψ|: {100 * gain:+.0f}% [holds if ≥ +{100 * CLAIM_MARGIN:.0f}%]",
-                  bool(gain >= CLAIM_MARGIN), NAME)]
+                  bool(gain >= CLAIM_MARGIN))]
 
 
 def summary(result: FreeGaitResult) -> dict:

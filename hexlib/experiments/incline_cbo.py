@@ -197,12 +197,10 @@ def claims(result: InclineResult) -> list[Claim]:
         transfer.append(f"{a:g}° (target {1e3 * target:.2f} mm/s): cBO {says['cBO']}, BO {says['BO']}")
     holds = (all(r >= INTERPOLATION_RATIO for r in inter.values()) and
              all(r >= GENERALISATION_RATIO for r in extra.values()) and ok_transfer)
-    return [Claim(5, "cBO interpolates smoothly between the training inclines and generalises over a wider interval; "
-                     "on a new incline it reaches high speed in fewer experiments than BO from scratch.",
-                  f"speed of recommend(angle), median over training runs, relative to the best of BO alone: {words} "
+    return [Claim.of(5, f"speed of recommend(angle), median over training runs, relative to the best of BO alone: {words} "
                   f"[holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% between {lo:g}° and {hi:g}°, ≥ "
                   f"{100 * GENERALISATION_RATIO:.0f}% outside]. Evaluations until the median best-so-far reaches "
-                  f"{100 * TRANSFER_TARGET:.0f}% of the best speed found: " + "; ".join(transfer), holds, NAME)]
+                  f"{100 * TRANSFER_TARGET:.0f}% of the best speed found: " + "; ".join(transfer), holds)]
 
 
 def summary(result: InclineResult) -> dict:

@@ -254,13 +254,12 @@ def claims(result: MazeResult) -> list[Claim]:
     """Claim 8: the paper-like maze, open loop, plus the success rates."""
     p = result.mazes["paper"]
     n = len(result.mazes) - 1
-    return [Claim(8, "A sequence of learned primitives, planned with the model, navigates the maze in simulation.",
-                  f"paper-like maze: the planned {len(p['plan_params'])} primitives, walked open loop, end "
+    return [Claim.of(8, f"paper-like maze: the planned {len(p['plan_params'])} primitives, walked open loop, end "
                   f"{1e3 * float(p['open_final_distance_m']):.1f} mm from the goal (goal radius "
                   f"{1e3 * float(p['goal_radius_m']):.0f} mm), wall contact: {bool(p['open_wall_contact'])}; closed loop: "
                   f"{1e3 * float(p['closed_final_distance_m']):.1f} mm, wall contact: {bool(p['closed_wall_contact'])}. "
                   f"Success on {n} generated mazes: open loop {100 * result.success_rate('open'):.0f}%, closed loop "
-                  f"{100 * result.success_rate('closed'):.0f}%", bool(p["open_success"]), NAME)]
+                  f"{100 * result.success_rate('closed'):.0f}%", bool(p["open_success"]))]
 
 
 def summary(result: MazeResult) -> dict:

@@ -92,7 +92,8 @@ def segments(levels: np.ndarray, winners: list) -> list[tuple[str, float, float]
     return out
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> FrontsResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        record: bool = True) -> FrontsResult:
     """Run (or resume) experiment 2 and write its summary."""
     b = resolve_budget(budget)
     start = time.perf_counter()
@@ -102,7 +103,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     data = {f: np.stack([np.stack([out[f"{g}_rep{r:02d}"][f] for r in range(b.parego_reps)]) for g in NAMED_GAITS])
             for f in ("X",) + FIELDS}
     result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    if record:  # a later experiment that only needs these results leaves the summary as it was
+        write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
     return result
 
 
@@ -128,10 +130,9 @@ def claims(result: FrontsResult) -> list[Claim]:
     segs = segments(*result.dominance())
     words = "; ".join(f"{g} {1e3 * a:.2f}–{1e3 * z:.2f}" for g, a, z in segs)
     low, high, cross = low_high(result)
-    return [Claim(3, "In the speed–energy fronts, tripod dominates below about 0.6 cm/s and ripple above it.",
-                  f"{low} dominates most speeds below half the top speed, {high} most above; crossover at "
+    return [Claim.of(3, f"{low} dominates most speeds below half the top speed, {high} most above; crossover at "
                   f"{1e3 * cross:.2f} mm/s. Least-energy gait by speed (mm/s): {words}.",
-                  low == "tripod" and high == "ripple", NAME)]
+                  low == "tripod" and high == "ripple")]
 
 
 def summary(result: FrontsResult) -> dict:

@@ -110,7 +110,7 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     """Run (or resume) experiment 6 — and 05 if its results are missing — and write its summary."""
     b = resolve_budget(budget)
     start = time.perf_counter()
-    curving = curving_cbo.run(b, seed, n_jobs, root)
+    curving = curving_cbo.run(b, seed, n_jobs, root, record=False)
     reps = curving.data["X"].shape[0]
     n_shooting, max_fit = b.n_shooting, b.model_fit_points
     per_rep = {}
@@ -140,7 +140,7 @@ def _dispatch(config: dict, seed: int, checkpoint=None) -> dict:
 def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None) -> LocomotionPrimitives:
     """The primitive model fitted on every (non-diverged) evaluation of notebook 05."""
     b = resolve_budget(budget)
-    X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root).samples())
+    X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root, record=False).samples())
     return LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed).fit(X, Y)
 
 
@@ -150,10 +150,9 @@ def claims(result: PrimitivesResult) -> list[Claim]:
     ratio = e_prim / e_cbo
     new = ~np.isin(np.round(result.targets, 9), np.round(curving_cbo.targets(), 9)).all(axis=1)
     new_ratio = np.median(result.errors("prim")[:, new]) / np.median(result.errors("cbo")[:, new])
-    return [Claim(7, "Primitives learned from the cBO data hit targets more accurately than cBO itself, with the same data.",
-                  f"median error over {len(result.targets)} grid targets and {result.errors('cbo').shape[0]} "
+    return [Claim.of(7, f"median error over {len(result.targets)} grid targets and {result.errors('cbo').shape[0]} "
                   f"repetitions: primitives {1e3 * e_prim:.2f} mm vs cBO {1e3 * e_cbo:.2f} mm, ratio {ratio:.2f} "
-                  f"(on the {int(new.sum())} targets that were never a context: {new_ratio:.2f})", bool(ratio < 1.0), NAME)]
+                  f"(on the {int(new.sum())} targets that were never a context: {new_ratio:.2f})", bool(ratio < 1.0))]
 
 
 def summary(result: PrimitivesResult) -> dict:

@@ -36,7 +36,8 @@ contact                solref 2 ms, critically  the stiffest stable contact at t
                        0.1 mm
 friction               0.6 (sliding)           silicon on a smooth substrate; the robot holds on a
                                                15° slope and slides near 30° (tan⁻¹ 0.6 = 31°)
-solver                 Newton, 8 iterations    converges for 6–8 point contacts; cheap
+solver                 Newton, 8 iterations    enough for 6–8 point contacts (the stability sweeps
+                                               pass); cheap
 =====================  ======================  =====================================================
 
 Names of bodies, joints, actuators and sensors are in :mod:`hexlib.robot.constants`.
