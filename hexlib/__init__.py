@@ -9,6 +9,8 @@ authors' CPG of 12 coupled phase oscillators, and the Bayesian optimisers of the
     >>> trial.speed_m_s > 0
     True
     >>> trials = hexlib.evaluate_batch("ripple", [[30, 1.57, 1, 1], [40, 1.2, 0.8, 1]])
+    >>> hexlib.evaluate("tripod", profile="robot").profile   # the physical robot instead of the authors' experiment
+    'robot'
 
 Rendering is headless: unless the user chose a backend, ``MUJOCO_GL=egl`` is set before MuJoCo
 is imported (Mesa on the CPU, the vendor driver on a GPU).
@@ -21,11 +23,13 @@ if os.environ["MUJOCO_GL"] == "egl":
 
 from hexlib.budget import BUDGETS, Budget, resolve_budget  # noqa: E402
 from hexlib.gaits import ALL_GAITS, GAITS, NAMED_GAITS, default_params, param_bounds, param_names  # noqa: E402
+from hexlib.profiles import DEFAULT_PROFILE, PROFILES, Profile  # noqa: E402
 from hexlib.sim import Trial, evaluate, evaluate_batch  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "ALL_GAITS", "BUDGETS", "Budget", "GAITS", "NAMED_GAITS", "Trial", "default_params", "evaluate",
+    "ALL_GAITS", "BUDGETS", "Budget", "DEFAULT_PROFILE", "GAITS", "NAMED_GAITS", "PROFILES", "Profile", "Trial",
+    "default_params", "evaluate",
     "evaluate_batch", "param_bounds", "param_names", "resolve_budget", "__version__",
 ]

@@ -20,6 +20,7 @@ class Budget:
         name: "paper" or "smoke".
         video_seconds: length of rendered gait videos (s).
         video_fps: frame rate of rendered videos.
+        landscape_points: 00 — trials per sweep of the speed landscapes (over ω, then over X).
         n_initial: Sobol points before BO's model takes over (the paper's code: 10).
         walk_reps, walk_iters: 01 — BO repetitions per gait and evaluations per repetition.
         parego_reps, parego_iters: 02 — ParEGO repetitions per gait and evaluations each.
@@ -40,6 +41,7 @@ class Budget:
     name: str
     video_seconds: float
     video_fps: int
+    landscape_points: int
     n_initial: int
     walk_reps: int
     walk_iters: int
@@ -64,13 +66,13 @@ class Budget:
 BUDGETS: dict[str, Budget] = {
     # The paper: 20 x 50 per gait (Fig. 2), 50 ParEGO iterations per gait (Fig. 3, we repeat 5x);
     # free gaits: not stated (the original code allowed 1250), we use 3 x 300 (notebook 03 says why).
-    "paper": Budget("paper", video_seconds=2.0, video_fps=30, n_initial=10, walk_reps=20, walk_iters=50,
+    "paper": Budget("paper", video_seconds=2.0, video_fps=30, landscape_points=24, n_initial=10, walk_reps=20, walk_iters=50,
                     parego_reps=5, parego_iters=50, free_reps=3, free_iters=300,
                     incline_reps=10, incline_train_iters=50, incline_transfer_iters=30,
                     incline_angles_deg=tuple(float(a) for a in range(26)), incline_bo_angles_deg=(0.0, 7.0, 12.0, 20.0, 25.0),
                     curve_reps=10, curve_iters=250, curve_reach_samples=2048,
                     n_shooting=10_000, model_fit_points=600, n_mazes=20, plan_candidates=10_000),
-    "smoke": Budget("smoke", video_seconds=0.5, video_fps=15, n_initial=4, walk_reps=2, walk_iters=8,
+    "smoke": Budget("smoke", video_seconds=0.5, video_fps=15, landscape_points=6, n_initial=4, walk_reps=2, walk_iters=8,
                     parego_reps=1, parego_iters=8, free_reps=1, free_iters=10,
                     incline_reps=2, incline_train_iters=12, incline_transfer_iters=6,
                     incline_angles_deg=(0.0, 12.0, 20.0, 25.0), incline_bo_angles_deg=(12.0, 20.0),

@@ -1,7 +1,7 @@
 """Command line: ``python -m hexlib {evaluate,model-info,video,reproduce}``.
 
     python -m hexlib evaluate --gait tripod --params 30 1.5708 1 1 --json
-    python -m hexlib evaluate --gait tripod --incline 10 --duration 2
+    python -m hexlib evaluate --gait tripod --incline 10 --duration 2 --profile robot
     python -m hexlib model-info --json
     python -m hexlib video --gait ripple -o ripple.mp4
     python -m hexlib reproduce --budget smoke --only 00,01
@@ -16,6 +16,7 @@ import json
 import sys
 
 from hexlib.gaits import ALL_GAITS
+from hexlib.profiles import DEFAULT_PROFILE, PROFILES
 
 
 class _Parser(argparse.ArgumentParser):
@@ -53,6 +54,8 @@ def _trial_args(p: argparse.ArgumentParser, duration: float = 1.0) -> None:
                    help="parameter vector (ω X R_l R_r; free gait: ω X and six leg phases)")
     p.add_argument("--incline", type=float, default=None, metavar="DEG", help="incline (deg, 0–30)")
     p.add_argument("--duration", type=float, default=duration, metavar="S", help=f"walking time (s, default {duration:g})")
+    p.add_argument("--profile", default=DEFAULT_PROFILE, choices=tuple(PROFILES),
+                   help=f"simulator profile: the authors' experiment or the physical robot (default {DEFAULT_PROFILE})")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -68,8 +71,8 @@ def _evaluate(args) -> int:
     from hexlib.sim import evaluate
 
     trial = evaluate(args.gait, args.params, scene="incline" if args.incline is not None else "flat",
-                     duration=args.duration, incline_deg=args.incline)
-    metrics = trial.metrics()
+                     duration=args.duration, incline_deg=args.incline, profile=args.profile)
+    metrics = {**trial.metrics(), "divergence": trial.divergence, "profile": trial.profile}
     if args.json:
         print(json.dumps(metrics))
     else:
@@ -90,7 +93,7 @@ def _video(args) -> int:
     from hexlib.render import video
 
     path = video(args.output, args.gait, args.params, scene="incline" if args.incline is not None else "flat",
-                 duration=args.duration, fps=args.fps, incline_deg=args.incline)
+                 duration=args.duration, fps=args.fps, incline_deg=args.incline, profile=args.profile)
     print(path)
     return 0
 

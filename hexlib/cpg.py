@@ -19,10 +19,18 @@ we start there — where that long transient ends — and integrate on from it. 
 rise from zero through their 1 s transient. ``integrate(theta0=THETA0_GENERIC)`` starts from a
 generic state instead and shows the coupling pulling it into the pattern.
 
-The motor mapping is piecewise: each oscillator's output x + r cos θ is saturated at x ± r after
-scaling the cosine by √2, so a motor moves only while its phase is within π/4 of a zero crossing and
-holds its extreme otherwise. With X = π/2 exactly one motor of a leg moves at a time and the foot
-traces a rectangle (lift, swing forward, lower, push back) — the limits of the micro actuators.
+Two piecewise motor mappings model the limits of the micro actuators (a motor moves while the
+other of its leg holds an extreme); :mod:`hexlib.profiles` says which profile uses which:
+
+* :func:`saturated_shape` (the ``robot`` profile): each output x + r cos θ is saturated at x ± r after
+  scaling the cosine by √2, so a motor moves only while its phase is within π/4 of a zero crossing.
+  With X = π/2 exactly one motor of a leg moves at a time and the foot traces a rectangle.
+* :func:`encode_shape` (the ``authors`` profile): the authors' ``CpgController.encode()``, which picks
+  a quadrant from the signs of the two outputs' time derivatives.
+
+The authors' network differs in three numbers, all set by :class:`hexlib.profiles.Profile`: one Euler
+update per 50 ms (``update_dt_s``) held between updates (``hold``), amplitudes that start at their
+targets (``amplitude_from_rest=False``), and an effective coupling of 20 × 0.04 = 0.8 rad/s.
 """
 from __future__ import annotations
 
@@ -153,23 +161,62 @@ class CPGTrace:
         """(n, T, 12) raw oscillator outputs x + r cos θ."""
         return self.offset + self.amplitude * np.cos(self.theta)
 
-    @property
-    def motor_commands(self) -> np.ndarray:
-        """(n, T, 12) piecewise motor commands in [x − r, x + r] (normalised stroke units)."""
-        shaped = np.clip(SATURATION * np.cos(self.theta), -1.0, 1.0)
-        shaped *= self.amplitude
-        shaped += self.offset
-        return shaped
+    def commands(self, mapping: str = "saturated") -> np.ndarray:
+        """(n, T, 12) motor commands x + r·s in [x − r, x + r]: s from ``mapping`` ("saturated", "encode",
+        or "none" for the raw cos θ)."""
+        shapes = {"saturated": saturated_shape, "encode": lambda th: encode_shape(th, self.amplitude), "none": np.cos}
+        shape = shapes[mapping](self.theta)
+        shape *= self.amplitude
+        shape += self.offset
+        return shape
+
+
+def saturated_shape(theta: np.ndarray) -> np.ndarray:
+    """(…, 12) clip(√2 cos θ, −1, 1): each motor moves only within π/4 of its output's zero crossings."""
+    return np.clip(SATURATION * np.cos(theta), -1.0, 1.0)
+
+
+def encode_shape(theta: np.ndarray, amplitude: np.ndarray) -> np.ndarray:
+    """(…, 12) the authors' ``CpgController.encode()`` as a shape s, the command being x + r·s.
+
+    Per leg, from the signs of the outputs' time derivatives d/dt (x + r cos θ) ∝ −r sin θ
+    (``Oscillator.d_output``; "rising" means strictly positive, as ``np.sign(...) == 1``):
+
+    ============================  ====================  ======================
+    vertical v, horizontal h      vertical command      horizontal command
+    ============================  ====================  ======================
+    v rising, h rising            follows (cos θ_v)     follows (cos θ_h)
+    v falling, h rising           held at max (+1)      follows (cos θ_h)
+    v falling, h falling          held at max (+1)      held at max (+1)
+    v rising, h falling           follows (cos θ_v)     held at min (−1)
+    ============================  ====================  ======================
+
+    Args:
+        theta: (…, 12) phases, vertical oscillators first.
+        amplitude: (…, 12) amplitudes r (only their sign matters: r = 0 counts as not rising).
+
+    Returns:
+        (…, 12) shapes in [−1, 1].
+    """
+    rising = -amplitude * np.sin(theta) > 0
+    v_rise, h_rise = rising[..., :N_LEGS], rising[..., N_LEGS:]
+    cos = np.cos(theta)
+    out = np.empty_like(cos)
+    out[..., :N_LEGS] = np.where(v_rise, cos[..., :N_LEGS], 1.0)
+    out[..., N_LEGS:] = np.where(h_rise, cos[..., N_LEGS:], np.where(v_rise, -1.0, 1.0))
+    return out
 
 
 def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, sample_dt_s: float,
               update_dt_s: float = UPDATE_DT_S, transient_updates: int = TRANSIENT_UPDATES,
-              theta0: np.ndarray | None = None) -> CPGTrace:
+              theta0: np.ndarray | None = None, coupling: float = COUPLING, amplitude_from_rest: bool = True,
+              hold: bool = False, offset: float = 0.0) -> CPGTrace:
     """Integrate the CPG for a batch of parameter vectors.
 
-    The network is Euler-updated every ``update_dt_s``; the commands are sampled every
-    ``sample_dt_s`` (the physics step) with phases interpolated linearly between updates (exact
-    once the network is phase-locked, when every phase advances at ω) and amplitudes in closed form.
+    The network is Euler-updated every ``update_dt_s``. The commands are sampled every
+    ``sample_dt_s`` (the physics step): with ``hold`` each sample takes the state of the last update
+    (the authors' loop); otherwise the phases are interpolated linearly between updates (exact once
+    the network is phase-locked, when every phase advances at ω) and amplitudes are in closed form.
 
     Args:
         omega: (n,) frequency ω (rad/s).
@@ -181,6 +228,11 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
         update_dt_s: Euler step of the network (s).
         transient_updates: updates run and discarded first.
         theta0: (12,) or (n, 12) start phases; default the locked pattern (see the module docstring).
+        coupling: coupling weight w at unit amplitude (rad/s): the coupling term is w r_j sin(…).
+        amplitude_from_rest: amplitudes and offsets rise from zero by the critically damped law
+            (else they start at their targets, as the authors' oscillators do).
+        hold: sample-and-hold the updates instead of interpolating the phases.
+        offset: the oscillators' offset target x (same for all).
 
     Returns:
         The trace of the ``n_samples`` samples after the transient.
@@ -188,21 +240,50 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
     omega = np.asarray(omega, dtype=float)
     n = omega.shape[0]
     targets = amplitude_targets(np.asarray(amp_left, float), np.asarray(amp_right, float))
-    # Every amplitude follows the same law from rest, r_j(t) = R_j s(t): fold R_j into the weights,
+    leg_phases, phase_vh = np.asarray(leg_phases, float), np.asarray(phase_vh, float)
+    # Every amplitude follows the same law, r_j(t) = R_j s(t): fold w R_j into the weights,
     # A_ij = w_ij R_j e^{-i phi_ij}, so the coupling sum is s(t) Im(e^{-i theta_i} (A e^{i theta})_i).
-    a = _WEIGHTS[None] * targets[:, None, :] * np.exp(
-        -1j * phase_biases(np.asarray(leg_phases, float), np.asarray(phase_vh, float)))
+    a = (coupling / COUPLING) * _WEIGHTS[None] * targets[:, None, :] * np.exp(-1j * phase_biases(leg_phases, phase_vh))
 
     t_keep = sample_dt_s * np.arange(n_samples)
-    n_kept_updates = int(np.ceil(t_keep[-1] / update_dt_s)) + 2 if n_samples else 1
-    total = transient_updates + n_kept_updates
-    t_transient = transient_updates * update_dt_s
-    ramp_dt = update_dt_s * critically_damped(np.ones((1, 1)), update_dt_s * np.arange(total))[0, :, 0]
+    n_kept = int(np.ceil(t_keep[-1] / update_dt_s)) + 2 if n_samples else 1
+    total = transient_updates + n_kept
+    rise = _rise(update_dt_s * np.arange(total), amplitude_from_rest)
+    start = locked_phases(leg_phases, phase_vh) if theta0 is None else np.broadcast_to(theta0, (n, N_OSC))
+    kept = _phases(a, start, omega * update_dt_s, update_dt_s * rise, transient_updates, n_kept)
+    if hold:
+        idx = np.floor(t_keep / update_dt_s + 1e-9).astype(int)
+        theta_s = kept[:, idx]
+        level = rise[transient_updates + idx]
+    else:
+        theta_s = _interpolate(kept, update_dt_s, sample_dt_s, n_samples)
+        level = _rise(transient_updates * update_dt_s + t_keep, amplitude_from_rest)
+    amp = targets[:, None, :] * level[None, :, None]
+    return CPGTrace(t_s=t_keep, theta=theta_s, amplitude=amp, offset=offset * np.broadcast_to(level[None, :, None], amp.shape))
+
+
+def _rise(t: np.ndarray, from_rest: bool) -> np.ndarray:
+    """(T,) fraction of its target an amplitude has reached at times t: the law from rest, or 1."""
+    return critically_damped(np.ones((1, 1)), t)[0, :, 0] if from_rest else np.ones_like(t)
+
+
+def _phases(a: np.ndarray, start: np.ndarray, drive: np.ndarray, ramp_dt: np.ndarray, transient: int,
+            n_kept: int) -> np.ndarray:
+    """(n, n_kept, 12) phases at the updates after the transient (Euler, then extrapolated once locked).
+
+    Args:
+        a: (n, 12, 12) complex coupling matrices (weights × amplitude targets × e^{-i φ}).
+        start: (n, 12) phases at update 0.
+        drive: (n,) phase advance per update, ω dt (rad).
+        ramp_dt: (total,) dt × the amplitudes' rise at each update.
+        transient: updates discarded first.
+        n_kept: updates kept.
+    """
+    n, total = start.shape[0], transient + n_kept
     history = np.empty((total, n, N_OSC))
-    drive = omega[:, None] * update_dt_s
+    history[0] = start
     locked_at = np.full(n, total)
-    leg_phases, phase_vh = np.asarray(leg_phases, float), np.asarray(phase_vh, float)
-    history[0] = locked_phases(leg_phases, phase_vh) if theta0 is None else theta0
+    step = drive[:, None]
     for k in range(total):
         theta = history[k]
         e = np.exp(1j * theta)
@@ -212,13 +293,11 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
             if (locked_at < total).all():
                 break
         if k + 1 < total:
-            np.add(theta, drive + ramp_dt[k] * pull, out=history[k + 1])
+            np.add(theta, step + ramp_dt[k] * pull, out=history[k + 1])
     # Phase-locked: the coupling vanishes and every phase advances at ω from then on.
-    steps = np.arange(total)[:, None] - locked_at[None, :]
+    rows = np.arange(transient, total)
+    steps = rows[:, None] - locked_at[None, :]
     lock_phase = history[np.minimum(locked_at, k), np.arange(n)]
-    extrapolated = lock_phase[None] + np.maximum(steps, 0)[..., None] * drive[None]
-    history = np.where((steps > 0)[..., None], extrapolated, history)
-    kept = history[transient_updates:].transpose(1, 0, 2)
-    theta_s = _interpolate(kept, update_dt_s, sample_dt_s, n_samples)
-    amp = critically_damped(targets, t_transient + t_keep)
-    return CPGTrace(t_s=t_keep, theta=theta_s, amplitude=amp, offset=np.zeros_like(amp))
+    kept = np.where((steps > 0)[..., None], lock_phase[None] + np.maximum(steps, 0)[..., None] * step[None],
+                    history[transient:])
+    return kept.transpose(1, 0, 2)

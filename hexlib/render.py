@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from hexlib.gaits import check_gait, check_params, default_params
+from hexlib.profiles import Profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import Scene, as_scene, build_model
 from hexlib.sim import _check_duration, initial_state, trial_controls
@@ -57,8 +58,8 @@ def still(scene: "Scene | str" = "flat", view: str = "track", size=DEFAULT_SIZE,
 
 def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 1.0,
                  fps: int = 30, size=DEFAULT_SIZE, view: str = "track", distance: float | None = None,
-                 incline_deg: float | None = None) -> np.ndarray:
-    """Frames of a trial (settle and walk), one every 1/fps s of simulated time.
+                 incline_deg: float | None = None, profile: "Profile | str | None" = None) -> np.ndarray:
+    """Frames of a trial (settle and walk), one every 1/fps s of simulated time, under ``profile``.
 
     Returns:
         (F, H, W, 3) uint8 frames.
@@ -68,10 +69,11 @@ def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration
     if p.shape[0] != 1:
         raise ValueError(f"params must be one parameter vector for a video; got {p.shape[0]}")
     scene = as_scene(scene, incline_deg)
-    model = build_model(scene)
-    controls, _ = trial_controls(gait, p, model.opt.timestep, _check_duration(duration))
+    prof = resolve_profile(profile)
+    model = build_model(scene, prof.contact)
+    controls, _ = trial_controls(gait, p, model, _check_duration(duration), prof)
     data = mujoco.MjData(model)
-    mujoco.mj_setState(model, data, initial_state(model), mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     every = max(1, int(round(1.0 / (fps * model.opt.timestep))))
     frames = []
     with mujoco.Renderer(model, *size) as renderer:

@@ -7,10 +7,16 @@ A trial runs in three stages, all in one ``mujoco.rollout`` call per batch:
    neutral pose to the CPG's first command (``SETTLE_S``), so the walk starts without a jolt;
 3. *walk*: ``duration`` seconds of CPG commands; this is what the metrics measure.
 
+The *profile* (:mod:`hexlib.profiles`; default ``authors``) decides how the CPG becomes motor
+targets: its update rate and hold, the leg mapping, what R_l and R_r scale, and whether the targets
+pass through the authors' joint law before the MJCF's servos track them. All of it is computed in
+numpy before the rollout (the CPG has no sensory input), so a batch is still one rollout.
+
 Metrics are in the *start frame*: the robot's pose at the start of the walk, in the ground plane
-(on an incline x runs uphill along the slope). A simulation that diverges (NaN, MuJoCo's
-instability reset, the robot flipped or thrown off) is data: ``diverged=True`` with finite metrics
-measured up to the last sound sample, never an exception.
+(on an incline x runs uphill along the slope). A trial that ends early — the robot falls (its chassis
+touches the ground), flips or is thrown off, or the simulation diverges (NaN, MuJoCo's instability
+reset) — is data: ``diverged=True`` with finite metrics measured up to the last sound sample, never an
+exception.
 """
 from __future__ import annotations
 
@@ -23,6 +29,7 @@ from mujoco import rollout
 
 from hexlib import cpg
 from hexlib.gaits import check_gait, check_params, default_params, leg_phases_and_amps
+from hexlib.profiles import Profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import Scene, as_scene, build_model
 
@@ -49,8 +56,10 @@ class Trial:
         energy_j: mechanical energy of the motors, ∫ Σ|τ·q̇| dt over the walk (J).
         diverged: the trial ended early: see ``divergence``.
         divergence: why — "" (it did not), "nonfinite" (NaN or inf), "reset" (MuJoCo's
-            instability reset), "flipped" (upside down) or "thrown" (chassis far above the ground).
+            instability reset), "fell" (the chassis touched the ground), "flipped" (upside down) or
+            "thrown" (chassis far above the ground).
         max_penetration_m: deepest foot penetration into the ground during the walk (m).
+        profile: name of the simulator profile that ran it (:mod:`hexlib.profiles`).
         t_s: (T,) trajectory sample times since the start of the walk (s), at ``TRAJECTORY_HZ``.
         x_m, y_m: (T,) chassis position in the start frame (m).
         yaw_rad: (T,) chassis yaw in the start frame (rad, unwrapped).
@@ -65,6 +74,7 @@ class Trial:
     diverged: bool
     divergence: str
     max_penetration_m: float
+    profile: str
     t_s: np.ndarray = field(repr=False)
     x_m: np.ndarray = field(repr=False)
     y_m: np.ndarray = field(repr=False)
@@ -80,7 +90,7 @@ class Trial:
 
 
 def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 1.0,
-             incline_deg: float | None = None) -> Trial:
+             incline_deg: float | None = None, profile: "Profile | str | None" = None) -> Trial:
     """Run one trial.
 
     Args:
@@ -89,6 +99,7 @@ def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: fl
         scene: "flat", "incline", "maze" or a :class:`~hexlib.robot.scene.Scene`.
         duration: measured walking time (s).
         incline_deg: slope for ``scene="incline"`` (deg, 0–30).
+        profile: "authors" (default), "robot" or a :class:`~hexlib.profiles.Profile`.
 
     Returns:
         The trial's :class:`Trial`; identical, bit for bit, to its entry in ``evaluate_batch``.
@@ -96,55 +107,132 @@ def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: fl
     p = default_params(check_gait(gait)) if params is None else np.asarray(params, dtype=float)
     if p.ndim != 1:
         raise ValueError(f"params must be one parameter vector (1-D); got shape {p.shape}")
-    return _run(gait, check_params(gait, p), as_scene(scene, incline_deg), _check_duration(duration), 1)[0]
+    return _run(gait, check_params(gait, p), as_scene(scene, incline_deg), _check_duration(duration),
+                resolve_profile(profile), 1)[0]
 
 
 def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: float = 1.0,
-                   incline_deg: float | None = None, n_threads: int | None = None) -> list[Trial]:
+                   incline_deg: float | None = None, n_threads: int | None = None,
+                   profile: "Profile | str | None" = None) -> list[Trial]:
     """Run many trials at once with ``mujoco.rollout`` on several threads.
 
     Args:
         gait: as :func:`evaluate`.
         params: (n, d) parameter vectors.
-        scene, duration, incline_deg: as :func:`evaluate`.
+        scene, duration, incline_deg, profile: as :func:`evaluate`.
         n_threads: worker threads (default: all cores).
 
     Returns:
         n trials, each identical to :func:`evaluate` of the same vector.
     """
     check_gait(gait)
-    return _run(gait, check_params(gait, params), as_scene(scene, incline_deg), _check_duration(duration), n_threads)
+    return _run(gait, check_params(gait, params), as_scene(scene, incline_deg), _check_duration(duration),
+                resolve_profile(profile), n_threads)
 
 
-def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, n_threads: int | None) -> list[Trial]:
+def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, profile: Profile,
+         n_threads: int | None) -> list[Trial]:
     """Trials of validated inputs: controls, one rollout, metrics."""
-    model = build_model(scene)
-    controls, n_settle = trial_controls(gait, params, model.opt.timestep, duration)
-    states, sensors = _rollout(model, controls, n_threads)
-    return [_measure(scene, model, s, y, n_settle) for s, y in zip(states, sensors)]
+    model = build_model(scene, profile.contact)
+    controls, n_settle = trial_controls(gait, params, model, duration, profile)
+    states, sensors = _rollout(model, controls, n_threads, profile)
+    return [_measure(scene, model, s, y, n_settle, profile.name) for s, y in zip(states, sensors)]
 
 
-def trial_controls(gait: str, params: np.ndarray, timestep_s: float, duration: float) -> tuple[np.ndarray, int]:
-    """Motor targets of whole trials (settle + walk).
+def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: float,
+                   profile: "Profile | str | None" = None, mapping: str | None = None) -> np.ndarray:
+    """The CPG's motor targets of a walk, in stroke units (−1 … 1 is a motor's whole stroke).
+
+    What the profile commands before any joint law: the CPG (update rate, hold, amplitudes), the leg
+    mapping, and R_l / R_r as multipliers or amplitudes. Positive is lift (vertical) and forward
+    (horizontal) of the foot relative to the chassis.
 
     Args:
         gait: a gait name.
         params: (n, d) validated parameter vectors.
-        timestep_s: physics step (s).
+        n_samples: samples of the walk.
+        sample_dt_s: sample interval (s).
+        profile: as :func:`evaluate`.
+        mapping: override the profile's leg mapping ("none": the raw oscillator outputs, for plots).
+
+    Returns:
+        (n, T, 12) targets, vertical motors first.
+    """
+    prof = resolve_profile(profile)
+    per_update = prof.cpg_dt_s / sample_dt_s
+    m = int(round(per_update))
+    if prof.hold and m > 1 and abs(per_update - m) < 1e-9:
+        # Held commands change only at the updates: map them there, then repeat each to the samples.
+        held = joint_commands(gait, params, -(-n_samples // m), prof.cpg_dt_s, prof, mapping)
+        return np.repeat(held, m, axis=1)[:, :n_samples]
+    omega, phase_vh, phases, amp_l, amp_r = leg_phases_and_amps(gait, params)
+    multiplier = prof.amplitude == "multiplier"
+    ones = np.ones_like(amp_l)
+    encode = prof.mapping == "encode"
+    trace = cpg.integrate(omega, phase_vh, phases, ones if multiplier else amp_l, ones if multiplier else amp_r,
+                          n_samples=n_samples, sample_dt_s=sample_dt_s, update_dt_s=prof.cpg_dt_s,
+                          transient_updates=prof.transient_updates, coupling=prof.coupling,
+                          amplitude_from_rest=prof.amplitude_from_rest, hold=prof.hold,
+                          offset=1.0 if encode else 0.0)
+    out = trace.commands(mapping or prof.mapping)
+    if multiplier:
+        out *= cpg.amplitude_targets(amp_l, amp_r)[:, None, :]
+    if encode:
+        # The authors' command x + r·s spans [0, 2] (in units of their r = 0.04) from the scene's rest
+        # pose, and is applied negated (walker.py: setPos(-dist * bias)): zero is the rest pose, at the
+        # top-front of the stroke; the held maximum is the foot down and back, the stance.
+        np.subtract(1.0, out, out=out)
+    return out
+
+
+def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duration: float,
+                   profile: "Profile | str | None" = None) -> tuple[np.ndarray, int]:
+    """Motor targets of whole trials (settle + walk), as the rollout takes them.
+
+    Args:
+        gait: a gait name.
+        params: (n, d) validated parameter vectors.
+        model: the compiled model (its physics step).
         duration: walking time (s).
+        profile: as :func:`evaluate`.
 
     Returns:
         controls (n, T, 12) in joint units (m), and the number of settle steps at their start.
     """
-    n_settle = int(round(SETTLE_S / timestep_s))
-    n_walk = int(round(duration / timestep_s))
-    trace = cpg.integrate(*leg_phases_and_amps(gait, params), n_samples=n_walk, sample_dt_s=timestep_s)
-    controls = np.empty((params.shape[0], n_settle + n_walk, len(_STROKES)))
-    np.multiply(trace.motor_commands, _STROKES, out=controls[:, n_settle:])
-    ramp = np.linspace(0.0, 1.0, n_settle, endpoint=False)
-    ramp = ramp * ramp * (3.0 - 2.0 * ramp)  # smoothstep: no jerk at either end
-    np.multiply(ramp[None, :, None], controls[:, n_settle:n_settle + 1, :], out=controls[:, :n_settle])
-    return controls, n_settle
+    prof = resolve_profile(profile)
+    dt = model.opt.timestep
+    n_settle = int(round(SETTLE_S / dt))
+    n_walk = int(round(duration / dt))
+    walk = joint_commands(gait, params, n_walk, dt, prof)
+    rest = rest_command(prof)
+    target = np.empty((params.shape[0], n_settle + n_walk, len(_STROKES)))
+    target[:, n_settle:] = walk
+    if prof.joint_law is None:
+        # The servos track whatever they are given: ramp smoothly from the rest pose to the first command.
+        ramp = np.linspace(0.0, 1.0, n_settle, endpoint=False)
+        ramp = ramp * ramp * (3.0 - 2.0 * ramp)  # smoothstep: no jerk at either end
+        target[:, :n_settle] = rest + ramp[None, :, None] * (walk[:, :1] - rest)
+    else:
+        # As when the authors' simulation started: the first command is set and the joints move there
+        # from the rest pose under the law. The MJCF's servos track the law's path ~2 ms behind
+        # ((kv + damping) / kp), as V-REP's motor tracked its velocity target at Bullet's 5 ms step.
+        law, first = prof.joint_law, walk[:, 0]
+        hold = max(1, int(round(prof.cpg_dt_s / dt))) if prof.hold else 1
+        target[:, :n_settle] = law.follow(np.repeat(walk[:, :1], n_settle, axis=1), dt,
+                                          start=np.full(first.shape, rest), hold_steps=n_settle)
+        settled = first - law.error_after(first - rest, n_settle * dt)
+        target[:, n_settle:] = law.follow(walk, dt, start=settled, hold_steps=hold)
+    target *= _STROKES
+    return target, n_settle
+
+
+def rest_command(profile: "Profile | str | None" = None) -> float:
+    """Where the joints sit at rest (stroke units): the mapping's zero command.
+
+    The authors' command is zero at the scene's rest pose, the top-front end of the stroke (+1); the
+    saturated mapping is centred on the neutral pose (0).
+    """
+    return 1.0 if resolve_profile(profile).mapping == "encode" else 0.0
 
 
 _STROKES = np.array([VERTICAL_STROKE_M] * 6 + [HORIZONTAL_STROKE_M] * 6)
@@ -158,19 +246,30 @@ def _check_duration(duration) -> float:
     return d
 
 
-def initial_state(model: mujoco.MjModel) -> np.ndarray:
-    """(nstate,) the full physics state of the robot at rest at the start pose (cached per model)."""
-    key = id(model)
+def initial_state(model: mujoco.MjModel, profile: "Profile | str | None" = None) -> np.ndarray:
+    """(nstate,) the full physics state of the robot at rest on the ground in the profile's rest pose.
+
+    The joints sit at :func:`rest_command` (the authors' robot starts crouched, its feet at the top-front
+    end of their strokes; the physical robot in its neutral pose), and the chassis stands on its feet.
+    Cached per model and rest pose.
+    """
+    key = (id(model), rest_command(profile))
     if key not in _INITIAL:
-        _INITIAL[key] = _initial_state(model)
+        _INITIAL[key] = _initial_state(model, key[1])
     return _INITIAL[key]
 
 
-_INITIAL: dict[int, np.ndarray] = {}
+_INITIAL: dict[tuple[int, float], np.ndarray] = {}
 
 
-def _initial_state(model: mujoco.MjModel) -> np.ndarray:
+def _initial_state(model: mujoco.MjModel, rest: float) -> np.ndarray:
     data = mujoco.MjData(model)
+    for k in range(model.nu):
+        data.qpos[model.jnt_qposadr[model.actuator_trnid[k, 0]]] = rest * _STROKES[k]
+    # Lifting the feet by rest × the vertical stroke lowers the chassis as much along its up axis.
+    up = np.empty(9)
+    mujoco.mju_quat2Mat(up, data.qpos[3:7])
+    data.qpos[:3] -= rest * VERTICAL_STROKE_M * up.reshape(3, 3)[:, 2]
     mujoco.mj_forward(model, data)
     state = np.empty(mujoco.mj_stateSize(model, _STATE))
     mujoco.mj_getState(model, data, state, _STATE)
@@ -180,20 +279,20 @@ def _initial_state(model: mujoco.MjModel) -> np.ndarray:
 _DATA: dict[tuple[int, int], list[mujoco.MjData]] = {}
 
 
-def _rollout(model, controls, n_threads):
+def _rollout(model, controls, n_threads, profile: "Profile | str | None" = None):
     n = controls.shape[0]
     n_threads = max(1, min(n, n_threads or os.cpu_count() or 1))
     key = (id(model), n_threads)
     if key not in _DATA:
         _DATA[key] = [mujoco.MjData(model) for _ in range(n_threads)]
-    state0 = np.tile(initial_state(model), (n, 1))
+    state0 = np.tile(initial_state(model, profile), (n, 1))
     datas = _DATA[key] if n_threads > 1 else _DATA[key][0]
     return rollout.rollout(model, datas, state0, controls, chunk_size=1 if n_threads > 1 else None)
 
 
 
 
-def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle: int) -> Trial:
+def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle: int, profile: str) -> Trial:
     dt = model.opt.timestep
     rot_g = scene.ground_rotation
     normal = rot_g[:, 2]
@@ -204,10 +303,11 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     checks = (
         ("nonfinite", np.isfinite(state[start:] @ np.ones(state.shape[1]) + sens[start:] @ np.ones(sens.shape[1]))),
         ("reset", np.diff(time[start - 1:]) > 0),
+        ("fell", sens[start:, C.SENSOR_BELLY.start] == 0),
         ("flipped", sens[start:, C.SENSOR_ZAXIS] @ normal > 0.0),
         ("thrown", height[start:] < FLY_HEIGHT_M),
     )
-    sound = checks[0][1] & checks[1][1] & checks[2][1] & checks[3][1]
+    sound = np.logical_and.reduce([ok for _, ok in checks])
     bad = np.flatnonzero(~sound)
     diverged = bool(bad.size)
     divergence = next(name for name, ok in checks if not ok[bad[0]]) if diverged else ""
@@ -233,7 +333,7 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     return Trial(
         speed_m_s=_finite(x[-1] / duration), drift_m=_finite(y[-1]), dx_m=_finite(x[-1]), dy_m=_finite(y[-1]),
         heading_change_rad=_finite(yaw[-1]), energy_j=_finite(energy), diverged=diverged, divergence=divergence,
-        max_penetration_m=max(0.0, _finite(depth)),
+        max_penetration_m=max(0.0, _finite(depth)), profile=profile,
         t_s=(samples - start) * dt, x_m=x, y_m=y, yaw_rad=yaw,
     )
 

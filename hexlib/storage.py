@@ -6,6 +6,8 @@ renamed into place, so a kill at any moment leaves either the old file or the ne
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import os
 import subprocess
@@ -117,6 +119,25 @@ def git_commit() -> str:
         return head + ("-dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """A hash of the code that computes results: hexlib's source and model files, and ``environment.lock``.
+
+    A result file written by other code (another simulator model, optimiser, or set of pinned
+    packages) carries another fingerprint and is recomputed rather than reused.
+
+    Returns:
+        16 hex digits of a SHA-256 over the files' paths and contents.
+    """
+    package = Path(__file__).resolve().parent
+    files = sorted(p for p in package.rglob("*") if p.suffix in (".py", ".xml") and "__pycache__" not in p.parts)
+    lock = package.parent / "environment.lock"
+    digest = hashlib.sha256()
+    for path in files + ([lock] if lock.exists() else []):
+        digest.update(path.relative_to(package.parent).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def provenance(**extra) -> dict:

@@ -6,13 +6,23 @@ import pytest
 
 from hexlib.cli import main
 
-KEYS = {"speed_m_s", "drift_m", "dx_m", "dy_m", "heading_change_rad", "energy_j", "diverged"}
+KEYS = {"speed_m_s", "drift_m", "dx_m", "dy_m", "heading_change_rad", "energy_j", "diverged", "divergence", "profile"}
 
 
 def test_evaluate_prints_the_trials_metrics_as_json(capsys):
     assert main(["evaluate", "--gait", "tripod", "--params", "30", "1.5708", "1", "1", "--duration", "0.5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == KEYS and out["speed_m_s"] > 0 and out["diverged"] is False
+
+
+def test_evaluate_runs_the_authors_profile_unless_told_otherwise(capsys):
+    assert main(["evaluate", "--gait", "tripod", "--duration", "0.2", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["profile"] == "authors"
+    assert main(["evaluate", "--gait", "tripod", "--duration", "0.2", "--json", "--profile", "robot"]) == 0
+    assert json.loads(capsys.readouterr().out)["profile"] == "robot"
+    with pytest.raises(SystemExit) as stop:
+        main(["evaluate", "--gait", "tripod", "--profile", "vrep"])
+    assert stop.value.code == 2 and "invalid choice: 'vrep'" in capsys.readouterr().err
 
 
 def test_evaluate_on_an_incline(capsys):

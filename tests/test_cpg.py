@@ -26,7 +26,7 @@ def _wrap(a):
 def test_steady_state_leg_phases_match_the_gait_table(gait, theta0):
     omega = GAITS[gait].omega_rad_s
     trace = _trace(gait, theta0=theta0)  # from a generic start, the coupling locks it within the transient
-    commands = trace.motor_commands[0]
+    commands = trace.commands()[0]
     # Measured from the motor commands themselves, over whole periods of the steady state.
     n = int(round(2 * np.pi / omega * np.floor(omega * 1.0 / (2 * np.pi)) / DT))
     phase = _signal_phase(commands[:n], omega, trace.t_s[:n])
@@ -61,14 +61,14 @@ def test_amplitudes_follow_the_critically_damped_law():
 
 def test_left_and_right_amplitudes_scale_their_sides():
     trace = _trace("tripod", [30.0, np.pi / 2, 0.5, 1.0])
-    peak = np.abs(trace.motor_commands[0]).max(axis=0)
+    peak = np.abs(trace.commands()[0]).max(axis=0)
     np.testing.assert_allclose(peak[[0, 1, 2, 6, 7, 8]], 0.5, atol=1e-3)   # left legs
     np.testing.assert_allclose(peak[[3, 4, 5, 9, 10, 11]], 1.0, atol=1e-3)  # right legs
 
 
 def test_with_x_half_pi_only_one_motor_of_a_leg_moves_at_a_time():
     trace = _trace("tripod")
-    step = np.abs(np.diff(trace.motor_commands[0], axis=0))
+    step = np.abs(np.diff(trace.commands()[0], axis=0))
     moving = step > 1e-3 * step.max()  # ignores the last 0.05% of the amplitude's rise
     both = (moving[:, :6] & moving[:, 6:]).sum(axis=0)
     handovers = 4 * np.ceil(GAITS["tripod"].omega_rad_s * 1.0 / (2 * np.pi))  # 4 per cycle

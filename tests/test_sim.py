@@ -6,7 +6,8 @@ from scipy.stats import qmc
 
 import hexlib
 from hexlib import sim
-from hexlib.gaits import ALL_GAITS, param_bounds
+from hexlib.gaits import ALL_GAITS, GAITS, NAMED_GAITS, param_bounds
+from hexlib.profiles import LEGACY_CONTACT, PROFILES
 from hexlib.robot import Scene, build_model
 from hexlib.robot import constants as C
 from hexlib.robot.scene import as_scene
@@ -23,10 +24,11 @@ def _same(a: sim.Trial, b: sim.Trial) -> bool:
     return all(np.array_equal(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
 
 
-def test_the_tripod_walks_forward_at_its_defaults():
-    t = hexlib.evaluate("tripod")
+@pytest.mark.parametrize("profile, body_lengths_s", [("authors", 0.1), ("robot", 0.2)])
+def test_the_tripod_walks_forward_at_its_defaults(profile, body_lengths_s):
+    t = hexlib.evaluate("tripod", profile=profile)
     assert not t.diverged
-    assert t.speed_m_s >= 0.2 * BODY_LENGTH_M
+    assert t.speed_m_s >= body_lengths_s * BODY_LENGTH_M
     assert abs(t.drift_m) < 0.05 * abs(t.dx_m)
     assert abs(t.heading_change_rad) < np.radians(3)
 
@@ -42,29 +44,54 @@ def test_a_trial_reports_every_metric_in_si_units():
     assert set(t.metrics()) == {"speed_m_s", "drift_m", "dx_m", "dy_m", "heading_change_rad", "energy_j", "diverged"}
 
 
-def test_turning_one_side_down_turns_the_robot():
-    left_weak = hexlib.evaluate("tripod", [30, np.pi / 2, 0.3, 1.0])
-    right_weak = hexlib.evaluate("tripod", [30, np.pi / 2, 1.0, 0.3])
+@pytest.mark.parametrize("profile", PROFILES)
+def test_turning_one_side_down_turns_the_robot(profile):
+    left_weak = hexlib.evaluate("tripod", [30, np.pi / 2, 0.3, 1.0], profile=profile)
+    right_weak = hexlib.evaluate("tripod", [30, np.pi / 2, 1.0, 0.3], profile=profile)
     assert left_weak.heading_change_rad > 0.05 and right_weak.heading_change_rad < -0.05  # turns toward the weak side
 
 
-def test_x_sets_the_walking_direction():
-    assert hexlib.evaluate("tripod", [30, -np.pi / 2, 1, 1]).speed_m_s < 0 < hexlib.evaluate("tripod").speed_m_s
+@pytest.mark.parametrize("profile", PROFILES)
+def test_x_sets_the_walking_direction(profile):
+    back, forth = (hexlib.evaluate("tripod", [30, x, 1, 1], profile=profile).speed_m_s for x in (-np.pi / 2, np.pi / 2))
+    assert back < 0 < forth
 
 
-@pytest.mark.parametrize("scene", [Scene("flat"), Scene("incline", 15.0)], ids=["flat", "incline15"])
+#: Falls allowed per 256 random parameter vectors: none on flat ground or 15°; on 25° a random gait may
+#: lift the legs that hold the robot against the slope, and it tips over — physics, reported as data.
+FALLS_ALLOWED = {0.0: 0, 15.0: 3, 25.0: 256}
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("scene", [Scene("flat"), Scene("incline", 15.0), Scene("incline", 25.0)],
+                         ids=["flat", "incline15", "incline25"])
 @pytest.mark.parametrize("gait", ALL_GAITS)
-def test_stable_for_every_parameter_vector_in_the_bounds(gait, scene):
-    trials = hexlib.evaluate_batch(gait, _sobol(gait, 256, seed=1), scene=scene)
-    # Numerically sound: no NaN, no instability reset, never thrown off. (A gait may still tip the
-    # robot over on a slope: that is physics, reported as divergence "flipped".)
-    assert {t.divergence for t in trials} <= {"", "flipped"}
-    assert sum(t.divergence == "flipped" for t in trials) <= (0 if scene.kind == "flat" else 3)
+def test_stable_for_every_parameter_vector_in_the_bounds(gait, scene, profile):
+    trials = hexlib.evaluate_batch(gait, _sobol(gait, 256, seed=1), scene=scene, profile=profile)
+    # Numerically sound: no NaN, no instability reset, never thrown off.
+    assert {t.divergence for t in trials} <= {"", "fell", "flipped"}
+    assert sum(t.diverged for t in trials) <= FALLS_ALLOWED[scene.incline_deg]
     depth = np.array([t.max_penetration_m for t in trials])
     assert depth.max() < 0.1 * C.LEG_LENGTH_M
     for t in trials:
         assert np.isfinite([t.x_m, t.y_m, t.yaw_rad]).all()
         assert np.abs(t.x_m).max() < 0.05 and np.abs(t.y_m).max() < 0.05  # < 5 cm in 1 s: not thrown
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("angle", [0.0, 5.0, 15.0, 20.0, 25.0])
+def test_a_standing_robot_holds_on_a_slope(angle, profile):
+    scene = Scene("incline", angle) if angle else Scene("flat")
+    for gait in NAMED_GAITS:  # R = 0: the motors hold the rest pose
+        t = hexlib.evaluate(gait, [GAITS[gait].omega_rad_s, GAITS[gait].phase_vh_rad, 0.0, 0.0], scene=scene,
+                            profile=profile)
+        assert np.hypot(t.dx_m, t.dy_m) < 2e-5, (gait, np.hypot(t.dx_m, t.dy_m))  # < 0.02 mm in 1 s
+
+
+def test_the_old_contact_let_the_robot_creep_downhill():
+    legacy = PROFILES["robot"].replace(contact=LEGACY_CONTACT)
+    t = hexlib.evaluate("tripod", [30, np.pi / 2, 0.0, 0.0], scene=Scene("incline", 25.0), profile=legacy)
+    assert -t.dx_m > 1e-3  # millimetres in a second: what the new contact removes
 
 
 def test_batch_equals_single_bit_for_bit_in_any_thread_count():
@@ -83,23 +110,24 @@ def test_same_inputs_same_results():
     assert _same(a, b)
 
 
-def test_a_steep_slope_can_flip_the_robot_and_that_is_data():
+def test_a_steep_slope_can_topple_the_robot_and_that_is_data():
     trials = hexlib.evaluate_batch("free", _sobol("free", 32, seed=2), scene="incline", incline_deg=30.0)
-    flipped = [t for t in trials if t.diverged]
-    assert flipped, "expected some trials to flip on a 30 degree slope"
-    assert {t.divergence for t in flipped} == {"flipped"}
-    for t in flipped:
+    fallen = [t for t in trials if t.diverged]
+    assert fallen, "expected some trials to topple on a 30 degree slope"
+    assert {t.divergence for t in fallen} <= {"fell", "flipped"}
+    for t in fallen:
         assert np.isfinite(list(t.metrics().values())).all()
+        assert t.t_s[-1] < 1.0  # measured up to the fall
 
 
 def test_a_nan_state_is_flagged_and_metrics_stay_finite():
     model = build_model("flat")
     params = np.array([hexlib.default_params("tripod")])
-    controls, n_settle = sim.trial_controls("tripod", params, model.opt.timestep, 0.5)
+    controls, n_settle = sim.trial_controls("tripod", params, model, 0.5)
     states, sensors = sim._rollout(model, controls, 1)
     state, sens = states[0].copy(), sensors[0].copy()
     state[n_settle + 200:, 1] = np.nan
-    t = sim._measure(as_scene("flat"), model, state, sens, n_settle)
+    t = sim._measure(as_scene("flat"), model, state, sens, n_settle, "authors")
     assert t.diverged and t.divergence == "nonfinite"
     assert np.isfinite(list(t.metrics().values())).all()
     assert t.t_s[-1] == pytest.approx(0.199, abs=0.002)  # measured up to the last sound sample

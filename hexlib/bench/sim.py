@@ -1,6 +1,7 @@
 """Simulator benchmark: ``python -m hexlib.bench sim``.
 
-Prints, for the robot on flat ground, in one run and side by side:
+Prints, for the robot on flat ground under each simulator profile (``authors`` and ``robot``), in
+one run and side by side:
 
 * raw stepping — ``mujoco.rollout`` of the same model with the same controls on one thread (the
   limit for this model: no CPG, no metrics);
@@ -24,6 +25,7 @@ from scipy.stats import qmc
 from tqdm.auto import tqdm
 
 from hexlib.gaits import check_params, default_params, param_bounds
+from hexlib.profiles import PROFILES, resolve_profile
 from hexlib.robot.scene import build_model
 from hexlib.sim import evaluate, evaluate_batch, initial_state, trial_controls
 
@@ -34,12 +36,14 @@ def _timed(fn) -> float:
     return time.perf_counter() - start
 
 
-def run(repeats: int = 30, batch: int = 64, gait: str = "tripod", duration: float = 1.0) -> dict:
-    """Measure; returns wall times (s) per call and the step counts."""
-    model = build_model("flat")
+def run(repeats: int = 30, batch: int = 64, gait: str = "tripod", duration: float = 1.0,
+        profile: str = "authors") -> dict:
+    """Measure one profile; returns wall times (s) per call and the step counts."""
+    prof = resolve_profile(profile)
+    model = build_model("flat", prof.contact)
     params = check_params(gait, default_params(gait))
-    controls, _ = trial_controls(gait, params, model.opt.timestep, duration)
-    state0 = initial_state(model)[None]
+    controls, _ = trial_controls(gait, params, model, duration, prof)
+    state0 = initial_state(model, prof)[None]
     data = mujoco.MjData(model)
     bounds = param_bounds(gait)
     sobol = qmc.scale(qmc.Sobol(len(bounds), seed=0).random(batch), bounds[:, 0], bounds[:, 1])
@@ -47,21 +51,22 @@ def run(repeats: int = 30, batch: int = 64, gait: str = "tripod", duration: floa
 
     contenders = {
         "raw": lambda: rollout.rollout(model, data, state0, controls),
-        "single": lambda: evaluate(gait, params[0], duration=duration),
+        "single": lambda: evaluate(gait, params[0], duration=duration, profile=prof),
     }
     times = {k: [] for k in contenders}
     for fn in contenders.values():  # warm up caches, thread pools and compiled models
         fn()
-    for _ in tqdm(range(repeats), desc="single trials", leave=False):
+    for _ in tqdm(range(repeats), desc=f"{prof.name}: single trials", leave=False):
         for name, fn in contenders.items():
             times[name].append(_timed(fn))
     batch_times = {"batch_1": [], "batch_all": []}
-    for _ in tqdm(range(max(3, repeats // 10)), desc="batches", leave=False):
-        batch_times["batch_1"].append(_timed(lambda: evaluate_batch(gait, sobol, duration=duration, n_threads=1)))
-        batch_times["batch_all"].append(_timed(lambda: evaluate_batch(gait, sobol, duration=duration)))
+    for _ in tqdm(range(max(3, repeats // 10)), desc=f"{prof.name}: batches", leave=False):
+        batch_times["batch_1"].append(_timed(lambda: evaluate_batch(gait, sobol, duration=duration, n_threads=1,
+                                                                    profile=prof)))
+        batch_times["batch_all"].append(_timed(lambda: evaluate_batch(gait, sobol, duration=duration, profile=prof)))
     steps = controls.shape[1]
     return {
-        "steps_per_trial": steps, "sim_s_per_trial": steps * model.opt.timestep, "batch": batch,
+        "profile": prof.name, "steps_per_trial": steps, "sim_s_per_trial": steps * model.opt.timestep, "batch": batch,
         "n_cores": n_cores, **{k: float(np.median(v)) for k, v in times.items()},
         **{k: float(np.median(v)) / batch for k, v in batch_times.items()},
     }
@@ -76,7 +81,7 @@ def report(r: dict) -> str:
         (f"evaluate_batch, 1 thread ({r['batch']} trials)", r["batch_1"]),
         (f"evaluate_batch, {r['n_cores']} threads ({r['batch']} trials)", r["batch_all"]),
     ]
-    lines = [f"flat ground, tripod, {sim_s:.2f} s simulated per trial ({steps} steps of "
+    lines = [f"profile {r['profile']}: flat ground, tripod, {sim_s:.2f} s simulated per trial ({steps} steps of "
              f"{1000 * sim_s / steps:.1f} ms: 0.1 s settle + walk)", "",
              f"{'':44s} {'ms/trial':>9s} {'steps/s':>10s} {'x real time':>12s}"]
     for name, t in rows:
@@ -92,6 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m hexlib.bench sim", description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=30, help="timed repeats of each single trial (default 30)")
     p.add_argument("--batch", type=int, default=64, help="trials per batch (default 64)")
+    p.add_argument("--profile", default="all", choices=("all", *PROFILES), help="profile(s) to measure (default all)")
     args = p.parse_args(argv)
-    print(report(run(repeats=args.repeats, batch=args.batch)))
+    names = tuple(PROFILES) if args.profile == "all" else (args.profile,)
+    print("\n\n".join(report(run(repeats=args.repeats, batch=args.batch, profile=name)) for name in names))
     return 0

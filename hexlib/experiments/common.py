@@ -33,7 +33,7 @@ from tqdm.auto import tqdm
 import hexlib
 from hexlib.budget import Budget
 from hexlib.robot.scene import DATA_DIR
-from hexlib.storage import ResultFileError, load_npz, provenance, save_json, save_npz
+from hexlib.storage import ResultFileError, code_fingerprint, load_npz, provenance, save_json, save_npz
 
 BUILD_DIR = DATA_DIR.parent / "build"
 #: A Dask scheduler address here sends every experiment's tasks to that cluster (joblib's dask backend).
@@ -88,7 +88,7 @@ def task_seed(seed: int, key: str) -> int:
 
 def _expected_meta(name: str, key: str, budget: Budget, seed: int, config: dict) -> dict:
     return {"experiment": name, "key": key, "budget": budget.name, "seed": int(seed), "config": config,
-            "hexlib": hexlib.__version__}
+            "hexlib": hexlib.__version__, "code": code_fingerprint()}
 
 
 def _load_if_current(path: Path, expected: dict) -> dict | None:

@@ -32,6 +32,7 @@ from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.planning import Library, chain, distance_field, plan
 from hexlib.primitives import sobol_candidates
+from hexlib.profiles import Profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import DEFAULT_MAZE, Scene, build_model, load_maze
 from hexlib.sim import initial_state, trial_controls
@@ -100,15 +101,16 @@ class Walk:
 
 
 def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render_fps: int | None = None,
-         size=(360, 480)) -> Walk:
+         size=(360, 480), profile: "Profile | str | None" = None) -> Walk:
     """Walk primitives one after another; ``choose_next(k, pose)`` returns the next θ or None to stop.
 
     Commands are continuous: the first primitive starts with the usual settle ramp, and each later
     one blends from the previous command over its first ``BLEND_S`` seconds.
     """
-    model = build_model(scene)
+    prof = resolve_profile(profile)
+    model = build_model(scene, prof.contact)
     data = mujoco.MjData(model)
-    mujoco.mj_setState(model, data, initial_state(model), mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     mujoco.mj_forward(model, data)
     walls = {g for g in range(model.ngeom) if model.geom(g).name.startswith("wall")}
     dt = model.opt.timestep
@@ -123,7 +125,7 @@ def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render
         theta = choose_next(k, pose)
         if theta is None:
             break
-        controls, n_settle = trial_controls(GAIT, np.asarray(theta, float)[None], dt, DURATION_S)
+        controls, n_settle = trial_controls(GAIT, np.asarray(theta, float)[None], model, DURATION_S, prof)
         seq = controls[0] if prev is None else controls[0, n_settle:].copy()
         if prev is not None:
             w = np.linspace(0.0, 1.0, n_blend, endpoint=False)[:, None]

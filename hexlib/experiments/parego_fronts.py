@@ -27,6 +27,14 @@ SPEED = "walking"
 #: almost no energy) to the fastest speed any gait reached, in 0.25 mm/s steps.
 SPEED_STEP_M_S = 0.00025
 SPEED_FLOOR_M_S = 0.001
+#: Claim 3: the gait that should need the least energy at low speeds, and at high speeds.
+LOW_GAIT, HIGH_GAIT = "tripod", "ripple"
+#: The paper's crossover, 0.6 cm/s, against its top speed of about 1 cm/s.
+PAPER_CROSSOVER_RATIO = 0.6
+#: Claim 3 holds if the crossover lies within this fraction of the top speed...
+CROSSOVER_RANGE = (0.4, 0.8)
+#: ...and each gait is the least-energy one on more than this share of the levels on its side.
+MAJORITY = 0.5
 
 
 @dataclass(frozen=True)
@@ -108,31 +116,65 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     return result
 
 
-def low_high(result: FrontsResult) -> tuple[str, str, float]:
-    """The gait dominating the largest share of speeds below half the top speed, the one above, and the crossover.
+@dataclass(frozen=True)
+class Crossover:
+    """Where the least-energy gait changes from :data:`LOW_GAIT` to :data:`HIGH_GAIT`.
 
-    The crossover is the first speed where the high-speed gait dominates after the low-speed gait's
-    longest run.
+    Attributes:
+        speed_m_s: the crossover: the speed level that best splits the levels into the low gait below
+            and the high gait from there on (most levels agreeing; the lowest such speed on ties).
+        top_m_s: the fastest speed any gait reached.
+        low_share: share of the levels below the crossover where the low gait needs the least energy.
+        high_share: share of the levels from the crossover on where the high gait does.
     """
-    levels, winners = result.dominance()
-    half = 0.5 * levels[-1]
-    share = lambda sel: max(set(sel), key=sel.count)  # noqa: E731
-    low = share([w for v, w in zip(levels, winners) if v <= half])
-    high = share([w for v, w in zip(levels, winners) if v > half])
-    runs = [s for s in segments(levels, winners) if s[0] == low]
-    end = max(runs, key=lambda s: s[2] - s[1])[2] if runs else levels[0]
-    after = [v for v, w in zip(levels, winners) if w == high and v > end]
-    return low, high, float(after[0]) if after else float("nan")
+
+    speed_m_s: float
+    top_m_s: float
+    low_share: float
+    high_share: float
+
+    @property
+    def ratio(self) -> float:
+        """The crossover as a fraction of the top speed."""
+        return self.speed_m_s / self.top_m_s
+
+    @property
+    def holds(self) -> bool:
+        """Claim 3's reading: both gaits dominate their side and the crossover sits where the paper's does."""
+        lo, hi = CROSSOVER_RANGE
+        return self.low_share > MAJORITY and self.high_share > MAJORITY and lo <= self.ratio <= hi
+
+
+def crossover(levels: np.ndarray, winners: list, low: str = LOW_GAIT, high: str = HIGH_GAIT) -> Crossover | None:
+    """The :class:`Crossover` of a dominance table, or None with fewer than two speed levels."""
+    n = len(levels)
+    if n < 2:
+        return None
+    is_low = np.array([w == low for w in winners])
+    is_high = np.array([w == high for w in winners])
+    low_below = np.concatenate([[0], np.cumsum(is_low)])             # low wins among levels [0, k)
+    high_from = np.concatenate([np.cumsum(is_high[::-1])[::-1], [0]])  # high wins among levels [k, n)
+    k = 1 + int(np.argmax(low_below[1:n] + high_from[1:n]))  # both sides non-empty
+    return Crossover(float(levels[k]), float(levels[-1]), low_below[k] / k, high_from[k] / (n - k))
 
 
 def claims(result: FrontsResult) -> list[Claim]:
     """Claim 3 from the pooled evaluations."""
-    segs = segments(*result.dominance())
+    levels, winners = result.dominance()
+    segs = segments(levels, winners)
     words = "; ".join(f"{g} {1e3 * a:.2f}–{1e3 * z:.2f}" for g, a, z in segs)
-    low, high, cross = low_high(result)
-    return [Claim.of(3, f"{low} dominates most speeds below half the top speed, {high} most above; crossover at "
-                  f"{1e3 * cross:.2f} mm/s. Least-energy gait by speed (mm/s): {words}.",
-                  low == "tripod" and high == "ripple")]
+    c = crossover(levels, winners)
+    lo, hi = CROSSOVER_RANGE
+    rule = (f"[holds if {LOW_GAIT} needs the least energy on most levels below the crossover, {HIGH_GAIT} on most "
+            f"from there on, and the crossover lies within {100 * lo:.0f}–{100 * hi:.0f}% of the top speed]")
+    if c is None:
+        return [Claim.of(3, f"fewer than two speed levels between {1e3 * SPEED_FLOOR_M_S:.0f} mm/s and the top speed: "
+                            f"no crossover {rule}", False)]
+    return [Claim.of(3, f"crossover at {1e3 * c.speed_m_s:.2f} mm/s = {100 * c.ratio:.0f}% of the top speed "
+                        f"{1e3 * c.top_m_s:.2f} mm/s (paper: 0.6 of ~1 cm/s = {100 * PAPER_CROSSOVER_RATIO:.0f}%); "
+                        f"{LOW_GAIT} needs the least energy on {100 * c.low_share:.0f}% of the levels below it, "
+                        f"{HIGH_GAIT} on {100 * c.high_share:.0f}% from there on {rule}. Least-energy gait by speed "
+                        f"(mm/s): {words}.", c.holds)]
 
 
 def summary(result: FrontsResult) -> dict:

@@ -1,14 +1,23 @@
-"""Notebook 00: the robot, its CPG, and every gait at its default parameters."""
+"""Notebook 00: the robot, its CPG, every gait at its default parameters, and the two simulator profiles.
+
+Besides the gaits at their defaults, notebook 00 shows what the rest of the curriculum stands on:
+the *landscape* — forward speed against ω (and against X at the best ω) for each named gait under
+the ``authors`` and ``robot`` profiles (:mod:`hexlib.profiles`) — the foot paths each profile
+commands, and that the robot stands still on a slope.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hexlib.gaits import NAMED_GAITS, default_params
+from hexlib.gaits import GAITS, NAMED_GAITS, OMEGA_BOUNDS, PHASE_VH_BOUNDS, default_params
+from hexlib.profiles import LEGACY_CONTACT, PROFILES, Profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot import model_info
-from hexlib.sim import Trial, evaluate
+from hexlib.robot.scene import Scene
+from hexlib.sim import Trial, evaluate, evaluate_batch
 
 NAME = "00_robot_and_cpg"
 
@@ -27,9 +36,9 @@ class GaitRow:
         return self.trial.speed_m_s / model_info()["length_m"]
 
 
-def default_gaits(duration: float = 1.0) -> list[GaitRow]:
+def default_gaits(duration: float = 1.0, profile: "Profile | str | None" = None) -> list[GaitRow]:
     """One trial per named gait at its default parameters, on flat ground."""
-    return [GaitRow(g, default_params(g), evaluate(g, duration=duration)) for g in NAMED_GAITS]
+    return [GaitRow(g, default_params(g), evaluate(g, duration=duration, profile=profile)) for g in NAMED_GAITS]
 
 
 def gait_table(rows: list[GaitRow]) -> str:
@@ -71,26 +80,175 @@ def plot_trajectories(rows: list[GaitRow], ax=None):
     return ax
 
 
-def figure_oscillators(gaits=NAMED_GAITS, seconds: float = 0.4):
-    """Oscillator outputs and motor commands of each gait at its defaults (2 rows per gait)."""
+def figure_oscillators(gaits=NAMED_GAITS, seconds: float = 0.4, profile: "Profile | str | None" = None):
+    """Oscillator outputs and joint targets of each gait at its defaults (2 rows per gait)."""
     from hexlib.plots import plot_oscillators
 
     fig, axes = plt.subplots(2 * len(gaits), 1, figsize=(8, 2.2 * 2 * len(gaits)), sharex=True)
     for k, g in enumerate(gaits):
-        plot_oscillators(g, default_params(g), seconds, ax=axes[2 * k: 2 * k + 2])
+        plot_oscillators(g, default_params(g), seconds, ax=axes[2 * k: 2 * k + 2], profile=profile)
     fig.tight_layout()
     return fig
 
 
-def figure_gait_diagrams(gaits=NAMED_GAITS, seconds: float = 0.4):
+def figure_gait_diagrams(gaits=NAMED_GAITS, seconds: float = 0.4, profile: "Profile | str | None" = None):
     """Stance/swing diagrams of each gait at its defaults."""
     from hexlib.plots import plot_gait_diagram
 
     fig, axes = plt.subplots(len(gaits), 1, figsize=(8, 1.9 * len(gaits)), sharex=True)
     for ax, g in zip(np.atleast_1d(axes), gaits):
-        plot_gait_diagram(g, default_params(g), seconds, ax=ax)
+        plot_gait_diagram(g, default_params(g), seconds, ax=ax, profile=profile)
     fig.tight_layout()
     return fig
+
+
+def figure_foot_paths(gait: str = "tripod", profiles=tuple(PROFILES)):
+    """One foot's commanded path relative to the chassis under each profile's mapping (and joint law)."""
+    from hexlib.plots import plot_foot_path
+
+    fig, axes = plt.subplots(1, len(profiles), figsize=(3.6 * len(profiles), 3.4))
+    for ax, name in zip(np.atleast_1d(axes), profiles):
+        plot_foot_path(gait, default_params(gait), ax=ax, profile=name)
+    np.atleast_1d(axes)[0].legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    return fig
+
+
+@dataclass(frozen=True)
+class Landscape:
+    """Forward speed of one gait over ω (at its default X, R = 1) and over X at the best ω.
+
+    Attributes:
+        gait: the gait.
+        profile: the simulator profile's name.
+        omega_rad_s: (A,) frequencies.
+        speed_omega_m_s: (A,) speed at each ω (m/s).
+        phase_vh_rad: (B,) phase differences X.
+        speed_x_m_s: (B,) speed at each X, at the best ω (m/s).
+    """
+
+    gait: str
+    profile: str
+    omega_rad_s: np.ndarray
+    speed_omega_m_s: np.ndarray
+    phase_vh_rad: np.ndarray
+    speed_x_m_s: np.ndarray
+
+    @property
+    def best_omega(self) -> float:
+        """The ω of the fastest trial of the ω sweep (rad/s)."""
+        return float(self.omega_rad_s[np.argmax(self.speed_omega_m_s)])
+
+    @property
+    def best_x(self) -> float:
+        """The X of the fastest trial of the X sweep at the best ω (rad)."""
+        return float(self.phase_vh_rad[np.argmax(self.speed_x_m_s)])
+
+
+def landscapes(n_points: int = 24, profiles=tuple(PROFILES), gaits=NAMED_GAITS, duration: float = 1.0) -> list[Landscape]:
+    """Speed against ω, then against X at the best ω, for every gait and profile (flat ground, R = 1).
+
+    Args:
+        n_points: trials per sweep; ω runs over (1, 60] in equal steps, X over [−π, π).
+        profiles: profile names.
+        gaits: gait names.
+        duration: trial length (s).
+    """
+    omegas = np.linspace(OMEGA_BOUNDS[1] / n_points, OMEGA_BOUNDS[1], n_points)
+    xs = np.linspace(*PHASE_VH_BOUNDS, n_points, endpoint=False)
+    out = []
+    for name in profiles:
+        prof = resolve_profile(name)
+        for g in gaits:
+            theta = np.column_stack([omegas, np.full(n_points, GAITS[g].phase_vh_rad), np.ones((n_points, 2))])
+            speed = np.array([t.speed_m_s for t in evaluate_batch(g, theta, duration=duration, profile=prof)])
+            best = omegas[np.argmax(speed)]
+            theta_x = np.column_stack([np.full(n_points, best), xs, np.ones((n_points, 2))])
+            speed_x = np.array([t.speed_m_s for t in evaluate_batch(g, theta_x, duration=duration, profile=prof)])
+            out.append(Landscape(g, prof.name, omegas, speed, xs, speed_x))
+    return out
+
+
+def landscape_table(rows: list[Landscape]) -> str:
+    """Where each gait's speed peaks under each profile, and whether that is at the ω bound."""
+    lines = [f"{'gait':9s} {'profile':8s} {'best ω rad/s':>12s} {'speed mm/s':>10s} {'best X rad':>10s} "
+             f"{'speed mm/s':>10s}   peak"]
+    for r in rows:
+        where = "at the ω bound" if r.best_omega >= OMEGA_BOUNDS[1] else "inside the box"
+        lines.append(f"{r.gait:9s} {r.profile:8s} {r.best_omega:12.1f} {1e3 * r.speed_omega_m_s.max():10.2f} "
+                     f"{r.best_x:10.2f} {1e3 * r.speed_x_m_s.max():10.2f}   {where}")
+    return "\n".join(lines)
+
+
+def speed_table(rows: list[Landscape]) -> str:
+    """Speed (mm/s) at every ω of the sweep, one row per gait and profile."""
+    omegas = rows[0].omega_rad_s
+    lines = [f"{'ω rad/s':17s} " + " ".join(f"{w:5.1f}" for w in omegas)]
+    lines += [f"{r.gait:9s}{r.profile:8s} " + " ".join(f"{1e3 * v:5.2f}" for v in r.speed_omega_m_s) for r in rows]
+    return "\n".join(lines)
+
+
+def figure_landscapes(rows: list[Landscape]):
+    """Speed against ω (top) and against X at the best ω (bottom), per gait, both profiles on each axis."""
+    gaits = list(dict.fromkeys(r.gait for r in rows))
+    fig, axes = plt.subplots(2, len(gaits), figsize=(3.3 * len(gaits), 5.6), sharey="row", squeeze=False)
+    styles = {"authors": ("C0", "-"), "robot": ("C3", "--")}
+    for col, g in enumerate(gaits):
+        for r in (r for r in rows if r.gait == g):
+            colour, ls = styles.get(r.profile, ("C7", ":"))
+            axes[0, col].plot(r.omega_rad_s, 1e3 * r.speed_omega_m_s, ls, color=colour, marker=".", label=r.profile)
+            axes[1, col].plot(r.phase_vh_rad, 1e3 * r.speed_x_m_s, ls, color=colour, marker=".",
+                              label=f"{r.profile} (ω = {r.best_omega:.0f})")
+        axes[0, col].set_title(g)
+        axes[0, col].set_xlabel("ω (rad/s); X default, R = 1")
+        axes[1, col].set_xlabel("X (rad) at the best ω")
+        axes[1, col].legend(fontsize=7)
+        for ax in axes[:, col]:
+            ax.axhline(0, color="k", lw=0.5)
+            ax.grid(alpha=0.3)
+    axes[0, 0].axvline(np.pi / (2 * PROFILES["authors"].cpg_dt_s), color="C0", lw=0.8, ls=":")
+    axes[0, 0].legend(fontsize=7, title="dotted: π/(2·50 ms)", title_fontsize=7)
+    axes[0, 0].set_ylabel("speed (mm/s, 1 s trial)")
+    axes[1, 0].set_ylabel("speed (mm/s, 1 s trial)")
+    fig.tight_layout()
+    return fig
+
+
+@dataclass(frozen=True)
+class StandingCheck:
+    """How far a standing robot (R = 0) moves in 1 s on inclines.
+
+    Attributes:
+        angles_deg: (A,) inclines.
+        displacement_m: variant name → (A,) distance moved in the ground plane (m), worst gait.
+    """
+
+    angles_deg: np.ndarray
+    displacement_m: dict
+
+
+def standing_check(angles_deg=(0.0, 5.0, 15.0, 20.0, 25.0), duration: float = 1.0) -> StandingCheck:
+    """The robot standing with R = 0 under both profiles, and under hexlib 0.1's contact for contrast."""
+    variants = {name: resolve_profile(name) for name in PROFILES}
+    variants["robot, hexlib 0.1 contact"] = PROFILES["robot"].replace(contact=LEGACY_CONTACT)
+    out = {}
+    for label, prof in variants.items():
+        worst = []
+        for a in angles_deg:
+            scene = Scene("incline", float(a)) if a else Scene("flat")
+            moved = [np.hypot(t.dx_m, t.dy_m) for g in NAMED_GAITS
+                     for t in evaluate_batch(g, [[GAITS[g].omega_rad_s, GAITS[g].phase_vh_rad, 0.0, 0.0]],
+                                             scene=scene, duration=duration, profile=prof)]
+            worst.append(max(moved))
+        out[label] = np.array(worst)
+    return StandingCheck(np.asarray(angles_deg, float), out)
+
+
+def standing_table(check: StandingCheck) -> str:
+    """The standing check as text (mm moved in 1 s)."""
+    lines = [f"{'variant':28s} " + " ".join(f"{a:>7.0f}°" for a in check.angles_deg)]
+    lines += [f"{k:28s} " + " ".join(f"{1e3 * v:8.4f}" for v in d) for k, d in check.displacement_m.items()]
+    return "\n".join(lines)
 
 
 def fastest(rows: list[GaitRow]) -> GaitRow:

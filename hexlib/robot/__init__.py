@@ -2,7 +2,8 @@
 
 The model is data: ``assets/hexapod.xml`` (MJCF, SI units). Scenes around it — flat ground, an
 incline of 0–30° climbed along +x, a maze from a layout in ``data/mazes/`` — are composed with
-``mujoco.MjSpec`` in :mod:`hexlib.robot.scene`. The robot starts at rest at the origin, heading +x.
+``mujoco.MjSpec`` in :mod:`hexlib.robot.scene`. The robot starts at rest at the origin, heading +x,
+in the rest pose of the simulator profile that drives it (:mod:`hexlib.profiles`).
 
 Facts of the model, each with its reason:
 
@@ -16,8 +17,12 @@ legs                   6, two prismatic DOF    inchworm motors drive planar link
                                                (fore/aft) and one vertical (lift) motion per leg
 leg                    2.1 mm out, 3.7 mm down a silicon leg (4.25 mm hip to foot) from a side chip
 foot                   sphere, r = 0.3 mm      the rounded tip; the only parts that touch the ground
-strokes                ±0.5 mm fore/aft,       a few hundred µm of linkage travel, as the real legs
-                       ±0.4 mm lift
+strokes                ±0.5 mm fore/aft,       a few hundred µm of linkage travel, as the real legs;
+                       ±0.4 mm lift            the motors' command range (ctrlrange)
+joint ranges           1.25 × the strokes      the mechanical stops lie beyond the commanded travel,
+                                               as in the authors' scenes (joint range 0.1 m for
+                                               commands spanning 0.08 m), so a motor commanded to
+                                               its stroke's end does not strike a stop
 actuators              12 position servos      a motor steps its shuttle to a commanded position
 servo gain kp          20 N/m (h), 25 N/m (v)  saturates the force within 50–60 µm of error, so a leg
                                                carries a tripod's share (0.65 mN) with < 30 µm sag
@@ -31,11 +36,22 @@ armature               20 mg per joint         mass of the shuttle reflected thr
                                                also keeps the servo stable at a 1 ms step
 timestep               1 ms, implicitfast      the fastest gait (ω = 60 rad/s) has 100+ steps per
                                                cycle; implicit damping keeps the servos stable
-contact                solref 2 ms, critically  the stiffest stable contact at this step (2 × dt);
-                       damped; solimp width    penetration stays below 6% of a leg's length
-                       0.1 mm
-friction               0.6 (sliding)           silicon on a smooth substrate; the robot holds on a
-                                               15° slope and slides near 30° (tan⁻¹ 0.6 = 31°)
+contact                solref 2 ms, damping    the stiffest contact at this step (2 × dt); damped
+                       ratio 1.5; solimp       1.5× critically: at 1.0 the six foot contacts chatter
+                       0.95 (constant over     in a numerical limit cycle at a 1 ms step (feet lose
+                       0.1 mm)                 contact in 13% of steps on flat ground, 61% on 25°);
+                                               a constant impedance (no hardening with depth)
+                                               absorbs hard foot and chassis impacts, which threw
+                                               the robot off with dmax 0.99
+friction               0.6 (sliding),          silicon on a smooth substrate: holds up to
+                       elliptic cone, 3        tan⁻¹ 0.6 = 31°. MuJoCo's soft friction lets a
+                       no-slip iterations      resting contact slip slowly (a rigid 200 mg box slid
+                                               0.08 mm/s on 25° with the pyramidal cone), and the
+                                               light legs amplify it; the no-slip post-process
+                                               removes that slip (a standing robot moves < 3 µm in
+                                               1 s on 0–25°; hexlib 0.1 crept 0.2–3.7 mm/s). A
+                                               higher impratio or solimp, or a 0.5 ms step, were
+                                               unstable or cost twice as much
 solver                 Newton, 8 iterations    enough for 6–8 point contacts (the stability sweeps
                                                pass); cheap
 =====================  ======================  =====================================================

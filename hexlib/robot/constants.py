@@ -24,6 +24,9 @@ SENSOR_VELOCITY = slice(12, 24)
 SENSOR_FEET = slice(24, 42)
 SENSOR_XAXIS = slice(42, 45)
 SENSOR_ZAXIS = slice(45, 48)
+#: Added by every scene: the number of chassis–ground contacts (nonzero: the robot has fallen).
+BELLY_SENSOR = "belly"
+SENSOR_BELLY = slice(48, 49)
 
 #: Leg length, hip to foot centre (m): 2.1 mm outward, 3.7 mm down.
 LEG_LENGTH_M = (0.0021**2 + 0.0037**2) ** 0.5

@@ -11,11 +11,15 @@ import functools
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from hexlib.robot import constants as C
+
+if TYPE_CHECKING:
+    from hexlib.profiles import Contact
 
 SCENES = ("flat", "incline", "maze")
 INCLINE_RANGE_DEG = (0.0, 30.0)
@@ -88,8 +92,14 @@ def robot_spec() -> mujoco.MjSpec:
     return mujoco.MjSpec.from_file(str(C.ROBOT_XML))
 
 
-def build_spec(scene: Scene) -> mujoco.MjSpec:
-    """The robot plus the world of ``scene``, as a spec (compile with ``.compile()``)."""
+def build_spec(scene: Scene, contact: "Contact | None" = None) -> mujoco.MjSpec:
+    """The robot plus the world of ``scene``, as a spec (compile with ``.compile()``).
+
+    Args:
+        scene: the world.
+        contact: a :class:`~hexlib.profiles.Contact` replacing the MJCF's contact and solver
+            settings (for ablations), or None to keep them.
+    """
     spec = robot_spec()
     world = spec.worldbody
     rot = scene.ground_rotation
@@ -102,21 +112,37 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
                    quat=quat, material="grid", contype=1, conaffinity=1)
     if scene.kind == "maze":
         _add_walls(world, load_maze(scene.maze))
+    # After the robot's own sensors: does the chassis touch the ground (the robot has fallen)?
+    belly = spec.add_sensor(name=C.BELLY_SENSOR, type=mujoco.mjtSensor.mjSENS_CONTACT, objtype=mujoco.mjtObj.mjOBJ_GEOM,
+                            objname=C.CHASSIS_GEOM, reftype=mujoco.mjtObj.mjOBJ_GEOM, refname="ground")
+    belly.intprm[0] = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+    belly.intprm[2] = 1
     # The robot starts at rest on the ground, heading +x of the ground frame.
     chassis = spec.body(C.ROOT_BODY)
     chassis.pos = rot @ np.array([0.0, 0.0, C.STANDING_HEIGHT_M])
     chassis.quat = quat
+    if contact is not None:
+        _set_contact(spec, contact)
     return spec
 
 
-@functools.lru_cache(maxsize=32)
-def _compiled(scene: Scene) -> mujoco.MjModel:
-    return build_spec(scene).compile()
+def _set_contact(spec: mujoco.MjSpec, contact) -> None:
+    spec.option.cone = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}[contact.cone]
+    spec.option.noslip_iterations = int(contact.noslip_iterations)
+    spec.option.impratio = float(contact.impratio)
+    for geom in spec.geoms:
+        geom.solref = list(contact.solref)
+        geom.solimp = list(contact.solimp)
 
 
-def build_model(scene: "Scene | str" = "flat") -> mujoco.MjModel:
-    """The compiled model of ``scene`` (cached per scene; treat it as read-only)."""
-    return _compiled(as_scene(scene))
+@functools.lru_cache(maxsize=64)
+def _compiled(scene: Scene, contact) -> mujoco.MjModel:
+    return build_spec(scene, contact).compile()
+
+
+def build_model(scene: "Scene | str" = "flat", contact: "Contact | None" = None) -> mujoco.MjModel:
+    """The compiled model of ``scene`` (cached per scene and contact; treat it as read-only)."""
+    return _compiled(as_scene(scene), contact)
 
 
 def _add_looks(spec: mujoco.MjSpec) -> None:

@@ -22,11 +22,11 @@ def test_generated_mazes_are_seeded_corridors_the_start_and_goal_fit_in(tmp_path
 def test_walking_primitives_is_deterministic_and_detects_wall_contact():
     scene = Scene("maze")
     seq = np.array([[40.0, 1.2, 1.0, 1.0]] * 3)
-    one = maze.walk(scene, lambda k, pose: seq[k] if k < len(seq) else None)
-    two = maze.walk(scene, lambda k, pose: seq[k] if k < len(seq) else None)
+    one = maze.walk(scene, lambda k, pose: seq[k] if k < len(seq) else None, profile="robot")
+    two = maze.walk(scene, lambda k, pose: seq[k] if k < len(seq) else None, profile="robot")
     assert np.array_equal(one.path, two.path) and one.poses.shape == (4, 3)
     assert one.poses[-1, 0] > 0.02 and not one.wall_contact  # about 3 x 9 mm east, inside the corridor
-    backwards = maze.walk(scene, lambda k, pose: [40.0, -1.2, 1.0, 1.0] if k < 3 else None)
+    backwards = maze.walk(scene, lambda k, pose: [40.0, -1.2, 1.0, 1.0] if k < 3 else None, profile="robot")
     assert backwards.wall_contact  # the back wall is 15 mm behind the start
 
 

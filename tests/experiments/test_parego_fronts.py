@@ -32,13 +32,22 @@ def test_energy_to_reach_a_speed():
 
 
 def test_claim_3_is_computed_from_the_winners(result):
-    low, high, cross = pf.low_high(result)
     levels, winners = result.dominance()
-    below = [w for v, w in zip(levels, winners) if v <= 0.5 * levels[-1]]
-    assert below.count(low) == max(below.count(g) for g in set(below))
+    c = pf.crossover(levels, winners)
     claim = pf.claims(result)[0]
-    assert claim.holds == (low == "tripod" and high == "ripple")
+    assert claim.holds == (c is not None and c.holds)
     assert all(v > 0 for v in result.hypervolumes().values())
+
+
+def test_the_crossover_splits_tripod_below_from_ripple_above():
+    levels = np.arange(1.0, 11.0)  # top speed 10
+    winners = ["tripod"] * 5 + ["wave"] + ["ripple"] * 4
+    c = pf.crossover(levels, winners)
+    assert c.speed_m_s == 6.0 and c.ratio == 0.6 and c.low_share == 1.0 and c.high_share == 0.8 and c.holds
+    late = pf.crossover(levels, ["tripod"] * 9 + ["ripple"])  # ripple wins only at the very top
+    assert late.ratio == 1.0 and not late.holds
+    assert not pf.crossover(levels, ["ripple"] * 10).holds  # tripod never wins
+    assert pf.crossover(levels[:1], ["tripod"]) is None
 
 
 def test_segments_group_runs_of_the_same_winner():

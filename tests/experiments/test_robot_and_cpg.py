@@ -16,3 +16,22 @@ def test_figures_are_saved_under_data_figures(tmp_path):
     fig = ex.figure_gait_diagrams(gaits=("tripod",), seconds=0.1)
     path = save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path)
     assert path == tmp_path / "figures" / "00_robot_and_cpg_test.png" and path.stat().st_size > 1000
+
+
+def test_the_authors_landscape_peaks_inside_the_box_and_the_robots_at_its_edge():
+    rows = {(r.gait, r.profile): r for r in ex.landscapes(n_points=6)}  # ω = 10, 20, ..., 60
+    for gait in NAMED_GAITS:  # the 20 Hz hold: at the ω bound the authors' robot barely walks
+        authors = rows[gait, "authors"]
+        assert authors.speed_omega_m_s[-1] < 0.5 * authors.speed_omega_m_s.max()
+    for gait in ("tripod", "ripple", "wave"):
+        assert rows[gait, "authors"].best_omega < 45  # its speed peaks near π/(2·50 ms) ≈ 31 rad/s
+        robot = rows[gait, "robot"]
+        assert robot.speed_omega_m_s[-1] > 1.5 * robot.speed_omega_m_s[2]  # faster at 60 than at 30 rad/s
+    table = ex.landscape_table(list(rows.values()))
+    assert "inside the box" in table and "at the ω bound" in table
+
+
+def test_the_standing_check_contrasts_the_old_contact():
+    check = ex.standing_check(angles_deg=(25.0,))
+    assert check.displacement_m["robot, hexlib 0.1 contact"][0] > 100 * check.displacement_m["robot"][0]
+    assert "hexlib 0.1 contact" in ex.standing_table(check)

@@ -9,7 +9,8 @@
 -->
 <mujoco model="micro_hexapod">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.001" integrator="implicitfast" iterations="8" ls_iterations="6" cone="pyramidal"/>
+  <option timestep="0.001" integrator="implicitfast" iterations="8" ls_iterations="6" cone="elliptic"
+          noslip_iterations="3"/>
   <size memory="1M"/>
 
   <visual>
@@ -21,7 +22,7 @@
 
   <default>
     <geom contype="1" conaffinity="0" condim="3" friction="0.6 0.005 0.0001"
-          solref="0.002 1" solimp="0.95 0.99 0.0001" density="0"/>
+          solref="0.002 1.5" solimp="0.95 0.95 0.0001" density="0"/>
     <default class="visual">
       <geom contype="0" conaffinity="0" group="1"/>
       <default class="leg">
@@ -29,11 +30,11 @@
       </default>
     </default>
     <default class="horizontal">
-      <joint type="slide" axis="1 0 0" range="-0.0005 0.0005" armature="2e-5" damping="0.002"/>
+      <joint type="slide" axis="1 0 0" range="-0.000625 0.000625" armature="2e-5" damping="0.002"/>
       <position kp="20" kv="0.04" ctrlrange="-0.0005 0.0005" forcerange="-0.001 0.001"/>
     </default>
     <default class="vertical">
-      <joint type="slide" axis="0 0 1" range="-0.0004 0.0004" armature="2e-5" damping="0.002"/>
+      <joint type="slide" axis="0 0 1" range="-0.0005 0.0005" armature="2e-5" damping="0.002"/>
       <position kp="25" kv="0.04" ctrlrange="-0.0004 0.0004" forcerange="-0.0015 0.0015"/>
     </default>
     <default class="foot">

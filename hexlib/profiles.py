@@ -1,0 +1,238 @@
+"""Simulator profiles: which experiment a trial reproduces — the authors' or the physical robot's.
+
+The same MuJoCo robot (:mod:`hexlib.robot`) can be driven two ways. A :class:`Profile` names every
+part of the command path that differs between them, so a reader (and notebook 08) can switch the
+parts one at a time:
+
+``authors`` (the default) — the experiment the paper reports, read from the authors' code and
+V-REP scenes (github.com/bhyang/microrobot-locomotion):
+
+* the CPG is Euler-updated once per 50 ms simulation step (``cpg.py``: ``STEP_SIZE = .05``) and its
+  commands are held between updates (``objective_functions.py``: set the 12 targets, advance V-REP
+  one step, update the CPG once) — a 20 Hz zero-order hold;
+* the oscillators start at their amplitude and offset (``cpg.py``: ``self.r = self.R``,
+  ``self.x = self.X``, both 0.04 in ``cpg_gaits.py``), so the effective coupling is
+  ``COUPLING_WEIGHT`` × r = 20 × 0.04 = 0.8 rad/s, whatever R_l and R_r are;
+* each leg's output pair goes through ``CpgController.encode()``, which picks a quadrant from the
+  signs of both outputs' time derivatives (see :func:`hexlib.cpg.encode_shape`);
+* R_l and R_r are ``Walker.set_left_bias`` / ``set_right_bias``: multipliers of the left and right
+  legs' motor commands (``walker.py``: ``setPos(-dist * self.bias_factor)``), not CPG amplitudes;
+* the motors follow V-REP's joint position loop (:class:`JointLaw`);
+* the start is phase-locked: their 1000 warm-up updates lock every gait, so hexlib starts there.
+
+``robot`` — the physical-robot variant (hexlib 0.1's model): a 100 Hz CPG whose phases are
+interpolated at the physics rate, R as oscillator amplitudes (with the coupling w·r), the saturated
+√2·cos mapping, and the robot's own millisecond position servos (the MJCF's actuators).
+
+Both profiles use the same contact (:data:`hexlib.robot.CONTACT`), which holds the robot on a slope;
+:data:`LEGACY_CONTACT` is hexlib 0.1's, which let a standing robot creep downhill (kept for the
+ablation of notebook 08).
+
+    >>> import hexlib
+    >>> hexlib.evaluate("tripod", profile="robot").speed_m_s > 0
+    True
+    >>> from hexlib.profiles import PROFILES
+    >>> PROFILES["authors"].replace(joint_law=None).name   # an ablation: the authors' loop, ms servos
+    'authors-no-joint-law'
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+MAPPINGS = ("saturated", "encode")
+AMPLITUDE_MODES = ("cpg", "multiplier")
+
+
+@dataclass(frozen=True)
+class JointLaw:
+    """V-REP's joint position loop: the motor's velocity is v = clip(e / τ, ±v_max), e = target − q.
+
+    In the authors' scenes every motor is a prismatic joint in force mode with V-REP's position
+    loop, P = 0.1, I = D = 0, max velocity 1 m/s, max force 100 N (decoded from ``scenes/*.ttt``),
+    under Bullet's 5 ms internal step: v = P·e/dt = 20 s⁻¹·e, a first-order lag of τ = 50 ms. A
+    command spans 0–0.08 (``cpg_gaits.py``: x = r = 0.04), so 1 m/s is 12.5 command ranges per second.
+    hexlib applies the law at the real robot's scale: one command range is a motor's full stroke.
+
+    Attributes:
+        tau_s: time constant τ of the lag (s).
+        v_max_strokes_s: velocity cap (full strokes per second).
+    """
+
+    tau_s: float = 0.05
+    v_max_strokes_s: float = 12.5
+
+    def __post_init__(self):
+        for name in ("tau_s", "v_max_strokes_s"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a positive finite number; got {v!r}")
+
+    def follow(self, target: np.ndarray, dt_s: float, start: np.ndarray, hold_steps: int = 1) -> np.ndarray:
+        """Positions of joints that follow ``target`` under the law, exactly.
+
+        The target is taken as constant over runs of ``hold_steps`` samples (a held command), and
+        over each sample otherwise; between changes the law has a closed form — a ramp at v_max while
+        |e| > v_max·τ, then an exponential with time constant τ — so the solution is exact at every
+        sample, whatever the step.
+
+        Args:
+            target: (n, T, k) targets in stroke units (a full stroke = 2, from −1 to 1).
+            dt_s: sample interval (s).
+            start: (n, k) positions at the first sample.
+            hold_steps: samples per held command (target[:, j] constant within each run).
+
+        Returns:
+            (n, T, k) positions at the sample times (stroke units).
+        """
+        n, T, k = target.shape
+        m = max(1, int(hold_steps))
+        u = target[:, ::m]  # (n, runs, k): one value per run
+        e0 = np.empty_like(u)  # the error at the start of each run
+        y = np.asarray(start, dtype=float)
+        for r in range(u.shape[1]):
+            e0[:, r] = u[:, r] - y
+            y = u[:, r] - self.error_after(e0[:, r], m * dt_s)
+        e = self.error_after(e0[:, :, None, :], dt_s * np.arange(m)[None, None, :, None])
+        return (u[:, :, None, :] - e).reshape(n, -1, k)[:, :T]
+
+    @property
+    def v_max(self) -> float:
+        """The velocity cap in stroke units per second (a whole stroke spans 2)."""
+        return 2.0 * self.v_max_strokes_s
+
+    def velocity(self, error) -> np.ndarray:
+        """The law itself: the joint velocity (stroke units/s) for an error target − q."""
+        return np.clip(np.asarray(error) / self.tau_s, -self.v_max, self.v_max)
+
+    def error_after(self, e0, t) -> np.ndarray:
+        """The error e(t) = target − q after time t from e(0) = e0, the target held (broadcasts).
+
+        Args:
+            e0: initial errors (stroke units).
+            t: times since then (s).
+        """
+        ramp_error = self.v_max * self.tau_s  # above this error the velocity is capped
+        mag = np.abs(e0)
+        t_ramp = np.maximum(mag - ramp_error, 0.0) / self.v_max  # time spent at the cap
+        t = np.asarray(t, dtype=float)
+        lin = mag - self.v_max * t
+        exp = np.minimum(mag, ramp_error) * np.exp(-np.maximum(t - t_ramp, 0.0) / self.tau_s)
+        return np.sign(e0) * np.where(t < t_ramp, lin, exp)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Foot–ground contact and the solver settings that go with it.
+
+    Attributes:
+        solref: (timeconst s, dampratio) of every contact.
+        solimp: (dmin, dmax, width m, midpoint, power) of every contact.
+        cone: "pyramidal" or "elliptic" friction cone.
+        noslip_iterations: MuJoCo's no-slip post-processing iterations (0: off).
+        impratio: frictional-to-normal impedance ratio (elliptic cones).
+    """
+
+    solref: tuple[float, float]
+    solimp: tuple[float, float, float, float, float]
+    cone: str
+    noslip_iterations: int
+    impratio: float = 1.0
+
+    def __post_init__(self):
+        if self.cone not in ("pyramidal", "elliptic"):
+            raise ValueError(f"cone must be 'pyramidal' or 'elliptic'; got {self.cone!r}")
+
+
+#: hexlib 0.1's contact: soft pyramidal friction, critically damped 2 ms contacts at a 1 ms step. A
+#: standing robot crept downhill at 0.23, 0.76, 1.6 and 3.7 mm/s on 5°, 15°, 20° and 25° — see
+#: :data:`hexlib.robot.CONTACT` for why, and for the contact that replaced it.
+LEGACY_CONTACT = Contact(solref=(0.002, 1.0), solimp=(0.95, 0.99, 0.0001, 0.5, 2.0), cone="pyramidal",
+                         noslip_iterations=0)
+
+
+@dataclass(frozen=True)
+class Profile:
+    """Everything that differs between the authors' experiment and the physical robot.
+
+    Attributes:
+        name: the profile's name (ablations derived with :meth:`replace` get a descriptive one).
+        cpg_dt_s: Euler step of the CPG network (s).
+        hold: True: each update's commands are held until the next (zero-order hold); False: the
+            phases are interpolated and the commands computed at every physics step.
+        coupling: coupling weight at unit oscillator amplitude (rad/s); the phase coupling is
+            ``coupling`` × r_j.
+        amplitude_from_rest: True: amplitudes and offsets rise from zero through the start-up
+            transient (the critically damped law); False: they start at their targets.
+        transient_updates: CPG updates run before the trial (the start-up transient).
+        mapping: "encode" (the authors' quadrant mapping) or "saturated" (√2·cos saturated at ±1).
+        amplitude: "multiplier" (R_l, R_r scale the legs' motor commands) or "cpg" (R_l, R_r are the
+            oscillators' amplitude targets, and scale the coupling).
+        joint_law: the motors' law (:class:`JointLaw`), or None for the MJCF's own servos.
+        contact: the foot–ground contact, or None for the MJCF's own (:data:`hexlib.robot.CONTACT`).
+    """
+
+    name: str
+    cpg_dt_s: float
+    hold: bool
+    coupling: float
+    amplitude_from_rest: bool
+    transient_updates: int
+    mapping: str
+    amplitude: str
+    joint_law: JointLaw | None
+    contact: Contact | None = None
+
+    def __post_init__(self):
+        if self.mapping not in MAPPINGS:
+            raise ValueError(f"mapping must be one of {', '.join(MAPPINGS)}; got {self.mapping!r}")
+        if self.amplitude not in AMPLITUDE_MODES:
+            raise ValueError(f"amplitude must be one of {', '.join(AMPLITUDE_MODES)}; got {self.amplitude!r}")
+        if not (np.isfinite(self.cpg_dt_s) and 0 < self.cpg_dt_s <= 0.1):
+            raise ValueError(f"cpg_dt_s must be in (0, 0.1] s; got {self.cpg_dt_s!r}")
+
+    def replace(self, name: str | None = None, **changes) -> "Profile":
+        """A variant with some parts changed; named after what changed unless ``name`` is given."""
+        if name is None:
+            name = "-".join([self.name] + [_change_label(k, v) for k, v in sorted(changes.items())])
+        return dataclasses.replace(self, name=name, **changes)
+
+    def as_dict(self) -> dict:
+        """JSON-ready description (what results record and the cache keys on)."""
+        return dataclasses.asdict(self)
+
+
+def _change_label(field: str, value) -> str:
+    if value is None:
+        return f"no-{field.replace('_', '-')}"
+    if isinstance(value, bool):
+        return f"{'' if value else 'no-'}{field.replace('_', '-')}"
+    if isinstance(value, (str, int, float)):
+        return f"{field.replace('_', '-')}-{value}"
+    return field.replace("_", "-")
+
+
+#: The authors' experiment (module docstring): 20 Hz hold, encode(), R as multipliers, V-REP's joint law.
+AUTHORS = Profile(name="authors", cpg_dt_s=0.05, hold=True, coupling=20.0 * 0.04, amplitude_from_rest=False,
+                  transient_updates=1000, mapping="encode", amplitude="multiplier", joint_law=JointLaw())
+#: The physical robot: 100 Hz CPG sampled at the physics rate, R as amplitudes, saturated mapping, ms servos.
+ROBOT = Profile(name="robot", cpg_dt_s=0.01, hold=False, coupling=20.0, amplitude_from_rest=True,
+                transient_updates=100, mapping="saturated", amplitude="cpg", joint_law=None)
+PROFILES: dict[str, Profile] = {"authors": AUTHORS, "robot": ROBOT}
+DEFAULT_PROFILE = "authors"
+
+
+def resolve_profile(profile: "str | Profile | None" = None) -> Profile:
+    """The profile named by ``profile`` (default ``authors``), or ``profile`` itself.
+
+    Raises:
+        ValueError: an unknown name; the message lists the allowed ones.
+    """
+    if isinstance(profile, Profile):
+        return profile
+    name = DEFAULT_PROFILE if profile is None else profile
+    if not isinstance(name, str) or name not in PROFILES:
+        raise ValueError(f"profile must be one of {', '.join(PROFILES)}; got {profile!r}")
+    return PROFILES[name]
