@@ -19,6 +19,7 @@ import contextlib
 import functools
 import io
 import os
+import threading
 import time
 import warnings
 import zlib
@@ -61,12 +62,34 @@ def _new_client(address: str, client_class):
 
 
 def _backend(n_jobs: int | None):
-    """Dask when ``$HEXLIB_DASK_SCHEDULER`` names a scheduler (and the tasks may leave this process)."""
+    """Dask when ``$HEXLIB_DASK_SCHEDULER`` names a scheduler (and the tasks may leave this process).
+
+    Locally, loky's worker processes die with the process that started them (see
+    :func:`_die_with_parent`): a killed run leaves no orphan computing and writing results.
+    """
     address = os.environ.get(DASK_ENV)
-    if not address or n_jobs == 1:
+    if n_jobs == 1:
         return contextlib.nullcontext()
+    if not address:
+        return parallel_config(backend="loky", initializer=_die_with_parent)
     _dask_client(address)
     return parallel_config(backend="dask")
+
+
+def _die_with_parent(poll_s: float = 0.5) -> None:
+    """Exit this worker process as soon as its parent is gone (its parent pid changes).
+
+    Runs once in every loky worker. A watching thread rather than Linux's ``PR_SET_PDEATHSIG``, which
+    fires when the *thread* that started the worker ends, and loky may start workers from a thread.
+    """
+    parent = os.getppid()
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="hexlib-die-with-parent", daemon=True).start()
 
 
 def output_root(budget: Budget, root: "str | Path | None" = None) -> Path:
