@@ -6,7 +6,6 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 BUDGET ?= paper
 export MUJOCO_GL ?= egl
-export MPLBACKEND ?= Agg
 
 .PHONY: reproduce test bench lab lock clean
 

@@ -7,24 +7,38 @@
     python -m hexlib reproduce --budget smoke --only 00,01
     python -m hexlib reproduce --cluster tcp://scheduler:8786
 
-Bad arguments print a one-line error and exit with status 2.
+Bad arguments print a one-line error and exit with status 2; ``hexlib --version`` prints the version.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 
 from hexlib.gaits import ALL_GAITS
 
 
+#: What argparse takes for a negative number rather than an option: also -1e-3, -inf and -nan, so that
+#: ``--params 30 -inf 1 1`` reaches the parameter check (argparse's own pattern knows only -1 and -.5).
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
     def error(self, message):  # one line, status 2 (argparse's default prints the usage too)
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _parser() -> argparse.ArgumentParser:
+    from hexlib import __version__
+    from hexlib.budget import BUDGETS
+
     top = _Parser(prog="hexlib", description="The micro-hexapod of Yang et al. 2017, in MuJoCo.")
+    top.add_argument("--version", action="version", version=f"hexlib {__version__}")
     sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     ev = sub.add_parser("evaluate", help="run one trial and print its metrics")
@@ -36,11 +50,12 @@ def _parser() -> argparse.ArgumentParser:
 
     vid = sub.add_parser("video", help="render a trial to an mp4")
     _trial_args(vid, duration=2.0)
-    vid.add_argument("-o", "--output", required=True, help="output .mp4 path")
+    vid.add_argument("-o", "--output", required=True, help="output .mp4 path (its folder must exist)")
     vid.add_argument("--fps", type=int, default=30, help="frames per second (default 30)")
 
     rep = sub.add_parser("reproduce", help="execute the notebooks headless into build/")
-    rep.add_argument("--budget", default=None, help="paper (default) or smoke")
+    rep.add_argument("--budget", default=None, choices=BUDGETS,
+                     help="paper or smoke (default: $HEXLIB_BUDGET, else paper)")
     rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")
     rep.add_argument("--cluster", default=None, metavar="ADDRESS",
                      help="Dask scheduler for the repetitions (default: $HEXLIB_DASK_SCHEDULER, else local cores)")
@@ -60,8 +75,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return _COMMANDS[args.command](args)
     except ValueError as err:
-        print(f"hexlib: error: {err}", file=sys.stderr)
+        print(f"hexlib: error: {_one_line(err)}", file=sys.stderr)
         return 2
+
+
+def _one_line(err: Exception) -> str:
+    return " ".join(str(err).split())
 
 
 def _evaluate(args) -> int:
@@ -69,7 +88,7 @@ def _evaluate(args) -> int:
 
     trial = evaluate(args.gait, args.params, scene="incline" if args.incline is not None else "flat",
                      duration=args.duration, incline_deg=args.incline)
-    metrics = trial.metrics()
+    metrics = {**trial.metrics(), "divergence": trial.divergence}
     if args.json:
         print(json.dumps(metrics))
     else:
@@ -96,9 +115,9 @@ def _video(args) -> int:
 
 
 def _reproduce(args) -> int:
-    from hexlib.reproduce import reproduce
+    from hexlib.reproduce import parse_only, reproduce
 
-    return reproduce(budget=args.budget, only=args.only.split(",") if args.only else None, cluster=args.cluster)
+    return reproduce(budget=args.budget, only=parse_only(args.only), cluster=args.cluster)
 
 
 _COMMANDS = {"evaluate": _evaluate, "model-info": _model_info, "video": _video, "reproduce": _reproduce}

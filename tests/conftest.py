@@ -1,4 +1,24 @@
 import os
+import subprocess
+import sys
+from types import SimpleNamespace
+
+import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+@pytest.fixture(scope="session")
+def smoke_reproduce(tmp_path_factory):
+    """One ``reproduce`` of every notebook at the smoke budget, as the command line runs it.
+
+    Executed notebooks and the report go to a temporary build folder; results go to build/smoke/ as
+    for any smoke run. It runs in a child process that inherits this session's ``MPLBACKEND=Agg``
+    (set above), the setting that once emptied the report of its figures. Returns the build folder,
+    the exit code and what the command printed.
+    """
+    build = tmp_path_factory.mktemp("reproduce") / "build"
+    code = "import sys; from hexlib.reproduce import reproduce; sys.exit(reproduce('smoke', build_dir=sys.argv[1]))"
+    proc = subprocess.run([sys.executable, "-c", code, str(build)], capture_output=True, text=True)
+    return SimpleNamespace(build=build, returncode=proc.returncode, stdout=proc.stdout, stderr=proc.stderr)

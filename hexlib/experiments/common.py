@@ -29,9 +29,9 @@ from typing import Callable
 
 import numpy as np
 from joblib import Parallel, delayed, parallel_config
-from tqdm.auto import tqdm
 
 import hexlib
+from hexlib import progress
 from hexlib.budget import Budget
 from hexlib.robot.scene import DATA_DIR
 from hexlib.storage import ResultFileError, load_npz, provenance, save_json, save_npz
@@ -54,6 +54,37 @@ def _dask_client(address: str):
     except ValueError:  # no client yet
         pass
     return _new_client(address, Client)
+
+
+def check_cluster(address: str, timeout_s: float = 10.0) -> str:
+    """Return ``address`` if a Dask scheduler answers there.
+
+    Raises:
+        ValueError: dask.distributed is not installed, the address is malformed (it must look like
+            ``tcp://host:8786``), or no scheduler answers within ``timeout_s``.
+    """
+    try:
+        from distributed import Client
+        from distributed.comm import parse_address
+        from distributed.comm.registry import backends
+    except ImportError as err:
+        raise ValueError(f"cluster {address!r} needs dask.distributed: pip install 'hexlib[cluster]'") from err
+    try:
+        scheme, location = parse_address(address, strict=True)
+        host, _, port = location.rpartition(":")
+        if scheme not in backends:
+            raise ValueError(f"unknown protocol {scheme!r}")
+        if scheme != "inproc" and not (host and port.isdigit()):
+            raise ValueError("it needs host:port")
+    except ValueError as err:
+        raise ValueError(f"cluster must be a Dask scheduler address such as tcp://host:8786; got {address!r} "
+                         f"({err})") from None
+    try:
+        with Client(address, timeout=timeout_s):
+            pass
+    except (OSError, TimeoutError) as err:
+        raise ValueError(f"cluster {address!r}: no Dask scheduler answers there ({type(err).__name__})") from None
+    return address
 
 
 @functools.lru_cache(maxsize=4)
@@ -157,7 +188,7 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
             todo.append(key)
         else:
             done[key] = arrays
-    bar = tqdm(total=len(tasks) * units, initial=len(done) * units, desc=desc or name, unit="it")
+    bar = progress.bar(total=len(tasks) * units, initial=len(done) * units, desc=desc or name, unit="it")
     bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     if todo:
         jobs = (delayed(_run_one)(key, tasks[key], fn, task_seed(seed, key),

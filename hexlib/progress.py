@@ -1,0 +1,148 @@
+"""Progress bars: ``tqdm.auto`` everywhere, followed from outside a kernel by ``hexlib reproduce``.
+
+:func:`bar` is a ``tqdm.auto`` bar: a widget in JupyterLab (ipywidgets), text on a terminal. When
+``$HEXLIB_PROGRESS`` names a file, as ``hexlib reproduce`` sets it for every notebook's kernel, the bar
+also writes its state there (at most twice a second), and :class:`Follower` shows it as one terminal
+line per notebook. :func:`compact_bars` turns the widget bars saved in an executed notebook into one
+line of text each, as the HTML report shows them.
+"""
+from __future__ import annotations
+
+import html
+import json
+import os
+import threading
+import time
+from pathlib import Path
+
+from tqdm.auto import tqdm
+from tqdm.std import tqdm as text_tqdm
+
+#: File where the bars of this process report their state (set by ``hexlib reproduce``).
+ENV = "HEXLIB_PROGRESS"
+_WIDGET = "application/vnd.jupyter.widget-view+json"
+_BAR_WIDTH = 10
+
+
+def bar(iterable=None, **kwargs) -> tqdm:
+    """A ``tqdm.auto`` bar (same arguments); it also reports to ``$HEXLIB_PROGRESS`` when that is set."""
+    path = os.environ.get(ENV)
+    return _Reporting(iterable, report_to=path, **kwargs) if path else tqdm(iterable, **kwargs)
+
+
+class _Reporting(tqdm):
+    """A bar that also writes {"desc", "n", "total", "unit"} to a file, atomically."""
+
+    def __init__(self, *args, report_to: str, **kwargs):
+        self._report_to, self._reported_at = report_to, 0.0
+        super().__init__(*args, **kwargs)
+        if not self.disable:
+            self._report(force=True)
+
+    def update(self, n=1):
+        displayed = super().update(n)
+        if not self.disable:
+            self._report()
+        return displayed
+
+    def close(self):
+        if not self.disable:
+            self._report(force=True)
+        super().close()
+
+    def _report(self, force: bool = False) -> None:
+        now = time.monotonic()
+        if not (force or now - self._reported_at >= 0.5):
+            return
+        self._reported_at = now
+        state = {"desc": self.desc, "n": self.n, "total": self.total, "unit": self.unit}
+        tmp = f"{self._report_to}.{os.getpid()}.tmp"
+        try:
+            Path(tmp).write_text(json.dumps(state))
+            os.replace(tmp, self._report_to)
+        except OSError:  # progress is a courtesy: never fail the work for it
+            pass
+
+
+class Follower:
+    """One terminal bar that follows the bars another process reports to ``path``.
+
+    Use as a context manager around the work; the bar's position, total and label track the most
+    recent report (a notebook runs its experiments' bars one after another).
+
+    Args:
+        path: the file the other process's :func:`bar` writes (passed to it as ``$HEXLIB_PROGRESS``).
+        desc: the bar's label, e.g. the notebook's name.
+    """
+
+    def __init__(self, path: "str | Path", desc: str):
+        self.path = Path(path)
+        self.path.unlink(missing_ok=True)
+        self.bar = text_tqdm(desc=desc, total=None, unit="it", leave=False, dynamic_ncols=True)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._follow, name=f"progress {desc}", daemon=True)
+        self._last = None
+
+    def __enter__(self) -> "Follower":
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+        self.bar.close()
+        self.path.unlink(missing_ok=True)
+
+    def _follow(self) -> None:
+        while not self._stop.wait(0.5):
+            self.poll()
+
+    def poll(self) -> None:
+        """Show the latest report, if it changed."""
+        try:
+            state = json.loads(self.path.read_text())
+        except (OSError, ValueError):
+            return
+        if state == self._last:
+            return
+        self._last = state
+        self.bar.total, self.bar.n, self.bar.unit = state.get("total"), state.get("n", 0), state.get("unit", "it")
+        self.bar.set_postfix_str(state.get("desc") or "", refresh=False)
+        self.bar.refresh()
+
+
+def compact_bars(nb) -> None:
+    """Replace every widget bar of an executed notebook by one line of text, in place.
+
+    nbclient saves the widgets' last state in the notebook's metadata; the output itself holds only
+    the bar as it was when first shown. Each bar becomes its final state, as tqdm prints it on a
+    terminal (``desc: 100%|██████████| 20/20 [00:01<00:00, 19.6it/s]``); a bar closed with
+    ``leave=False``, or whose state was not saved, is dropped.
+    """
+    state = nb.metadata.get("widgets", {}).get("application/vnd.jupyter.widget-state+json", {}).get("state", {})
+    for cell in nb.cells:
+        if "outputs" not in cell:
+            continue
+        kept = []
+        for out in cell.outputs:
+            if _WIDGET not in out.get("data", {}):
+                kept.append(out)
+                continue
+            text = _bar_text(state, out["data"][_WIDGET].get("model_id"))
+            if text is not None:
+                out["data"] = {"text/plain": text}
+                kept.append(out)
+        cell.outputs = kept
+
+
+def _bar_text(state: dict, model_id: str | None) -> str | None:
+    box = state.get(model_id, {}).get("state", {})
+    children = [state.get(c.removeprefix("IPY_MODEL_"), {}).get("state", {}) for c in box.get("children", [])]
+    layout = state.get(str(box.get("layout", "")).removeprefix("IPY_MODEL_"), {}).get("state", {})
+    if len(children) != 3 or layout.get("visibility") == "hidden":
+        return None
+    left, progress, right = children
+    done = min(1.0, progress.get("value", 0) / progress["max"]) if progress.get("max") else 0.0
+    filled = int(round(done * _BAR_WIDTH))
+    bar_text = "█" * filled + " " * (_BAR_WIDTH - filled)
+    return html.unescape(f"{left.get('value', '')}|{bar_text}|{right.get('value', '')}").replace("\u2007", " ")

@@ -1,0 +1,57 @@
+import json
+
+import nbformat
+
+from hexlib import progress
+
+
+def test_a_bar_reports_its_state_to_the_file_reproduce_follows(tmp_path, monkeypatch):
+    report_to = tmp_path / "progress.json"
+    monkeypatch.setenv(progress.ENV, str(report_to))
+    with progress.Follower(report_to, "01_bo_walk") as follower:
+        with progress.bar(total=4, desc="01_bo_walk BO", unit="it", disable=False) as bar:
+            bar.update(3)
+        assert json.loads(report_to.read_text()) == {"desc": "01_bo_walk BO", "n": 3, "total": 4, "unit": "it"}
+        follower.poll()
+        assert (follower.bar.n, follower.bar.total) == (3, 4) and "01_bo_walk BO" in str(follower.bar)
+    assert not report_to.exists()
+
+
+def test_without_the_variable_a_bar_is_plain_tqdm(monkeypatch):
+    monkeypatch.delenv(progress.ENV, raising=False)
+    with progress.bar(total=2, disable=True) as bar:
+        assert type(bar) is progress.tqdm
+
+
+def _widget_notebook(visibility=None):
+    ids = {"box": "b0", "left": "l0", "bar": "p0", "right": "r0", "layout": "y0"}
+    state = {
+        ids["box"]: {"state": {"children": [f"IPY_MODEL_{ids[k]}" for k in ("left", "bar", "right")],
+                               "layout": f"IPY_MODEL_{ids['layout']}"}},
+        ids["left"]: {"state": {"value": "fit:\u2007100%"}},
+        ids["bar"]: {"state": {"value": 20, "max": 20}},
+        ids["right"]: {"state": {"value": "\u200720/20\u2007[00:01&lt;00:00,\u200719.6it/s]"}},
+        ids["layout"]: {"state": {"visibility": visibility}},
+    }
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("loop()")
+    cell.outputs = [nbformat.v4.new_output("display_data", data={
+        "application/vnd.jupyter.widget-view+json": {"model_id": ids["box"]}, "text/plain": "fit:   0%|  | 0/20"}),
+        nbformat.v4.new_output("stream", name="stdout", text="done\n")]
+    nb.cells = [cell]
+    nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": state}}
+    return nb
+
+
+def test_a_saved_widget_bar_becomes_one_line_of_its_final_state():
+    nb = _widget_notebook()
+    progress.compact_bars(nb)
+    outputs = nb.cells[0].outputs
+    assert outputs[0]["data"] == {"text/plain": "fit: 100%|██████████| 20/20 [00:01<00:00, 19.6it/s]"}
+    assert outputs[1]["text"] == "done\n"
+
+
+def test_a_hidden_bar_is_dropped():
+    nb = _widget_notebook(visibility="hidden")
+    progress.compact_bars(nb)
+    assert [o["output_type"] for o in nb.cells[0].outputs] == ["stream"]
