@@ -6,18 +6,34 @@ Headless by default: :mod:`hexlib` sets ``MUJOCO_GL=egl`` unless the user chose 
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import mediapy
 import mujoco
 import numpy as np
 
+from hexlib import progress
 from hexlib.gaits import check_gait, check_params, default_params
 from hexlib.robot import constants as C
 from hexlib.robot.scene import Scene, as_scene, build_model
 from hexlib.sim import _check_duration, initial_state, trial_controls
 
 DEFAULT_SIZE = (480, 640)  # (height, width) in pixels
+#: Frame rates a video may have (frames/s); frames are taken from a 1 kHz simulation.
+FPS_RANGE = (1, 240)
+
+
+def renderer(model: mujoco.MjModel, size=DEFAULT_SIZE) -> mujoco.Renderer:
+    """An off-screen ``mujoco.Renderer`` of ``size`` (height, width) for hexlib's scenes, shadows off.
+
+    MuJoCo's shadow map cannot resolve a 13 mm robot on a half-metre floor: it drew dark floating
+    marks across the background and washed out the floor seen from straight above. Without shadows
+    the floor keeps its 5 mm checker everywhere; its faint reflection still shows where the feet touch.
+    """
+    r = mujoco.Renderer(model, *size)
+    r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+    return r
 
 
 def _use_bundled_ffmpeg() -> None:
@@ -50,9 +66,9 @@ def still(scene: "Scene | str" = "flat", view: str = "track", size=DEFAULT_SIZE,
     model = build_model(as_scene(scene))
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    with mujoco.Renderer(model, *size) as renderer:
-        renderer.update_scene(data, camera=_camera(model, view, distance))
-        return renderer.render()
+    with renderer(model, size) as r:
+        r.update_scene(data, camera=_camera(model, view, distance))
+        return r.render()
 
 
 def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 1.0,
@@ -67,6 +83,7 @@ def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration
     p = check_params(gait, default_params(gait) if params is None else params)
     if p.shape[0] != 1:
         raise ValueError(f"params must be one parameter vector for a video; got {p.shape[0]}")
+    fps = check_fps(fps)
     scene = as_scene(scene, incline_deg)
     model = build_model(scene)
     controls, _ = trial_controls(gait, p, model.opt.timestep, _check_duration(duration))
@@ -74,30 +91,60 @@ def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration
     mujoco.mj_setState(model, data, initial_state(model), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     every = max(1, int(round(1.0 / (fps * model.opt.timestep))))
     frames = []
-    with mujoco.Renderer(model, *size) as renderer:
+    with renderer(model, size) as r, \
+            progress.bar(total=-(-len(controls[0]) // every), desc=f"rendering {gait}", unit="frame", leave=False) as bar:
         cam = _camera(model, view, distance)
         for k, u in enumerate(controls[0]):
             if k % every == 0:
                 mujoco.mj_forward(model, data)
-                renderer.update_scene(data, camera=cam)
-                frames.append(renderer.render())
+                r.update_scene(data, camera=cam)
+                frames.append(r.render())
+                bar.update()
             data.ctrl[:] = u
             mujoco.mj_step(model, data)
     return np.stack(frames)
 
 
-def write_video(path: "str | Path", frames: np.ndarray, fps: int = 30) -> Path:
-    """Write (F, H, W, 3) frames as an H.264 mp4 with the bundled ffmpeg; returns the path."""
-    _use_bundled_ffmpeg()
+def check_fps(fps) -> int:
+    """``fps`` if it is a whole number of frames per second in :data:`FPS_RANGE`, else ValueError."""
+    lo, hi = FPS_RANGE
+    if isinstance(fps, bool) or not isinstance(fps, (int, np.integer)) or not lo <= fps <= hi:
+        raise ValueError(f"fps must be a whole number in [{lo}, {hi}] frames/s; got {fps!r}")
+    return int(fps)
+
+
+def check_video_path(path: "str | Path") -> Path:
+    """``path`` if an mp4 can be written there: it ends in .mp4, is not a folder, and its folder exists
+    and is writable (nothing is created); else ValueError naming the problem."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    folder = path.parent
+    if path.suffix.lower() != ".mp4":
+        raise ValueError(f"output must be an .mp4 file; got {str(path)!r}")
+    if path.is_dir():
+        raise ValueError(f"output {str(path)!r} is a folder; name an .mp4 file inside it")
+    if not folder.is_dir():
+        raise ValueError(f"output folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f"output folder {str(folder)!r} is not writable")
+    return path
+
+
+def write_video(path: "str | Path", frames: np.ndarray, fps: int = 30) -> Path:
+    """Write (F, H, W, 3) frames as an H.264 mp4 with the bundled ffmpeg; returns the path.
+
+    Raises:
+        ValueError: see :func:`check_video_path` and :func:`check_fps`.
+    """
+    path, fps = check_video_path(path), check_fps(fps)
+    _use_bundled_ffmpeg()
     mediapy.write_video(path, frames, fps=fps)
     return path
 
 
 def video(path: "str | Path", gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 2.0,
           fps: int = 30, **kwargs) -> Path:
-    """Render a trial of ``gait`` to an mp4 at ``path``."""
+    """Render a trial of ``gait`` to an mp4 at ``path`` (checked before anything is rendered)."""
+    check_video_path(path)
     return write_video(path, trial_frames(gait, params, scene, duration, fps, **kwargs), fps=fps)
 
 
