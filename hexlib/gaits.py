@@ -110,7 +110,7 @@ def check_params(gait: str, params) -> np.ndarray:
             and its allowed range. The free gait's upper phase bound 2π is closed (2π ≡ 0).
     """
     names, bounds = param_names(gait), param_bounds(gait)
-    p = np.asarray(params, dtype=float)
+    p = as_float_array(params, "params")
     if p.ndim == 1:
         p = p[None, :]
     if p.ndim != 2 or p.shape[1] != len(names):
@@ -122,6 +122,18 @@ def check_params(gait: str, params) -> np.ndarray:
         if bad.any():
             raise ValueError(f"{name} must be a finite number in [{lo:.6g}, {hi:.6g}]; got {float(col[bad][0])!r}")
     return p
+
+
+def as_float_array(values, field: str) -> np.ndarray:
+    """``values`` as a float array; ValueError naming ``field`` for anything that is not real numbers
+    (a dict, a string, complex numbers, ragged lists)."""
+    try:
+        arr = np.asarray(values)
+    except ValueError:  # ragged nesting
+        arr = np.asarray(None)
+    if arr.dtype == bool or not (np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)):
+        raise ValueError(f"{field} must be real numbers; got {values!r}")
+    return arr.astype(float)
 
 
 def leg_phases_and_amps(gait: str, params: np.ndarray) -> tuple[np.ndarray, ...]:

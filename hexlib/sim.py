@@ -22,7 +22,7 @@ import numpy as np
 from mujoco import rollout
 
 from hexlib import cpg
-from hexlib.gaits import check_gait, check_params, default_params, leg_phases_and_amps
+from hexlib.gaits import as_float_array, check_gait, check_params, default_params, leg_phases_and_amps
 from hexlib.robot import constants as C
 from hexlib.robot.scene import Scene, as_scene, build_model
 
@@ -93,7 +93,7 @@ def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: fl
     Returns:
         The trial's :class:`Trial`; identical, bit for bit, to its entry in ``evaluate_batch``.
     """
-    p = default_params(check_gait(gait)) if params is None else np.asarray(params, dtype=float)
+    p = default_params(check_gait(gait)) if params is None else as_float_array(params, "params")
     if p.ndim != 1:
         raise ValueError(f"params must be one parameter vector (1-D); got shape {p.shape}")
     return _run(gait, check_params(gait, p), as_scene(scene, incline_deg), _check_duration(duration), 1)[0]
@@ -152,7 +152,8 @@ _STROKES = np.array([VERTICAL_STROKE_M] * 6 + [HORIZONTAL_STROKE_M] * 6)
 
 def _check_duration(duration) -> float:
     lo, hi = DURATION_RANGE_S
-    d = float(duration) if np.isscalar(duration) else np.nan
+    real = isinstance(duration, (int, float, np.integer, np.floating)) and not isinstance(duration, bool)
+    d = float(duration) if real else np.nan
     if not (np.isfinite(d) and lo <= d <= hi):
         raise ValueError(f"duration must be in [{lo:g}, {hi:g}] s; got {duration!r}")
     return d

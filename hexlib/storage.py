@@ -70,8 +70,7 @@ def load_npz(path: "str | Path") -> tuple[dict, dict[str, np.ndarray]]:
     except FileNotFoundError:
         raise ResultFileError(f"result file {path} does not exist") from None
     except Exception as err:  # zipfile.BadZipFile, ValueError, EOFError, OSError...
-        raise ResultFileError(f"result file {path} is corrupt or truncated ({type(err).__name__}: {err}); "
-                              "delete it to recompute") from None
+        raise ResultFileError(f"result file {path} is corrupt or truncated ({type(err).__name__}: {err})") from None
     if META_KEY not in arrays:
         raise ResultFileError(f"result file {path} has no {META_KEY} entry: not written by hexlib.storage")
     try:

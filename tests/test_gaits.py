@@ -42,3 +42,10 @@ def test_free_gait_defaults_to_tripod_phases():
     p = gaits.default_params("free")
     assert p.shape == (8,)
     np.testing.assert_allclose(p[2:], gaits.GAITS["tripod"].leg_phases)
+
+
+@pytest.mark.parametrize("params", [{"omega": 30}, [30, 1.0, 1.0, 1j], "30 1 1 1", [30, "1", 1, 1], [[30, 1], [1]]],
+                         ids=["dict", "complex", "str", "str-item", "ragged"])
+def test_params_that_are_not_real_numbers_are_a_value_error(params):
+    with pytest.raises(ValueError, match="params must be real numbers"):
+        gaits.check_params("tripod", params)

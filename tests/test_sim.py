@@ -118,3 +118,16 @@ def test_a_nan_state_is_flagged_and_metrics_stay_finite():
 def test_bad_input_names_the_field_and_its_range(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: hexlib.evaluate("tripod", {"omega": 30}), "params must be real numbers"),
+    (lambda: hexlib.evaluate("tripod", [30, 1.0, 1.0, 1 + 1j]), "params must be real numbers"),
+    (lambda: hexlib.evaluate_batch("tripod", [[30, 1.0, 1.0, 1j]]), "params must be real numbers"),
+    (lambda: hexlib.evaluate("tripod", duration="1"), r"duration must be in \[0.05, 30\] s; got '1'"),
+    (lambda: hexlib.evaluate("tripod", duration=True), r"duration must be in \[0.05, 30\] s"),
+    (lambda: hexlib.evaluate("tripod", scene="incline"), "incline_deg is required for scene 'incline'"),
+], ids=["dict", "complex", "complex-batch", "duration-str", "duration-bool", "incline-without-angle"])
+def test_inputs_of_the_wrong_kind_are_value_errors_not_silent_defaults(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()

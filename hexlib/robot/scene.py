@@ -66,6 +66,9 @@ def as_scene(scene: "Scene | str | None" = None, incline_deg: float | None = Non
         scene = "incline" if incline_deg else "flat"
     if not isinstance(scene, str):
         raise ValueError(f"scene must be one of {', '.join(SCENES)} or a Scene; got {scene!r}")
+    if scene == "incline" and incline_deg is None:
+        lo, hi = INCLINE_RANGE_DEG
+        raise ValueError(f"incline_deg is required for scene 'incline' (degrees, {lo:g}–{hi:g})")
     return Scene(scene, float(incline_deg or 0.0))
 
 

@@ -41,8 +41,10 @@ def test_a_file_from_another_run_is_not_mixed_in(tmp_path):
         again = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
     assert np.array_equal(first["t0"]["x"], again["t0"]["x"])
     path.write_bytes(b"garbage")
-    with pytest.warns(UserWarning, match="t0.npz is corrupt"):
+    with pytest.warns(UserWarning, match="t0.npz is corrupt") as caught:
         run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+    says = str(caught[0].message)
+    assert says.endswith("recomputing it") and "delete it" not in says  # says what happens, once
 
 
 def test_claims_table_says_whether_each_holds():
