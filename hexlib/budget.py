@@ -35,6 +35,7 @@ class Budget:
         model_fit_points: 06/07 — evaluations the primitive model's hyperparameters are fitted on.
         n_mazes: 07 — generated mazes for the open- vs closed-loop success rates.
         plan_candidates: 07 — candidate sequences the planner scores at every step (paper: 10,000).
+        maze_video_primitives: 07 — primitives of the plan shown in the maze video (None: the whole plan).
     """
 
     name: str
@@ -59,6 +60,7 @@ class Budget:
     model_fit_points: int
     n_mazes: int
     plan_candidates: int
+    maze_video_primitives: int | None
 
 
 BUDGETS: dict[str, Budget] = {
@@ -69,13 +71,15 @@ BUDGETS: dict[str, Budget] = {
                     incline_reps=10, incline_train_iters=50, incline_transfer_iters=30,
                     incline_angles_deg=tuple(float(a) for a in range(26)), incline_bo_angles_deg=(0.0, 7.0, 12.0, 20.0, 25.0),
                     curve_reps=10, curve_iters=250, curve_reach_samples=2048,
-                    n_shooting=10_000, model_fit_points=600, n_mazes=20, plan_candidates=10_000),
+                    n_shooting=10_000, model_fit_points=600, n_mazes=20, plan_candidates=10_000,
+                    maze_video_primitives=None),
     "smoke": Budget("smoke", video_seconds=0.5, video_fps=15, n_initial=4, walk_reps=2, walk_iters=8,
                     parego_reps=1, parego_iters=8, free_reps=1, free_iters=10,
                     incline_reps=2, incline_train_iters=12, incline_transfer_iters=6,
                     incline_angles_deg=(0.0, 12.0, 20.0, 25.0), incline_bo_angles_deg=(12.0, 20.0),
                     curve_reps=1, curve_iters=15, curve_reach_samples=128,
-                    n_shooting=1000, model_fit_points=100, n_mazes=2, plan_candidates=1000),
+                    n_shooting=1000, model_fit_points=100, n_mazes=2, plan_candidates=1000,
+                    maze_video_primitives=2),
 }
 
 

@@ -21,3 +21,8 @@ def test_unknown_budgets_are_rejected(monkeypatch):
 
 def test_smoke_is_smaller_than_paper():
     assert BUDGETS["smoke"].video_seconds < BUDGETS["paper"].video_seconds
+
+
+def test_smoke_shows_a_shorter_maze_video():
+    assert BUDGETS["paper"].maze_video_primitives is None  # the whole plan
+    assert BUDGETS["smoke"].maze_video_primitives == 2

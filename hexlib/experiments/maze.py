@@ -12,7 +12,7 @@ expected error to the goal — scoring 10,000 candidate sequences at every step,
   a new plan, and only its first primitive is walked.
 
 Success: the executed path ends inside the goal region without touching a wall. Measured on the
-paper-like layout of ``data/mazes/paper.json`` and on seeded generated mazes.
+paper-like layout of ``hexlib/robot/mazes/paper.json`` and on seeded generated mazes.
 """
 from __future__ import annotations
 
@@ -25,6 +25,7 @@ import matplotlib.pyplot as plt
 import mujoco
 import numpy as np
 
+from hexlib import progress, render
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import primitive_model
 from hexlib.experiments.common import Claim, results_dir, run_tasks, write_summary
@@ -115,7 +116,7 @@ def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render
     n_blend = int(round(BLEND_S / dt))
     pose = _pose(data)
     poses, params, path, frames, contact, prev = [pose], [], [], [], False, None
-    renderer = mujoco.Renderer(model, *size) if render_fps else None
+    renderer = render.renderer(model, size) if render_fps else None
     cam = _top_camera(scene) if renderer else None
     every = int(round(1.0 / (render_fps * dt))) if render_fps else 0
     step = 0
@@ -324,11 +325,28 @@ def plot_generated(result: MazeResult, max_mazes: int = 8):
     return fig
 
 
-def replay_frames(result: MazeResult, name: str = "paper", mode: str = "open", fps: int = 15) -> np.ndarray:
-    """Frames of the robot walking the primitives of one execution again (deterministic: the same walk)."""
+def replay_frames(result: MazeResult, name: str = "paper", mode: str = "open", fps: int = 15,
+                  max_primitives: int | None = None) -> np.ndarray:
+    """Frames of the robot walking the primitives of one execution again (deterministic: the same walk).
+
+    Args:
+        result, name: the maze.
+        mode: "open" (the plan walked blind).
+        fps: frames per simulated second.
+        max_primitives: walk only the plan's first primitives (None: all of them).
+    """
     if mode != "open":
         raise ValueError(f"mode must be 'open' (closed loop re-plans as it walks); got {mode!r}")
     m = result.mazes[name]
     seq = m["plan_params"]
-    w = walk(Scene("maze", maze=m["layout"]), lambda k, pose: seq[k] if k < len(seq) else None, render_fps=fps)
+    n = len(seq) if max_primitives is None else min(len(seq), int(max_primitives))
+    with progress.bar(total=n, desc=f"{NAME} video", unit="primitive", leave=False) as bar:
+        w = walk(Scene("maze", maze=m["layout"]), lambda k, pose: _next_primitive(seq, k, n, bar), render_fps=fps)
     return w.frames
+
+
+def _next_primitive(seq: np.ndarray, k: int, n: int, bar) -> np.ndarray | None:
+    """θ of primitive ``k`` of a replayed plan, or None after ``n``; counts the walked ones on ``bar``."""
+    if k:
+        bar.update()
+    return seq[k] if k < n else None

@@ -20,7 +20,7 @@ from hexlib.robot import constants as C
 SCENES = ("flat", "incline", "maze")
 INCLINE_RANGE_DEG = (0.0, 30.0)
 DATA_DIR = Path(__file__).resolve().parents[2] / "data"
-DEFAULT_MAZE = DATA_DIR / "mazes" / "paper.json"
+DEFAULT_MAZE = Path(__file__).resolve().parent / "mazes" / "paper.json"  # package data: installed with hexlib
 
 
 @dataclass(frozen=True)

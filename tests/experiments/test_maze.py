@@ -33,3 +33,11 @@ def test_walking_primitives_is_deterministic_and_detects_wall_contact():
 def test_the_paper_maze_needs_several_primitives():
     layout = load_maze(Scene("maze").maze)
     assert np.linalg.norm(layout["goal_xy_m"]) > 5 * 0.006  # farther than five 6 mm primitives
+
+
+def test_a_replay_can_stop_after_the_first_primitives():
+    seq = np.array([[40.0, 1.2, 1.0, 1.0]] * 3)
+    result = maze.MazeResult({"paper": {"plan_params": seq, "layout": str(Scene("maze").maze)}}, 0, "smoke", 0, 0.0)
+    whole = maze.replay_frames(result, "paper", fps=5)
+    first = maze.replay_frames(result, "paper", fps=5, max_primitives=1)
+    assert len(first) < len(whole) / 2 and np.array_equal(first, whole[:len(first)])
