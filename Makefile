@@ -6,14 +6,19 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 BUDGET ?= paper
 export MUJOCO_GL ?= egl
+# Jupyter refuses to start as root unless told; containers and CI run as root.
+LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
+LAB_ARGS ?=
 
 .PHONY: reproduce test bench lab lock clean
 
-$(VENV)/.installed: environment.lock pyproject.toml
+# Every byte installed is pinned and hash-checked: first pip and the build backend (bootstrap.lock),
+# then the environment, then hexlib itself, built by that backend without fetching another one.
+$(VENV)/.installed: bootstrap.lock environment.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet --require-hashes --no-deps -r bootstrap.lock
 	$(PY) -m pip install --quiet --require-hashes --no-deps -r environment.lock
-	$(PY) -m pip install --quiet --no-deps -e .
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $@
 
 reproduce: $(VENV)/.installed
@@ -30,13 +35,15 @@ bench: $(VENV)/.installed
 	$(PY) -m hexlib.bench bo
 
 lab: $(VENV)/.installed
-	$(VENV)/bin/jupyter lab notebooks/
+	$(VENV)/bin/jupyter lab notebooks/ $(LAB_ROOT) $(LAB_ARGS)
 
 # Regenerate the lock after editing pyproject.toml (needs uv: `pip install uv`). The lock holds the
 # runtime, the test tools and the optional `cluster` extra (its test runs in `make test`).
 lock:
 	uv pip compile pyproject.toml --extra cluster --python-version 3.11 --generate-hashes \
 	    --custom-compile-command "make lock" -o environment.lock
+	printf 'pip\nsetuptools>=77\n' | uv pip compile - --python-version 3.11 --generate-hashes \
+	    --custom-compile-command "make lock" -o bootstrap.lock
 
 clean:
 	rm -rf build .pytest_cache

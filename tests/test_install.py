@@ -1,0 +1,112 @@
+"""The project as others install it: a wheel built offline by the locked backend, installed without the
+clone, its metadata (version, SPDX license, citation) defined once, and ``make lab`` as root."""
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import zipfile
+from pathlib import Path
+
+import pytest
+import yaml
+
+import hexlib
+
+ROOT = Path(hexlib.__file__).resolve().parents[1]
+PAPER = "Learning Locomotion Primitives from Contextual Bayesian Optimization"
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory):
+    """A wheel of a copy of the sources (so the clone gets no build/ or egg-info), and pip's output."""
+    src, out = tmp_path_factory.mktemp("src"), tmp_path_factory.mktemp("dist")
+    for name in ("pyproject.toml", "README.md", "LICENSE"):
+        shutil.copy(ROOT / name, src / name)
+    shutil.copytree(ROOT / "hexlib", src / "hexlib", ignore=shutil.ignore_patterns("__pycache__"))
+    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--no-index",
+                           "-w", str(out), str(src)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    (path,) = out.glob("hexlib-*.whl")
+    return path, proc.stdout + proc.stderr
+
+
+def test_the_locked_backend_builds_hexlib_without_a_deprecation(wheel):
+    _, output = wheel
+    assert "Deprecat" not in output and "BuildBackendWarning" not in output, output
+
+
+def test_the_wheel_carries_the_maze_layout_the_license_and_the_one_version(wheel):
+    path, _ = wheel
+    with zipfile.ZipFile(path) as z:
+        names = z.namelist()
+        meta = z.read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode()
+    assert "hexlib/robot/mazes/paper.json" in names and "hexlib/robot/assets/hexapod.xml" in names
+    assert any(n.endswith("licenses/LICENSE") for n in names)
+    assert re.search(r"^License-Expression: MIT$", meta, re.M)
+    assert re.search(rf"^Version: {re.escape(hexlib.__version__)}$", meta, re.M)
+
+
+def test_installed_without_the_clone_it_finds_its_maze_and_refuses_to_reproduce(wheel, tmp_path):
+    path, _ = wheel
+    site = tmp_path / "site-packages"
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--no-index", "--target",
+                    str(site), str(path)], check=True, capture_output=True)
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    probe = ("import hexlib; from hexlib.robot.scene import DEFAULT_MAZE, load_maze; "
+             "print(hexlib.__file__); print(len(load_maze(DEFAULT_MAZE)['walls']))")
+    proc = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    where, n_walls = proc.stdout.split()
+    assert Path(where).is_relative_to(site) and int(n_walls) > 0
+    proc = subprocess.run([sys.executable, "-m", "hexlib", "reproduce", "--budget", "smoke"], capture_output=True,
+                          text=True, env=env, cwd=tmp_path)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "clone of the hexlib repository" in proc.stderr
+    assert not (site / "build").exists()
+
+
+def test_pip_and_the_build_backend_are_pinned_and_hash_checked():
+    lock = (ROOT / "bootstrap.lock").read_text()
+    pins = dict(re.findall(r"^([a-z0-9-]+)==(\S+) \\$", lock, re.M))
+    assert set(pins) == {"pip", "setuptools"}
+    assert all(f"{name}=={version} \\\n    --hash=sha256:" in lock for name, version in pins.items())
+    make = (ROOT / "Makefile").read_text()
+    assert "--require-hashes --no-deps -r bootstrap.lock" in make and "--no-build-isolation -e ." in make
+    assert "--upgrade pip" not in make
+
+
+def test_the_citation_names_the_paper_and_the_software_and_the_changelog_the_version():
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert cff["type"] == "software" and cff["license"] == "MIT" and "version" not in cff  # the version lives in hexlib
+    (paper,) = cff["references"]
+    assert paper["title"] == PAPER and paper["year"] == 2017
+    assert [a["family-names"] for a in paper["authors"]] == ["Yang", "Wang", "Calandra", "Contreras", "Levine", "Pister"]
+    assert f"## [{hexlib.__version__}]" in (ROOT / "CHANGELOG.md").read_text()
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License")
+
+
+@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="Jupyter refuses only root")
+def test_make_lab_starts_as_root():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    # -o: never rebuild .venv from inside the tests.
+    proc = subprocess.Popen(["make", "-s", "-o", ".venv/.installed", "lab", f"LAB_ARGS=--no-browser --port={port}"],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    lines = []
+    try:
+        deadline = time.monotonic() + 120
+        for line in proc.stdout:
+            lines.append(line)
+            if f":{port}/lab" in line or time.monotonic() > deadline:
+                break
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
+    output = "".join(lines)
+    assert f":{port}/lab" in output and "Running as root is not recommended" not in output, output
