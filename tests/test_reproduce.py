@@ -1,5 +1,6 @@
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -167,3 +168,12 @@ def test_progress_is_one_bar_per_notebook_with_no_warnings(smoke_reproduce):
                 assert "\r" not in text, f"a text progress bar in {path.name}"
     page = (smoke_reproduce.build / "report" / "01_bo_walk.html").read_text()
     assert "widget-view+json\">" not in page and "100%|██████████|" in page  # each bar one line of text
+
+
+def test_at_the_smoke_budget_the_notebooks_name_their_own_results_and_count_in_words(smoke_reproduce):
+    for path in sorted((smoke_reproduce.build / "notebooks").glob("0[1-7]_*.ipynb")):
+        printed = "".join(o.get("text", "") for c in _code_cells(path) for o in c.outputs if o["output_type"] == "stream")
+        assert f"results in build/smoke/results/{path.stem}/" in printed, path.name
+        assert "data/results" not in printed and not re.search(r"(^|\D)0 s\b", printed), path.name
+        assert not re.search(r"(^|[^\d.])1 (repetition|evaluation|iteration|generated maze|sample|primitive)s\b", printed), \
+            path.name

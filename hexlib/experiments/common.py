@@ -273,7 +273,7 @@ def resumable_loop(make, step, iters: int, checkpoint: "Checkpoint | None"):
     return {k: np.asarray(v) for k, v in rows.items()}, opt
 
 
-#: The paper's claims, as REPRODUCTION.md states them, and the notebook that measures each.
+#: The paper's claims, in our words, numbered in the order the notebooks measure them, and the notebook of each.
 PAPER_CLAIMS = {
     1: ("BO learns to walk from scratch within 50 iterations, for all four gaits.", "01_bo_walk"),
     2: ("After optimisation, wave and ripple are the fastest gaits (about 1 cm/s).", "01_bo_walk"),
@@ -294,7 +294,7 @@ class Claim:
     """One of the paper's claims, measured.
 
     Attributes:
-        number: the claim's number in REPRODUCTION.md.
+        number: the claim's number in :data:`PAPER_CLAIMS`.
         paper: what the paper states.
         measured: what we measured, in words and numbers.
         holds: whether the claim holds in our simulator.
@@ -317,6 +317,24 @@ class Claim:
         """JSON-ready form."""
         return {"number": self.number, "paper": self.paper, "measured": self.measured, "holds": bool(self.holds),
                 "notebook": self.notebook}
+
+
+def count(n: int, noun: str) -> str:
+    """``count(1, "repetition")`` → "1 repetition"; ``count(3, "repetition")`` → "3 repetitions"."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def run_note(name: str, budget: Budget, wall_time_s: float, root: "str | Path | None" = None) -> str:
+    """What a notebook prints after an experiment ran: its wall time and where its results are.
+
+    A rerun loads the finished tasks instead of recomputing them, so its time can be a fraction of a
+    second: it is printed with two significant digits, never as "0 s".
+    """
+    where = results_dir(name, budget, root)
+    with contextlib.suppress(ValueError):
+        where = where.relative_to(DATA_DIR.parent)
+    seconds = f"{wall_time_s:.2g} s" if wall_time_s < 10 else f"{wall_time_s:.0f} s"
+    return f"{seconds}; results in {where}/ (finished tasks are loaded from there, not recomputed)"
 
 
 def claims_table(claims: list[Claim]) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import curving_cbo
-from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.common import Claim, count, run_tasks, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.primitives import OUTPUTS, LocomotionPrimitives
@@ -150,8 +150,9 @@ def claims(result: PrimitivesResult) -> list[Claim]:
     ratio = e_prim / e_cbo
     new = ~np.isin(np.round(result.targets, 9), np.round(curving_cbo.targets(), 9)).all(axis=1)
     new_ratio = np.median(result.errors("prim")[:, new]) / np.median(result.errors("cbo")[:, new])
-    return [Claim.of(7, f"median error over {len(result.targets)} grid targets and {result.errors('cbo').shape[0]} "
-                  f"repetitions: primitives {1e3 * e_prim:.2f} mm vs cBO {1e3 * e_cbo:.2f} mm, ratio {ratio:.2f} "
+    return [Claim.of(7, f"median error over {len(result.targets)} grid targets and "
+                  f"{count(result.errors('cbo').shape[0], 'repetition')}: primitives {1e3 * e_prim:.2f} mm vs "
+                  f"cBO {1e3 * e_cbo:.2f} mm, ratio {ratio:.2f} "
                   f"(on the {int(new.sum())} targets that were never a context: {new_ratio:.2f})", bool(ratio < 1.0))]
 
 

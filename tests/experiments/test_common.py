@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from hexlib.budget import BUDGETS
-from hexlib.experiments.common import Claim, claims_table, output_root, run_tasks, task_seed
+from hexlib.experiments.common import Claim, claims_table, count, output_root, run_note, run_tasks, task_seed
 from hexlib.storage import load_npz, save_npz
 
 SMOKE = BUDGETS["smoke"]
@@ -82,3 +82,10 @@ def test_a_loop_killed_mid_way_resumes_to_the_uninterrupted_result(tmp_path):
     assert len(rows["y"]) == 6
     resumed, _ = resumable_loop(make, _quadratic_step, 9, ckpt)
     assert np.array_equal(full["X"], resumed["X"]) and np.array_equal(full["y"], resumed["y"])
+
+
+def test_a_run_note_gives_short_times_and_the_budgets_own_folder():
+    note = run_note("01_bo_walk", SMOKE, 0.1312)
+    assert note.startswith("0.13 s; results in build/smoke/results/01_bo_walk/")
+    assert run_note("01_bo_walk", BUDGETS["paper"], 142.3).startswith("142 s; results in data/results/01_bo_walk/")
+    assert count(1, "repetition") == "1 repetition" and count(20, "repetition") == "20 repetitions"
