@@ -89,6 +89,7 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     b = resolve_budget(budget)
     every = notebooks(None, notebook_dir)
     selected = notebooks(only, notebook_dir)
+    cluster = cluster or os.environ.get(DASK_ENV) or None
     if cluster:
         check_cluster(cluster)
 

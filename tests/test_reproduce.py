@@ -177,3 +177,10 @@ def test_at_the_smoke_budget_the_notebooks_name_their_own_results_and_count_in_w
         assert "data/results" not in printed and not re.search(r"(^|\D)0 s\b", printed), path.name
         assert not re.search(r"(^|[^\d.])1 (repetition|evaluation|iteration|generated maze|sample|primitive)s\b", printed), \
             path.name
+
+
+def test_a_malformed_scheduler_address_in_the_environment_stops_reproduce_at_once(tmp_path, monkeypatch):
+    monkeypatch.setenv("HEXLIB_DASK_SCHEDULER", "scheduler-without-protocol")
+    with pytest.raises(ValueError, match="cluster must be a Dask scheduler address such as tcp://host:8786"):
+        reproduce("smoke", only=["00"], build_dir=tmp_path / "build")
+    assert not (tmp_path / "build").exists()
