@@ -12,7 +12,7 @@ LAB_ARGS ?=
 
 .PHONY: reproduce test bench lab lock clean
 
-# Every byte installed is pinned and hash-checked: first pip and the build backend (bootstrap.lock),
+# Everything installed is pinned and hash-checked: first pip and the build backend (bootstrap.lock),
 # then the environment, then hexlib itself, built by that backend without fetching another one.
 $(VENV)/.installed: bootstrap.lock environment.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)

@@ -118,10 +118,10 @@ def check_video_path(path: "str | Path") -> Path:
     and is writable (nothing is created); else ValueError naming the problem."""
     path = Path(path)
     folder = path.parent
-    if path.suffix.lower() != ".mp4":
-        raise ValueError(f"output must be an .mp4 file; got {str(path)!r}")
     if path.is_dir():
         raise ValueError(f"output {str(path)!r} is a folder; name an .mp4 file inside it")
+    if path.suffix.lower() != ".mp4":
+        raise ValueError(f"output must be an .mp4 file; got {str(path)!r}")
     if not folder.is_dir():
         raise ValueError(f"output folder {str(folder)!r} does not exist")
     if not os.access(folder, os.W_OK | os.X_OK):

@@ -61,7 +61,7 @@ def test_bad_arguments_give_one_line_and_status_2(argv, tmp_path):
 def test_a_video_needs_an_existing_folder_and_a_file_name(tmp_path):
     (tmp_path / "taken.mp4").mkdir()
     for output, says in ((tmp_path / "missing" / "x.mp4", "folder .* does not exist"),
-                         (tmp_path, "must be an .mp4 file"),
+                         (tmp_path, "is a folder"),
                          (tmp_path / "taken.mp4", "is a folder"),
                          (tmp_path / "taken.mp4" / "sub" / "x.mp4", "does not exist")):
         proc = subprocess.run([sys.executable, "-m", "hexlib", "video", "--gait", "tripod", "-o", str(output)],
