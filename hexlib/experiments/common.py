@@ -19,6 +19,7 @@ import contextlib
 import functools
 import io
 import os
+import threading
 import time
 import warnings
 import zlib
@@ -28,9 +29,9 @@ from typing import Callable
 
 import numpy as np
 from joblib import Parallel, delayed, parallel_config
-from tqdm.auto import tqdm
 
 import hexlib
+from hexlib import progress
 from hexlib.budget import Budget
 from hexlib.robot.scene import DATA_DIR
 from hexlib.storage import ResultFileError, code_fingerprint, load_npz, provenance, save_json, save_npz
@@ -55,18 +56,71 @@ def _dask_client(address: str):
     return _new_client(address, Client)
 
 
+def check_cluster(address: str, timeout_s: float = 10.0) -> str:
+    """Return ``address`` if a Dask scheduler answers there.
+
+    Raises:
+        ValueError: dask.distributed is not installed, the address is malformed (it must look like
+            ``tcp://host:8786``), or no scheduler answers within ``timeout_s``.
+    """
+    try:
+        from distributed import Client
+        from distributed.comm import parse_address
+        from distributed.comm.registry import backends
+    except ImportError as err:
+        raise ValueError(f"cluster {address!r} needs dask.distributed: pip install 'hexlib[cluster]'") from err
+    try:
+        scheme, location = parse_address(address, strict=True)
+        host, _, port = location.rpartition(":")
+        if scheme not in backends:
+            raise ValueError(f"unknown protocol {scheme!r}")
+        if scheme != "inproc" and not (host and port.isdigit()):
+            raise ValueError("it needs host:port")
+    except ValueError as err:
+        raise ValueError(f"cluster must be a Dask scheduler address such as tcp://host:8786; got {address!r} "
+                         f"({err})") from None
+    try:
+        with Client(address, timeout=timeout_s):
+            pass
+    except (OSError, TimeoutError) as err:
+        raise ValueError(f"cluster {address!r}: no Dask scheduler answers there ({type(err).__name__})") from None
+    return address
+
+
 @functools.lru_cache(maxsize=4)
 def _new_client(address: str, client_class):
     return client_class(address)
 
 
 def _backend(n_jobs: int | None):
-    """Dask when ``$HEXLIB_DASK_SCHEDULER`` names a scheduler (and the tasks may leave this process)."""
+    """Dask when ``$HEXLIB_DASK_SCHEDULER`` names a scheduler (and the tasks may leave this process).
+
+    Locally, loky's worker processes die with the process that started them (see
+    :func:`_die_with_parent`): a killed run leaves no orphan computing and writing results.
+    """
     address = os.environ.get(DASK_ENV)
-    if not address or n_jobs == 1:
+    if n_jobs == 1:
         return contextlib.nullcontext()
+    if not address:
+        return parallel_config(backend="loky", initializer=_die_with_parent)
     _dask_client(address)
     return parallel_config(backend="dask")
+
+
+def _die_with_parent(poll_s: float = 0.5) -> None:
+    """Exit this worker process as soon as its parent is gone (its parent pid changes).
+
+    Runs once in every loky worker. A watching thread rather than Linux's ``PR_SET_PDEATHSIG``, which
+    fires when the *thread* that started the worker ends, and loky may start workers from a thread.
+    """
+    parent = os.getppid()
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="hexlib-die-with-parent", daemon=True).start()
 
 
 def output_root(budget: Budget, root: "str | Path | None" = None) -> Path:
@@ -134,7 +188,7 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
             todo.append(key)
         else:
             done[key] = arrays
-    bar = tqdm(total=len(tasks) * units, initial=len(done) * units, desc=desc or name, unit="it")
+    bar = progress.bar(total=len(tasks) * units, initial=len(done) * units, desc=desc or name, unit="it")
     bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     if todo:
         jobs = (delayed(_run_one)(key, tasks[key], fn, task_seed(seed, key),
@@ -219,7 +273,7 @@ def resumable_loop(make, step, iters: int, checkpoint: "Checkpoint | None"):
     return {k: np.asarray(v) for k, v in rows.items()}, opt
 
 
-#: The paper's claims, as REPRODUCTION.md states them, and the notebook that measures each.
+#: The paper's claims, in our words, numbered in the order the notebooks measure them, and the notebook of each.
 PAPER_CLAIMS = {
     1: ("BO learns to walk from scratch within 50 iterations, for all four gaits.", "01_bo_walk"),
     2: ("After optimisation, wave and ripple are the fastest gaits (about 1 cm/s).", "01_bo_walk"),
@@ -240,7 +294,7 @@ class Claim:
     """One of the paper's claims, measured.
 
     Attributes:
-        number: the claim's number in REPRODUCTION.md.
+        number: the claim's number in :data:`PAPER_CLAIMS`.
         paper: what the paper states.
         measured: what we measured, in words and numbers.
         holds: whether the claim holds in our simulator.
@@ -263,6 +317,24 @@ class Claim:
         """JSON-ready form."""
         return {"number": self.number, "paper": self.paper, "measured": self.measured, "holds": bool(self.holds),
                 "notebook": self.notebook}
+
+
+def count(n: int, noun: str) -> str:
+    """``count(1, "repetition")`` → "1 repetition"; ``count(3, "repetition")`` → "3 repetitions"."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def run_note(name: str, budget: Budget, wall_time_s: float, root: "str | Path | None" = None) -> str:
+    """What a notebook prints after an experiment ran: its wall time and where its results are.
+
+    A rerun loads the finished tasks instead of recomputing them, so its time can be a fraction of a
+    second: it is printed with two significant digits, never as "0 s".
+    """
+    where = results_dir(name, budget, root)
+    with contextlib.suppress(ValueError):
+        where = where.relative_to(DATA_DIR.parent)
+    seconds = f"{wall_time_s:.2g} s" if wall_time_s < 10 else f"{wall_time_s:.0f} s"
+    return f"{seconds}; results in {where}/ (finished tasks are loaded from there, not recomputed)"
 
 
 def claims_table(claims: list[Claim]) -> str:

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 SCENES = ("flat", "incline", "maze")
 INCLINE_RANGE_DEG = (0.0, 30.0)
 DATA_DIR = Path(__file__).resolve().parents[2] / "data"
-DEFAULT_MAZE = DATA_DIR / "mazes" / "paper.json"
+DEFAULT_MAZE = Path(__file__).resolve().parent / "mazes" / "paper.json"  # package data: installed with hexlib
 
 
 @dataclass(frozen=True)
@@ -70,6 +70,9 @@ def as_scene(scene: "Scene | str | None" = None, incline_deg: float | None = Non
         scene = "incline" if incline_deg else "flat"
     if not isinstance(scene, str):
         raise ValueError(f"scene must be one of {', '.join(SCENES)} or a Scene; got {scene!r}")
+    if scene == "incline" and incline_deg is None:
+        lo, hi = INCLINE_RANGE_DEG
+        raise ValueError(f"incline_deg is required for scene 'incline' (degrees, {lo:g}–{hi:g})")
     return Scene(scene, float(incline_deg or 0.0))
 
 
