@@ -23,13 +23,13 @@ if os.environ["MUJOCO_GL"] == "egl":
 
 from hexlib.budget import BUDGETS, Budget, resolve_budget  # noqa: E402
 from hexlib.gaits import ALL_GAITS, GAITS, NAMED_GAITS, default_params, param_bounds, param_names  # noqa: E402
-from hexlib.profiles import DEFAULT_PROFILE, PROFILES, Profile  # noqa: E402
+from hexlib.profiles import DEFAULT_PROFILE, PROFILES, Profile, notebook_profile  # noqa: E402
 from hexlib.sim import Trial, evaluate, evaluate_batch  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
     "ALL_GAITS", "BUDGETS", "Budget", "DEFAULT_PROFILE", "GAITS", "NAMED_GAITS", "PROFILES", "Profile", "Trial",
-    "default_params", "evaluate",
+    "default_params", "evaluate", "notebook_profile",
     "evaluate_batch", "param_bounds", "param_names", "resolve_budget", "__version__",
 ]

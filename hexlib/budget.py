@@ -6,6 +6,7 @@ numbers to :class:`Budget` as they arrive; this is the one place they are define
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass
 
@@ -83,6 +84,27 @@ BUDGETS: dict[str, Budget] = {
                     n_shooting=1000, model_fit_points=100, n_mazes=2, plan_candidates=1000,
                     maze_video_primitives=2),
 }
+
+
+#: Notebook 08 runs experiments 01–04 once per simulator variant; at the paper budget it uses these
+#: smaller numbers (stated in the notebook): 5 × 30 BO evaluations per gait, 2 × 30 ParEGO, 1 × 150
+#: free-gait, and 4 repetitions of a 30-evaluation incline training (20 on each new incline).
+ABLATION = dataclasses.replace(
+    BUDGETS["paper"], name="ablation", walk_reps=5, walk_iters=30, parego_reps=2, parego_iters=30, free_reps=1,
+    free_iters=150, incline_reps=4, incline_train_iters=30, incline_transfer_iters=20,
+    incline_angles_deg=tuple(float(a) for a in range(0, 26, 5)), incline_bo_angles_deg=(0.0, 12.0, 20.0, 25.0))
+
+
+#: ... and at the smoke budget, the smallest numbers that run every code path.
+ABLATION_SMOKE = dataclasses.replace(
+    BUDGETS["smoke"], walk_reps=1, walk_iters=6, parego_iters=6, free_iters=8, incline_reps=1, incline_train_iters=8,
+    incline_transfer_iters=4, incline_angles_deg=(0.0, 12.0, 20.0), incline_bo_angles_deg=(12.0,), landscape_points=4)
+
+
+def ablation_budget(budget: "str | Budget | None" = None) -> Budget:
+    """Notebook 08's budget for a run at ``budget``: :data:`ABLATION` for paper, :data:`ABLATION_SMOKE` for smoke."""
+    b = resolve_budget(budget)
+    return ABLATION if b.name == "paper" else ABLATION_SMOKE if b.name == "smoke" else b
 
 
 def resolve_budget(budget: "str | Budget | None" = None) -> Budget:

@@ -5,6 +5,8 @@
     python -m hexlib model-info --json
     python -m hexlib video --gait ripple -o ripple.mp4
     python -m hexlib reproduce --budget smoke --only 00,01
+    python -m hexlib reproduce --profile all          # both profiles and notebook 08
+    python -m hexlib reproduce --fresh --only 04      # recompute 04 from scratch
     python -m hexlib reproduce --cluster tcp://scheduler:8786
 
 Bad arguments print a one-line error and exit with status 2; ``hexlib --version`` prints the version.
@@ -60,6 +62,10 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")
     rep.add_argument("--cluster", default=None, metavar="ADDRESS",
                      help="Dask scheduler for the repetitions (default: $HEXLIB_DASK_SCHEDULER, else local cores)")
+    rep.add_argument("--profile", default=DEFAULT_PROFILE, choices=(*PROFILES, "all"),
+                     help=f"simulator profile(s) to reproduce (default {DEFAULT_PROFILE}); all: both, and notebook 08")
+    rep.add_argument("--fresh", action="store_true",
+                     help="delete the selected notebooks' results first and recompute everything")
     return top
 
 
@@ -120,7 +126,8 @@ def _video(args) -> int:
 def _reproduce(args) -> int:
     from hexlib.reproduce import parse_only, reproduce
 
-    return reproduce(budget=args.budget, only=parse_only(args.only), cluster=args.cluster)
+    return reproduce(budget=args.budget, only=parse_only(args.only), cluster=args.cluster, profile=args.profile,
+                     fresh=args.fresh)
 
 
 _COMMANDS = {"evaluate": _evaluate, "model-info": _model_info, "video": _video, "reproduce": _reproduce}

@@ -38,6 +38,9 @@ ablation of notebook 08).
 from __future__ import annotations
 
 import dataclasses
+import json
+import os
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -192,6 +195,8 @@ class Profile:
             raise ValueError(f"amplitude must be one of {', '.join(AMPLITUDE_MODES)}; got {self.amplitude!r}")
         if not (np.isfinite(self.cpg_dt_s) and 0 < self.cpg_dt_s <= 0.1):
             raise ValueError(f"cpg_dt_s must be in (0, 0.1] s; got {self.cpg_dt_s!r}")
+        if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.+-]*", self.name):
+            raise ValueError(f"name must be letters, digits and _ . + - (it names a results folder); got {self.name!r}")
 
     def replace(self, name: str | None = None, **changes) -> "Profile":
         """A variant with some parts changed; named after what changed unless ``name`` is given."""
@@ -201,7 +206,16 @@ class Profile:
 
     def as_dict(self) -> dict:
         """JSON-ready description (what results record and the cache keys on)."""
-        return dataclasses.asdict(self)
+        return json.loads(json.dumps(dataclasses.asdict(self)))
+
+    @classmethod
+    def from_dict(cls, doc: dict) -> "Profile":
+        """The profile described by :meth:`as_dict` (inverse of it)."""
+        doc = dict(doc)
+        law, contact = doc.pop("joint_law"), doc.pop("contact")
+        return cls(**doc, joint_law=None if law is None else JointLaw(**law),
+                   contact=None if contact is None else Contact(**{k: tuple(v) if isinstance(v, list) else v
+                                                                   for k, v in contact.items()}))
 
 
 def _change_label(field: str, value) -> str:
@@ -222,6 +236,8 @@ ROBOT = Profile(name="robot", cpg_dt_s=0.01, hold=False, coupling=20.0, amplitud
                 transient_updates=100, mapping="saturated", amplitude="cpg", joint_law=None)
 PROFILES: dict[str, Profile] = {"authors": AUTHORS, "robot": ROBOT}
 DEFAULT_PROFILE = "authors"
+#: A notebook's profile when its ``profile`` parameter is None (as ``$HEXLIB_BUDGET`` for the budget).
+ENV_VAR = "HEXLIB_PROFILE"
 
 
 def resolve_profile(profile: "str | Profile | None" = None) -> Profile:
@@ -235,4 +251,18 @@ def resolve_profile(profile: "str | Profile | None" = None) -> Profile:
     name = DEFAULT_PROFILE if profile is None else profile
     if not isinstance(name, str) or name not in PROFILES:
         raise ValueError(f"profile must be one of {', '.join(PROFILES)}; got {profile!r}")
+    return PROFILES[name]
+
+
+def notebook_profile(profile: "str | Profile | None" = None) -> Profile:
+    """A notebook's profile: its ``profile`` parameter, else ``$HEXLIB_PROFILE``, else ``authors``.
+
+    Raises:
+        ValueError: an unknown name; the message lists the allowed ones and where the name came from.
+    """
+    if profile is not None:
+        return resolve_profile(profile)
+    name = os.environ.get(ENV_VAR) or DEFAULT_PROFILE
+    if name not in PROFILES:
+        raise ValueError(f"{ENV_VAR} must be one of {', '.join(PROFILES)}; got {name!r}")
     return PROFILES[name]

@@ -1,11 +1,18 @@
 """Execute the notebooks headless with papermill and write the report: ``python -m hexlib reproduce``.
 
-Every notebook in ``notebooks/`` of the repository runs in order with its ``budget`` parameter;
-executed copies go to ``build/notebooks/``, the HTML report to ``build/report/`` and the claims to
-``claims.json`` beside the results (``data/`` for the paper budget, ``build/smoke/`` for smoke). A
+Every notebook in ``notebooks/`` of the repository runs in order with its ``budget`` and ``profile``
+parameters, once per simulator profile asked for (``authors`` by default, ``robot``, or ``all`` for
+both); a notebook that compares the profiles itself (notebook metadata ``hexlib.cross_profile``, such
+as 08) runs once, with ``all`` or when named in ``only``. Executed copies go to
+``build/notebooks/<profile>/``, the HTML report to ``build/report/`` and the claims of both profiles
+to ``claims.json`` beside the results (``data/`` for the paper budget, ``build/smoke/`` for smoke). A
 notebook that fails does not stop the others; the report marks it failed with its error and the
 command exits non-zero. It needs a clone of the repository (the notebooks are not installed with the
 package); anywhere else it stops with an error before writing anything.
+
+Results are reused whenever they were computed by the same code for the same budget, seed, profile
+and configuration (see :mod:`hexlib.experiments.common`); ``fresh`` deletes the selected notebooks'
+results first, so everything is recomputed.
 
 Every experiment resumes from its checkpoints, so rerunning after Ctrl-C or a kill continues where it
 stopped. With ``cluster`` (or ``$HEXLIB_DASK_SCHEDULER``) the experiments' repetitions run on that Dask
@@ -27,6 +34,9 @@ from pathlib import Path
 
 from hexlib import progress
 from hexlib.budget import resolve_budget
+from hexlib.profiles import PROFILES
+
+PROFILE_CHOICES = (*PROFILES, "all")
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -74,19 +84,55 @@ def parse_only(text: str | None) -> list[str] | None:
     return None if text is None else [p.strip() for p in text.split(",")]
 
 
+def is_cross_profile(notebook: Path) -> bool:
+    """Whether the notebook compares the profiles itself (runs once, not once per profile)."""
+    import json
+
+    return bool(json.loads(Path(notebook).read_text()).get("metadata", {}).get("hexlib", {}).get("cross_profile"))
+
+
+def check_profile(profile: str | None) -> str:
+    """``profile`` if it is one of :data:`PROFILE_CHOICES` (None: ``authors``); else ValueError."""
+    profile = profile or "authors"
+    if profile not in PROFILE_CHOICES:
+        raise ValueError(f"profile must be one of {', '.join(PROFILE_CHOICES)}; got {profile!r}")
+    return profile
+
+
+def plan(selected: list[Path], every: list[Path], profile: str, only: list[str] | None) -> list[tuple[Path, str | None]]:
+    """(notebook, profile) pairs to run, in order: each profile's notebooks, then the cross-profile ones.
+
+    A cross-profile notebook (profile None) runs with ``profile="all"`` or when ``only`` names it.
+    """
+    profiles = tuple(PROFILES) if profile == "all" else (profile,)
+    runs = [(nb, p) for p in profiles for nb in selected if not is_cross_profile(nb)]
+    runs += [(nb, None) for nb in selected if is_cross_profile(nb) and (profile == "all" or only is not None)]
+    return runs
+
+
 def reproduce(budget: str | None = None, only: list[str] | None = None, cluster: str | None = None,
-              notebook_dir: Path = NOTEBOOK_DIR, build_dir: Path = BUILD_DIR) -> int:
+              notebook_dir: Path = NOTEBOOK_DIR, build_dir: Path = BUILD_DIR, profile: str | None = None,
+              fresh: bool = False) -> int:
     """Run the notebooks and write the report; returns 0 when all succeed, 1 otherwise.
 
     Every argument is checked before anything runs or is written.
 
+    Args:
+        budget: "paper" (default) or "smoke".
+        only: notebook prefixes (see :func:`notebooks`); None: all.
+        cluster: a Dask scheduler for the experiments' repetitions.
+        notebook_dir, build_dir: where the notebooks are and where executed copies and the report go.
+        profile: "authors" (default), "robot" or "all".
+        fresh: delete the selected notebooks' results first (recompute everything).
+
     Raises:
-        ValueError: an unknown budget, a bad ``only`` (see :func:`notebooks`), no notebooks in
-            ``notebook_dir``, or a cluster address that is malformed or where no scheduler answers.
+        ValueError: an unknown budget or profile, a bad ``only`` (see :func:`notebooks`), no notebooks
+            in ``notebook_dir``, or a cluster address that is malformed or where no scheduler answers.
     """
     from hexlib.experiments.common import DASK_ENV, check_cluster
 
     b = resolve_budget(budget)
+    profile = check_profile(profile)
     every = notebooks(None, notebook_dir)
     selected = notebooks(only, notebook_dir)
     cluster = cluster or os.environ.get(DASK_ENV) or None
@@ -98,20 +144,28 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     from hexlib.experiments.common import output_root
     from hexlib.report import collect_claims, write_claims, write_report
 
-    out_dir = Path(build_dir) / "notebooks"
-    out_dir.mkdir(parents=True, exist_ok=True)
-    runs = {nb: {"name": nb.stem, "path": None, "status": NOT_RUN, "seconds": None, "error": None} for nb in every}
+    todo = plan(selected, every, profile, only)
+    if fresh:
+        _remove_results(todo, b)
+    everything = [(nb, p) for p in PROFILES for nb in every if not is_cross_profile(nb)]
+    everything += [(nb, None) for nb in every if is_cross_profile(nb)]
+    runs = {key: {"name": key[0].stem, "profile": key[1], "path": None, "status": NOT_RUN, "seconds": None,
+                  "error": None} for key in everything}
     with tempfile.TemporaryDirectory(prefix="hexlib-progress-") as tmp, \
             _environment(MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"), MPLBACKEND=INLINE_BACKEND,
                          **({DASK_ENV: cluster} if cluster else {})):
-        for k, nb in enumerate(selected):
-            report_to = Path(tmp) / f"{nb.stem}.json"
+        for k, (nb, prof) in enumerate(todo):
+            label = f"{nb.stem}" + (f" ({prof})" if prof else "")
+            out_dir = Path(build_dir) / "notebooks" / (prof or "")
+            out_dir.mkdir(parents=True, exist_ok=True)
+            report_to = Path(tmp) / f"{nb.stem}-{prof}.json"
             start = time.perf_counter()
             status, error = "ok", None
             with _environment(**{progress.ENV: str(report_to)}), \
-                    progress.Follower(report_to, f"[{k + 1}/{len(selected)}] {nb.stem}"):
+                    progress.Follower(report_to, f"[{k + 1}/{len(todo)}] {label}"):
                 try:
-                    papermill.execute_notebook(str(nb), str(out_dir / nb.name), parameters={"budget": b.name},
+                    papermill.execute_notebook(str(nb), str(out_dir / nb.name),
+                                               parameters={"budget": b.name, **({"profile": prof} if prof else {})},
                                                cwd=str(notebook_dir), progress_bar=False, kernel_name="python3",
                                                kernel_manager_class=_ipc_kernel_manager())
                 except Exception as err:  # noqa: BLE001 — a failed notebook is reported, the run goes on
@@ -119,19 +173,35 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
                     lines = [line for line in str(err).strip().splitlines() if line.strip()]
                     error = f"{type(err).__name__}: {lines[-1] if lines else ''}"
             seconds = time.perf_counter() - start
-            runs[nb] = {"name": nb.stem, "path": str(out_dir / nb.name), "status": status, "seconds": seconds,
-                        "error": error}
-            print(f"{nb.name}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
+            runs[nb, prof] = {"name": nb.stem, "profile": prof, "path": str(out_dir / nb.name), "status": status,
+                              "seconds": seconds, "error": error}
+            print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
     root = output_root(b)
     claims_path = write_claims(root)
     index = write_report(Path(build_dir) / "report", list(runs.values()), collect_claims(root / "results"),
-                         budget=b.name)
+                         budget=b.name, profile=profile)
     print(f"report: {index}\nclaims: {claims_path}")
     failed = [r["name"] for r in runs.values() if r["status"] == "failed"]
     if failed:
         print(f"failed notebooks: {', '.join(failed)}", file=sys.stderr)
         return 1
     return 0
+
+
+def _remove_results(todo: list[tuple[Path, str | None]], budget) -> None:
+    """Delete the results of the notebooks about to run (``--fresh``), for their profiles."""
+    import importlib
+
+    from hexlib.experiments.common import remove_results
+
+    for nb, prof in todo:
+        if prof is None:  # a cross-profile notebook: its module knows its result folders
+            module = importlib.import_module(f"hexlib.experiments.{nb.stem.split('_', 1)[1]}")
+            for variant in module.VARIANTS:
+                remove_results(module.EXPERIMENTS, budget, profile=variant)
+        else:
+            for folder in remove_results([nb.stem], budget, profile=prof):
+                print(f"--fresh: removed {folder}", flush=True)
 
 
 @contextlib.contextmanager

@@ -10,7 +10,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from hexlib.reproduce import NOT_RUN, notebooks, parse_only, reproduce
+from hexlib.reproduce import NOT_RUN, notebooks, parse_only, plan, reproduce
 
 
 def _notebook(path, source):
@@ -31,12 +31,37 @@ def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path):
     assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build") == 1
     report = tmp_path / "build" / "report"
     timings = json.loads((report / "timings.json").read_text())
-    assert [n["status"] for n in timings["notebooks"]] == ["ok", "failed", "ok"]
-    assert "on purpose" in timings["notebooks"][1]["error"]
+    authors = [n for n in timings["notebooks"] if n["profile"] == "authors"]
+    assert [n["status"] for n in authors] == ["ok", "failed", "ok"]
+    assert "on purpose" in authors[1]["error"]
     index = (report / "index.html").read_text()
-    assert "failed" in index and "00_fine.html" in index and (report / "02_after.html").exists()
-    executed = nbformat.read(tmp_path / "build" / "notebooks" / "00_fine.ipynb", as_version=4)
+    assert "failed" in index and "authors/00_fine.html" in index and (report / "authors" / "02_after.html").exists()
+    executed = nbformat.read(tmp_path / "build" / "notebooks" / "authors" / "00_fine.ipynb", as_version=4)
     assert "budget is smoke" in executed.cells[-1].outputs[0]["text"]
+
+
+def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path):
+    nbs = tmp_path / "notebooks"
+    nbs.mkdir()
+    for name in ("00_first", "01_second"):
+        _notebook(nbs / f"{name}.ipynb", "print('ran')")
+    _notebook(nbs / "08_compare.ipynb", "print('compared')")
+    nb = nbformat.read(nbs / "08_compare.ipynb", as_version=4)
+    nb.metadata["hexlib"] = {"cross_profile": True}
+    nbformat.write(nb, nbs / "08_compare.ipynb")
+    every = notebooks(None, nbs)
+    named = lambda runs: [(n.stem, p) for n, p in runs]  # noqa: E731
+    assert named(plan(every, every, "authors", None)) == [("00_first", "authors"), ("01_second", "authors")]
+    assert named(plan(every, every, "all", None)) == [("00_first", "authors"), ("01_second", "authors"),
+                                                      ("00_first", "robot"), ("01_second", "robot"), ("08_compare", None)]
+    assert named(plan(notebooks(["08"], nbs), every, "robot", ["08"])) == [("08_compare", None)]
+    with pytest.raises(ValueError, match="profile must be one of authors, robot, all"):
+        reproduce("smoke", profile="vrep", notebook_dir=nbs, build_dir=tmp_path / "build")
+    assert reproduce("smoke", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build") == 0
+    for path in ("authors/00_first.ipynb", "robot/01_second.ipynb", "08_compare.ipynb"):
+        assert (tmp_path / "build" / "notebooks" / path).exists(), path
+    executed = nbformat.read(tmp_path / "build" / "notebooks" / "robot" / "00_first.ipynb", as_version=4)
+    assert any("profile = \"robot\"" in c.source for c in executed.cells)  # papermill set the parameter
 
 
 def test_only_selects_by_prefix_and_rejects_unknown_ones():
@@ -47,7 +72,7 @@ def test_only_selects_by_prefix_and_rejects_unknown_ones():
 
 def test_prefixes_that_are_empty_unknown_or_ambiguous_are_refused():
     for only, says in (([], "at least one"), ([""], "empty prefix"), (["", ""], "empty prefix"),
-                       (["00", "99"], "'99' names no notebook"), (["0"], "'0' is ambiguous: it names 8 notebooks")):
+                       (["00", "99"], "'99' names no notebook"), (["0"], "'0' is ambiguous: it names 9 notebooks")):
         with pytest.raises(ValueError, match=says):
             notebooks(only)
     assert parse_only(",") == ["", ""] and parse_only("") == [""] and parse_only(" 00, 04") == ["00", "04"]
@@ -66,17 +91,22 @@ def test_the_index_names_the_budget_and_every_notebook_even_those_not_run(tmp_pa
         _notebook(nbs / f"{name}.ipynb", "print('ran')")
     build = tmp_path / "build"
     assert reproduce("smoke", only=["00", "02"], notebook_dir=nbs, build_dir=build) == 0
-    (build / "report" / "01_second.html").write_text("a page from an earlier invocation")
+    (build / "report" / "authors" / "01_second.html").write_text("a page from an earlier invocation")
     assert reproduce("smoke", only=["01"], notebook_dir=nbs, build_dir=build) == 0
     index = (build / "report" / "index.html").read_text()
-    assert "budget <b>smoke</b>" in index
-    rows = {name: row for row in index.split("<tr>") for name in ("00_first", "01_second", "02_third") if name in row}
-    assert "01_second.html" in rows["01_second"] and "ok" in rows["01_second"]
+    assert "budget <b>smoke</b>, profile <b>authors</b>" in index
+    notebook_rows = index.split("<h2>The paper's claims")[0].split("<tr>")
+    rows = [row for row in notebook_rows if "<td>" in row and "total" not in row]
+    assert len(rows) == 6  # every notebook under both profiles
+    authors = {name: row for row in rows for name in ("00_first", "01_second", "02_third") if name in row and "authors" in row}
+    assert "01_second.html" in authors["01_second"] and "ok" in authors["01_second"]
     for name in ("00_first", "02_third"):
-        assert NOT_RUN in rows[name] and ".html" not in rows[name]
-        assert not (build / "report" / f"{name}.html").exists()  # no page of another invocation passes for this one
+        assert NOT_RUN in authors[name] and ".html" not in authors[name]
+        assert not (build / "report" / "authors" / f"{name}.html").exists()  # no page of another invocation passes
     timings = json.loads((build / "report" / "timings.json").read_text())
-    assert timings["budget"] == "smoke" and [n["status"] for n in timings["notebooks"]] == [NOT_RUN, "ok", NOT_RUN]
+    assert timings["budget"] == "smoke"
+    assert [n["status"] for n in timings["notebooks"] if n["profile"] == "authors"] == [NOT_RUN, "ok", NOT_RUN]
+    assert {n["status"] for n in timings["notebooks"] if n["profile"] == "robot"} == {NOT_RUN}
 
 
 def _alive(pid: int) -> bool:
@@ -137,8 +167,8 @@ def _html_outputs(cell):
 
 def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
     assert smoke_reproduce.returncode == 0, smoke_reproduce.stderr[-3000:]
-    executed = sorted((smoke_reproduce.build / "notebooks").glob("*.ipynb"))
-    assert [p.name for p in executed] == [p.name for p in notebooks()]
+    executed = sorted((smoke_reproduce.build / "notebooks" / "authors").glob("*.ipynb"))
+    assert [p.name for p in executed] == [p.name for p in notebooks() if not p.name.startswith("08")]
     for path in executed:
         cells = _code_cells(path)
         assert any("plt.show()" in c.source for c in cells), f"{path.name} shows no figure"
@@ -149,31 +179,31 @@ def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
                 assert "<img" in _html_outputs(cell), (path.name, cell.source)
             elif "render.show_" in cell.source:  # videos
                 assert "<video" in _html_outputs(cell), (path.name, cell.source)
-        page = (smoke_reproduce.build / "report" / f"{path.stem}.html").read_text()
+        page = (smoke_reproduce.build / "report" / "authors" / f"{path.stem}.html").read_text()
         assert "data:image/png;base64," in page, f"the report page of {path.stem} has no figure"
 
 
 def test_progress_is_one_bar_per_notebook_with_no_warnings(smoke_reproduce):
     err = smoke_reproduce.stderr
     assert "TCP" not in err and "cell/s" not in err  # no kernel warning, no per-cell bars
-    selected = notebooks()
+    selected = [nb for nb in notebooks() if not nb.name.startswith("08")]  # 08 runs with --profile all
     for k, nb in enumerate(selected):
-        assert f"[{k + 1}/{len(selected)}] {nb.stem}" in err
+        assert f"[{k + 1}/{len(selected)}] {nb.stem} (authors)" in err
     assert "it/s" in err or "s/it" in err  # the bars follow the experiments inside the kernels
-    for path in sorted((smoke_reproduce.build / "notebooks").glob("*.ipynb")):
+    for path in sorted((smoke_reproduce.build / "notebooks" / "authors").glob("*.ipynb")):
         for cell in _code_cells(path):
             for out in cell.outputs:
                 text = out.get("text", "") + str(out.get("data", {}).get("text/plain", ""))
                 assert "TqdmWarning" not in text and "IProgress" not in text, path.name
                 assert "\r" not in text, f"a text progress bar in {path.name}"
-    page = (smoke_reproduce.build / "report" / "01_bo_walk.html").read_text()
+    page = (smoke_reproduce.build / "report" / "authors" / "01_bo_walk.html").read_text()
     assert "widget-view+json\">" not in page and "100%|██████████|" in page  # each bar one line of text
 
 
 def test_at_the_smoke_budget_the_notebooks_name_their_own_results_and_count_in_words(smoke_reproduce):
-    for path in sorted((smoke_reproduce.build / "notebooks").glob("0[1-7]_*.ipynb")):
+    for path in sorted((smoke_reproduce.build / "notebooks" / "authors").glob("0[1-7]_*.ipynb")):
         printed = "".join(o.get("text", "") for c in _code_cells(path) for o in c.outputs if o["output_type"] == "stream")
-        assert f"results in build/smoke/results/{path.stem}/" in printed, path.name
+        assert f"results in build/smoke/results/authors/{path.stem}/" in printed, path.name
         assert "data/results" not in printed and not re.search(r"(^|\D)0 s\b", printed), path.name
         assert not re.search(r"(^|[^\d.])1 (repetition|evaluation|iteration|generated maze|sample|primitive)s\b", printed), \
             path.name
@@ -184,3 +214,41 @@ def test_a_malformed_scheduler_address_in_the_environment_stops_reproduce_at_onc
     with pytest.raises(ValueError, match="cluster must be a Dask scheduler address such as tcp://host:8786"):
         reproduce("smoke", only=["00"], build_dir=tmp_path / "build")
     assert not (tmp_path / "build").exists()
+
+
+def _copy_of_this_clone(dest: Path) -> Path:
+    """The repository's files (tracked, and new ones not ignored) copied to ``dest``, committed there."""
+    import shutil
+
+    src = Path(__file__).resolve().parents[1]
+    listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=src,
+                            capture_output=True, text=True, check=True).stdout.split("\0")
+    for rel in filter(None, listed):
+        if (src / rel).is_file():
+            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src / rel, dest / rel)
+    for args in (["init", "-q"], ["add", "-A"], ["-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "copy"]):
+        subprocess.run(["git", *args], cwd=dest, check=True, capture_output=True)
+    return dest
+
+
+def _snapshot(folder: Path) -> dict[str, tuple[int, int]]:
+    return {str(p.relative_to(folder)): (p.stat().st_mtime_ns, p.stat().st_size) for p in folder.rglob("*") if p.is_file()}
+
+
+def test_a_clone_elsewhere_reuses_every_result_and_leaves_git_status_clean(smoke_reproduce, tmp_path):
+    """As a fresh clone reuses the committed data/: results computed in one folder are current in another."""
+    import shutil
+
+    assert smoke_reproduce.returncode == 0
+    clone = _copy_of_this_clone(tmp_path / "elsewhere")
+    shutil.copytree(Path(__file__).resolve().parents[1] / "build" / "smoke", clone / "build" / "smoke")
+    before = _snapshot(clone / "build" / "smoke" / "results")
+    proc = subprocess.run([sys.executable, "-m", "hexlib", "reproduce", "--budget", "smoke"], cwd=clone,
+                          capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(clone)})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (clone / "build" / "notebooks" / "authors" / "07_maze.ipynb").exists()  # it ran in the copy
+    assert _snapshot(clone / "build" / "smoke" / "results") == before  # nothing recomputed, nothing rewritten
+    assert "recomputing" not in proc.stderr
+    status = subprocess.run(["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True).stdout
+    assert status == "", status

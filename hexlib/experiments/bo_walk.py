@@ -19,9 +19,10 @@ import numpy as np
 
 from hexlib.bo import BayesOpt
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, resumable_loop, run_tasks, write_summary
+from hexlib.experiments.common import Claim, resumable_loop, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DRIFT_PENALTY, DURATION_S, walking_speed
 from hexlib.gaits import NAMED_GAITS, param_bounds, param_names
+from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import Trial, evaluate, evaluate_batch
 
 NAME = "01_bo_walk"
@@ -47,7 +48,7 @@ def _row(trial: Trial, x: np.ndarray) -> dict:
 def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
     def step(opt, i):
         x = opt.ask()
-        t = evaluate(config["gait"], x, duration=DURATION_S)
+        t = evaluate(config["gait"], x, duration=DURATION_S, profile=task_profile(config))
         opt.tell(x, -objective(t))
         return _row(t, x)
 
@@ -58,7 +59,8 @@ def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
 def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
     b = param_bounds(config["gait"])
     X = np.random.default_rng(seed).uniform(b[:, 0], b[:, 1], size=(config["iters"], len(b)))
-    rows = [_row(t, x) for t, x in zip(evaluate_batch(config["gait"], X, duration=DURATION_S, n_threads=1), X)]
+    trials = evaluate_batch(config["gait"], X, duration=DURATION_S, n_threads=1, profile=task_profile(config))
+    rows = [_row(t, x) for t, x in zip(trials, X)]
     return {k: np.array([r[k] for r in rows]) for k in rows[0]}
 
 
@@ -72,6 +74,7 @@ class BOWalkResult:
         budget: the budget's name.
         seed: the experiment's seed.
         wall_time_s: time to run (or load) it.
+        profile: the simulator profile's name.
     """
 
     gaits: tuple[str, ...]
@@ -79,6 +82,7 @@ class BOWalkResult:
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
     def best_so_far(self, method: str = "bo") -> np.ndarray:
         """(G, R, N) best objective so far (m/s)."""
@@ -99,20 +103,22 @@ class BOWalkResult:
 
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        record: bool = True) -> BOWalkResult:
+        record: bool = True, profile: "Profile | str | None" = None) -> BOWalkResult:
     """Run (or resume) experiment 1 and, with ``record``, write its summary; returns every evaluation."""
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
     config = {"iters": b.walk_iters, "n_initial": b.n_initial}
-    data = {}
+    data, outs = {}, []
     for method, fn in (("bo", _bo_task), ("random", _random_task)):
         tasks = {f"{method}_{g}_rep{r:02d}": {"gait": g, **config} for g in NAMED_GAITS for r in range(b.walk_reps)}
-        out = run_tasks(NAME, tasks, fn, b, seed, units=b.walk_iters, desc=f"{NAME} {method}", n_jobs=n_jobs, root=root)
+        out = run_tasks(NAME, tasks, fn, b, seed, units=b.walk_iters, desc=f"{NAME} {method}", n_jobs=n_jobs, root=root,
+                        profile=prof)
+        outs.append(out)
         data[method] = {f: np.stack([np.stack([out[f"{method}_{g}_rep{r:02d}"][f] for r in range(b.walk_reps)])
                                      for g in NAMED_GAITS]) for f in ("X",) + FIELDS}
-    result = BOWalkResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start)
+    result = BOWalkResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start, prof.name)
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+        write_summary(NAME, summary(result), b, seed, outs, root=root, profile=prof)
     return result
 
 

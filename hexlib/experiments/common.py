@@ -3,12 +3,19 @@
 An experiment is a set of independent *tasks* (a repetition of one optimiser on one gait, say), each a
 top-level function ``fn(config, seed, checkpoint) -> dict of arrays``. :func:`run_tasks` runs the
 missing ones in parallel on the machine's cores (joblib), saves each to
-``<root>/results/<experiment>/<key>.npz`` as soon as it finishes, and on a rerun loads the finished
-ones instead of recomputing them. Inside a task, :func:`resumable_loop` checkpoints after every
-evaluation (``<key>.partial.npz``: the rows so far and the optimiser's full state, written
+``<root>/results/<profile>/<experiment>/<key>.npz`` as soon as it finishes, and on a rerun loads the
+finished ones instead of recomputing them. Inside a task, :func:`resumable_loop` checkpoints after
+every evaluation (``<key>.partial.npz``: the rows so far and the optimiser's full state, written
 atomically), so a task killed part-way continues from its last evaluation and ends bit-identical to
-an uninterrupted run. A file written for another budget, seed, configuration or hexlib version is
-not mixed in: it is reported and recomputed.
+an uninterrupted run.
+
+A result file is reused only if it was computed for the same experiment, key, budget, seed,
+configuration (with paths relative to the repository, so a clone anywhere reuses it), simulator
+profile and code — a fingerprint of hexlib's source and ``environment.lock``
+(:func:`hexlib.storage.code_fingerprint`). Anything else is reported and recomputed; ``reproduce
+--fresh`` recomputes everything. A summary records the commit and the compute time of the tasks it
+summarises, not of the run that loaded them, and is rewritten only when its content changes, so
+rerunning on cached results leaves the files as they are.
 
 The root is ``data/`` for the paper budget (the committed results) and ``build/smoke/`` for the smoke
 budget, so a test run never touches the paper's results.
@@ -18,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import io
+import json
 import os
 import threading
 import time
@@ -33,10 +41,12 @@ from joblib import Parallel, delayed, parallel_config
 import hexlib
 from hexlib import progress
 from hexlib.budget import Budget
+from hexlib.profiles import Profile, notebook_profile
 from hexlib.robot.scene import DATA_DIR
-from hexlib.storage import ResultFileError, code_fingerprint, load_npz, provenance, save_json, save_npz
+from hexlib.storage import ResultFileError, code_fingerprint, load_json, load_npz, provenance, save_json, save_npz
 
-BUILD_DIR = DATA_DIR.parent / "build"
+REPO_DIR = DATA_DIR.parent
+BUILD_DIR = REPO_DIR / "build"
 #: A Dask scheduler address here sends every experiment's tasks to that cluster (joblib's dask backend).
 DASK_ENV = "HEXLIB_DASK_SCHEDULER"
 
@@ -124,15 +134,35 @@ def _die_with_parent(poll_s: float = 0.5) -> None:
 
 
 def output_root(budget: Budget, root: "str | Path | None" = None) -> Path:
-    """Where a budget's results and figures go: ``root`` if given, else data/ (paper) or build/smoke/."""
+    """Where a budget's results and figures go: ``root`` if given, else data/ (paper), data/ablation/
+    (notebook 08's reduced budget, also committed) or build/<budget>/ (smoke)."""
     if root is not None:
         return Path(root)
-    return DATA_DIR if budget.name == "paper" else BUILD_DIR / budget.name
+    return {"paper": DATA_DIR, "ablation": DATA_DIR / "ablation"}.get(budget.name, BUILD_DIR / budget.name)
 
 
-def results_dir(name: str, budget: Budget, root: "str | Path | None" = None) -> Path:
-    """``<root>/results/<name>/``."""
-    return output_root(budget, root) / "results" / name
+def results_dir(name: str, budget: Budget, root: "str | Path | None" = None,
+                profile: "Profile | str | None" = None) -> Path:
+    """``<root>/results/<profile>/<name>/``."""
+    return output_root(budget, root) / "results" / notebook_profile(profile).name / name
+
+
+def portable(path: "str | Path") -> str:
+    """``path`` relative to the repository when it lies inside it (as configs store paths), else absolute."""
+    path = Path(path).resolve()
+    with contextlib.suppress(ValueError):
+        return path.relative_to(REPO_DIR).as_posix()
+    return str(path)
+
+
+def resolve(path: str) -> Path:
+    """The file a :func:`portable` path names, in this clone."""
+    return Path(path) if Path(path).is_absolute() else REPO_DIR / path
+
+
+def task_profile(config: dict) -> Profile:
+    """The simulator profile a task runs under (put into its config by :func:`run_tasks`)."""
+    return Profile.from_dict(config["profile"])
 
 
 def task_seed(seed: int, key: str) -> int:
@@ -141,11 +171,13 @@ def task_seed(seed: int, key: str) -> int:
 
 
 def _expected_meta(name: str, key: str, budget: Budget, seed: int, config: dict) -> dict:
-    return {"experiment": name, "key": key, "budget": budget.name, "seed": int(seed), "config": config,
+    meta = {"experiment": name, "key": key, "budget": budget.name, "seed": int(seed), "config": config,
             "hexlib": hexlib.__version__, "code": code_fingerprint()}
+    return json.loads(json.dumps(meta))  # as it reads back from a file: tuples become lists
 
 
-def _load_if_current(path: Path, expected: dict) -> dict | None:
+def _load_if_current(path: Path, expected: dict, with_meta: bool = False):
+    """The arrays of ``path`` (and its metadata, ``with_meta``) if it was written for ``expected``; else None."""
     if not path.exists():
         return None
     try:
@@ -155,20 +187,37 @@ def _load_if_current(path: Path, expected: dict) -> dict | None:
         return None
     stale = {k: (meta.get(k), v) for k, v in expected.items() if meta.get(k) != v}
     if stale:
-        what = ", ".join(f"{k}: file {a!r} vs run {b!r}" for k, (a, b) in stale.items())
+        what = ", ".join(_difference(k, a, b) for k, (a, b) in stale.items())
         warnings.warn(f"{path} was written by another run ({what}); recomputing it", stacklevel=3)
         return None
-    return arrays
+    return (meta, arrays) if with_meta else arrays
+
+
+def _difference(key: str, old, new) -> str:
+    """One stale field, briefly: the whole values for scalars, the differing entries of dicts."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        keys = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        return f"{key}: " + ", ".join(_difference(k, old.get(k), new.get(k)) for k in keys)
+    return f"{key}: file {old!r} vs run {new!r}"
+
+
+class TaskResults(dict):
+    """key → arrays of every task of a :func:`run_tasks` call, in order; ``meta``: key → the file's metadata."""
+
+    def __init__(self, arrays: dict, meta: dict):
+        super().__init__(arrays)
+        self.meta = meta
 
 
 def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict], budget: Budget, seed: int,
               units: int = 1, desc: str | None = None, n_jobs: int | None = None,
-              root: "str | Path | None" = None) -> dict[str, dict[str, np.ndarray]]:
+              root: "str | Path | None" = None, profile: "Profile | str | None" = None) -> TaskResults:
     """Run (or load) every task of an experiment.
 
     Args:
         name: experiment name, e.g. "01_bo_walk".
-        tasks: key → JSON-able configuration passed to ``fn``.
+        tasks: key → JSON-able configuration passed to ``fn`` (with "profile" added, see
+            :func:`task_profile`).
         fn: top-level function ``fn(config, seed) -> {name: array}``.
         budget: the budget (recorded with every file).
         seed: the experiment's seed; task seeds derive from it and the key.
@@ -176,18 +225,22 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
         desc: progress bar label.
         n_jobs: parallel workers (default: all cores).
         root: output root (default :func:`output_root` of the budget).
+        profile: the simulator profile the tasks run under (default: the notebook's, see
+            :func:`hexlib.profiles.notebook_profile`).
 
     Returns:
-        key → arrays, in the order of ``tasks``.
+        key → arrays, in the order of ``tasks``, and each file's metadata.
     """
-    out_dir = results_dir(name, budget, root)
-    done, todo = {}, []
+    prof = notebook_profile(profile)
+    tasks = {key: {**config, "profile": prof.as_dict()} for key, config in tasks.items()}
+    out_dir = results_dir(name, budget, root, prof)
+    done, metas, todo = {}, {}, []
     for key, config in tasks.items():
-        arrays = _load_if_current(out_dir / f"{key}.npz", _expected_meta(name, key, budget, seed, config))
-        if arrays is None:
+        loaded = _load_if_current(out_dir / f"{key}.npz", _expected_meta(name, key, budget, seed, config), with_meta=True)
+        if loaded is None:
             todo.append(key)
         else:
-            done[key] = arrays
+            metas[key], done[key] = loaded
     bar = progress.bar(total=len(tasks) * units, initial=len(done) * units, desc=desc or name, unit="it")
     bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     if todo:
@@ -201,11 +254,11 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
                         "wall_time_s": seconds, "provenance": provenance()}
                 save_npz(out_dir / f"{key}.npz", meta, **arrays)
                 (out_dir / f"{key}.partial.npz").unlink(missing_ok=True)
-                done[key] = arrays
+                done[key], metas[key] = arrays, meta
                 bar.update(units)
                 bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     bar.close()
-    return {key: done[key] for key in tasks}
+    return TaskResults({key: done[key] for key in tasks}, {key: metas[key] for key in tasks})
 
 
 def _run_one(key: str, config: dict, fn, seed: int, checkpoint: "Checkpoint"):
@@ -324,13 +377,14 @@ def count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
-def run_note(name: str, budget: Budget, wall_time_s: float, root: "str | Path | None" = None) -> str:
+def run_note(name: str, budget: Budget, wall_time_s: float, root: "str | Path | None" = None,
+             profile: "Profile | str | None" = None) -> str:
     """What a notebook prints after an experiment ran: its wall time and where its results are.
 
     A rerun loads the finished tasks instead of recomputing them, so its time can be a fraction of a
     second: it is printed with two significant digits, never as "0 s".
     """
-    where = results_dir(name, budget, root)
+    where = results_dir(name, budget, root, profile)
     with contextlib.suppress(ValueError):
         where = where.relative_to(DATA_DIR.parent)
     seconds = f"{wall_time_s:.2g} s" if wall_time_s < 10 else f"{wall_time_s:.0f} s"
@@ -346,20 +400,67 @@ def claims_table(claims: list[Claim]) -> str:
     return "\n".join(lines)
 
 
-def write_summary(name: str, doc: dict, budget: Budget, seed: int, wall_time_s: float,
-                  root: "str | Path | None" = None) -> Path:
-    """``<root>/results/<name>/summary.json``: ``doc`` plus provenance."""
-    full = {**doc, "provenance": provenance(seed=int(seed), budget=budget.name, wall_time_s=float(wall_time_s))}
-    return save_json(results_dir(name, budget, root) / "summary.json", full)
+def write_summary(name: str, doc: dict, budget: Budget, seed: int, tasks: list[TaskResults],
+                  root: "str | Path | None" = None, profile: "Profile | str | None" = None) -> Path:
+    """``<root>/results/<profile>/<name>/summary.json``: ``doc`` plus the provenance of the tasks it summarises.
+
+    The provenance names the versions, code fingerprint and git commit(s) that computed the tasks and
+    their total compute time, all read from the task files: loading cached results gives the same
+    summary, and the file is not rewritten when nothing changed.
+    """
+    prof = notebook_profile(profile)
+    metas = [m for t in tasks for m in t.meta.values()]
+    versions = {k: v for k, v in metas[0]["provenance"].items() if k != "git_commit"} if metas else {}
+    full = {**doc, "profile": prof.name, "provenance": {
+        **versions, "code": metas[0]["code"] if metas else code_fingerprint(),
+        "git_commits": sorted({m["provenance"]["git_commit"] for m in metas}),
+        "compute_s": round(sum(float(m["wall_time_s"]) for m in metas), 1),
+        "seed": int(seed), "budget": budget.name}}
+    return save_json_if_changed(results_dir(name, budget, root, prof) / "summary.json", full)
+
+
+def save_json_if_changed(path: Path, doc: dict) -> Path:
+    """Write ``doc`` to ``path`` unless the file already holds exactly that document."""
+    with contextlib.suppress(ResultFileError):
+        if load_json(path) == json.loads(json.dumps(doc, default=_plain)):
+            return Path(path)
+    return save_json(path, doc)
+
+
+def _plain(value):
+    return value.item() if isinstance(value, np.generic) else value.tolist()
 
 
 def save_figure(fig, name: str, what: str, budget: "Budget | str | None" = None,
-                root: "str | Path | None" = None) -> Path:
-    """Save ``fig`` as ``<root>/figures/<name>_<what>.png`` (root: :func:`output_root` of the budget)."""
+                root: "str | Path | None" = None, profile: "Profile | str | None" = None,
+                cross_profile: bool = False) -> Path:
+    """Save ``fig`` as ``<root>/figures/<profile>/<name>_<what>.png`` (unless that file holds the same image).
+
+    A figure of a notebook that compares the profiles (``cross_profile``) goes to ``<root>/figures/``.
+    """
     from hexlib.budget import resolve_budget
 
     out = output_root(resolve_budget(budget), root) / "figures"
+    if not cross_profile:
+        out = out / notebook_profile(profile).name
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"{name}_{what}.png"
-    fig.savefig(path, dpi=100, bbox_inches="tight")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    if not (path.exists() and path.read_bytes() == buf.getvalue()):
+        path.write_bytes(buf.getvalue())
     return path
+
+
+def remove_results(names: list[str], budget: Budget, profile: "Profile | str | None" = None,
+                   root: "str | Path | None" = None) -> list[Path]:
+    """Delete the result folders of experiments ``names`` (``reproduce --fresh``); returns what was removed."""
+    import shutil
+
+    removed = []
+    for name in names:
+        folder = results_dir(name, budget, root, profile)
+        if folder.exists():
+            shutil.rmtree(folder)
+            removed.append(folder)
+    return removed

@@ -7,9 +7,14 @@ taken in turn. Every evaluation records θ, the target, and the observed Δx, Δ
 notebook 06 learns its locomotion primitives from exactly these data.
 
 The radius: the robot turns only by walking its sides at different amplitudes, so its reach in one
-trial shrinks with the direction. :func:`reach` measures it on random θ (the notebook prints it):
-with 2048 Sobol θ the farthest samples within 5° of ±45° land at 6.5 and 7.0 mm, so ``RADIUS_M`` is
-6 mm, the largest whole millimetre reached in every target direction.
+trial shrinks with the direction, and it depends on the simulator profile (the authors' robot walks
+a few mm/s, the physical-robot profile several times faster). :func:`reach` measures it on Sobol θ
+first; the radius is the largest whole millimetre reached in every target direction — or, where that
+is under a millimetre, the largest tenth of one (:func:`radius_from_reach`) — and the contexts the
+model may be asked about scale with it.
+
+A random search with the same budget per target (each target gets every fifth random θ, as cBO
+takes the targets in turn) shows what the model buys.
 """
 from __future__ import annotations
 
@@ -22,56 +27,79 @@ from scipy.stats import qmc
 
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, resumable_loop, run_tasks, write_summary
+from hexlib.experiments.common import Claim, resumable_loop, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES
+from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import evaluate, evaluate_batch
 
 NAME = "05_curving_cbo"
 GAIT = "tripod"
 TARGET_ANGLES_RAD = (0.0, np.pi / 8, -np.pi / 8, np.pi / 4, -np.pi / 4)
-RADIUS_M = 0.006
-#: Contexts the model may be asked about: the targets and the primitives' grid of notebook 06.
-CONTEXT_BOUNDS_M = np.array([[-0.004, 0.016], [-0.012, 0.012]])
+#: Contexts the model may be asked about — the targets and notebook 06's grid — in units of the radius.
+CONTEXT_BOUNDS_RADII = np.array([[-2 / 3, 8 / 3], [-2.0, 2.0]])
 #: A target counts as reached when the final error is at most this fraction of its distance.
-REACHED_FRACTION = 0.2
+REACHED_FRACTION = 0.1
 FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
 
 
-def targets(radius: float = RADIUS_M) -> np.ndarray:
-    """(5, 2) target displacements [Δx, Δy] (m)."""
+def targets(radius: float) -> np.ndarray:
+    """(5, 2) target displacements [Δx, Δy] (m) at ``radius`` (m)."""
     a = np.asarray(TARGET_ANGLES_RAD)
     return radius * np.column_stack([np.cos(a), np.sin(a)])
 
 
-def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0)) -> dict[float, float]:
+def context_bounds(radius: float) -> np.ndarray:
+    """(2, 2) bounds of the contexts [Δx, Δy] (m) for targets at ``radius`` (m)."""
+    return radius * CONTEXT_BOUNDS_RADII
+
+
+def radius_from_reach(reach_m: dict) -> float:
+    """The largest whole millimetre reached in every target direction, below 1 mm the largest tenth (m; ≥ 0.1 mm)."""
+    mm = 1e3 * min(reach_m.values()) + 1e-9
+    return 1e-3 * (np.floor(mm) if mm >= 1.0 else max(0.1, np.floor(10 * mm) / 10))
+
+
+def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0),
+          profile: "Profile | str | None" = None) -> dict[float, float]:
     """Farthest displacement (m) any of ``n_samples`` Sobol θ reaches within ``tolerance_rad`` of each target angle."""
     P = qmc.scale(qmc.Sobol(4, seed=seed).random(n_samples), PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])
-    D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=DURATION_S)])
+    D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=DURATION_S, profile=profile)])
     dist, ang = np.hypot(D[:, 0], D[:, 1]), np.arctan2(D[:, 1], D[:, 0])
     return {float(a): float(dist[np.abs(ang - a) <= tolerance_rad].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
 
 
 def _reach_task(config: dict, seed: int, checkpoint=None) -> dict:
-    r = reach(config["n_samples"], seed)
+    r = reach(config["n_samples"], seed, profile=task_profile(config))
     return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values()))}
+
+
+def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
+    """Random θ, the same number as cBO's evaluations, aimed in turn at the targets as cBO's are."""
+    tg = np.array(config["targets"])
+    X = np.random.default_rng(seed).uniform(PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1], size=(config["iters"], 4))
+    trials = evaluate_batch(GAIT, X, duration=DURATION_S, n_threads=1, profile=task_profile(config))
+    C = tg[np.arange(len(X)) % len(tg)]
+    return {"X": X, "C": C, "distance_m": np.array([np.hypot(t.dx_m - c[0], t.dy_m - c[1]) for t, c in zip(trials, C)])}
 
 
 def _curve_task(config: dict, seed: int, checkpoint=None) -> dict:
     tg = np.array(config["targets"])
+    prof = task_profile(config)
 
     def step(cbo, i):
         c = tg[i % len(tg)]
         x = cbo.ask(context=c)
-        t = evaluate(GAIT, x, duration=DURATION_S)
+        t = evaluate(GAIT, x, duration=DURATION_S, profile=prof)
         d = float(np.hypot(t.dx_m - c[0], t.dy_m - c[1]))
         cbo.tell(x, c, d)
         return {"X": x, "C": c, **{f: getattr(t, f) for f in FIELDS}, "distance_m": d}
 
-    make = lambda: ContextualBO(PARAM_BOUNDS, CONTEXT_BOUNDS_M, n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    make = lambda: ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), n_initial=config["n_initial"],  # noqa: E731
+                                seed=seed)
     out, cbo = resumable_loop(make, step, config["iters"], checkpoint)
     rec_X = np.array([cbo.recommend(c) for c in tg])
-    rec = [evaluate(GAIT, x, duration=DURATION_S) for x in rec_X]
+    rec = [evaluate(GAIT, x, duration=DURATION_S, profile=prof) for x in rec_X]
     out.update(rec_X=rec_X, rec_dx_m=np.array([t.dx_m for t in rec]), rec_dy_m=np.array([t.dy_m for t in rec]),
                rec_heading_change_rad=np.array([t.heading_change_rad for t in rec]),
                rec_x_path_m=np.stack([t.x_m for t in rec]), rec_y_path_m=np.stack([t.y_m for t in rec]))
@@ -88,20 +116,33 @@ class CurvingResult:
         rec: field → (R, K) arrays of ``recommend(target)`` evaluated after training
             (rec_X: (R, K, 4); rec_x_path_m, rec_y_path_m: (R, K, T) trajectories).
         reach_m: target angle → farthest reach measured (m).
-        budget, seed, wall_time_s: provenance.
+        random: "X", "C", "distance_m" → (R, N) arrays of random search with the same budget.
+        budget, seed, wall_time_s, profile: provenance.
     """
 
     targets: np.ndarray
     data: dict
     rec: dict
     reach_m: dict
+    random: dict
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
-    def best_so_far(self) -> np.ndarray:
-        """(R, K, N/K) best distance so far at each target, by evaluation at that target (m)."""
-        d = self.data["distance_m"]
+    @property
+    def radius_m(self) -> float:
+        """The targets' distance (m)."""
+        return float(np.linalg.norm(self.targets[0]))
+
+    @property
+    def context_bounds_m(self) -> np.ndarray:
+        """(2, 2) the contexts' bounds (m)."""
+        return context_bounds(self.radius_m)
+
+    def best_so_far(self, method: str = "cbo") -> np.ndarray:
+        """(R, K, N/K) best distance so far at each target, by evaluation at that target (m); "cbo" or "random"."""
+        d = (self.data if method == "cbo" else self.random)["distance_m"]
         k = len(self.targets)
         n = d.shape[1] // k * k
         return np.minimum.accumulate(d[:, :n].reshape(d.shape[0], -1, k).transpose(0, 2, 1), axis=2)
@@ -117,25 +158,32 @@ class CurvingResult:
 
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        record: bool = True) -> CurvingResult:
+        record: bool = True, profile: "Profile | str | None" = None) -> CurvingResult:
     """Run (or resume) experiment 5 and write its summary."""
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    tg = targets()
-    config = {"iters": b.curve_iters, "n_initial": b.n_initial, "targets": tg.tolist()}
-    tasks = {f"rep{r:02d}": config for r in range(b.curve_reps)}
-    out = run_tasks(NAME, tasks, _curve_task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root)
-    keys = list(tasks)
     reached = run_tasks(NAME, {"reach": {"n_samples": b.curve_reach_samples}}, _reach_task, b, seed,
-                        desc=f"{NAME} reach", n_jobs=n_jobs, root=root)["reach"]
+                        desc=f"{NAME} reach", n_jobs=n_jobs, root=root, profile=prof)
+    reach_m = dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["reach_m"].tolist()))
+    radius = radius_from_reach(reach_m)
+    tg = targets(radius)
+    config = {"iters": b.curve_iters, "n_initial": b.n_initial, "targets": tg.tolist(),
+              "context_bounds": context_bounds(radius).tolist()}
+    tasks = {f"rep{r:02d}": config for r in range(b.curve_reps)}
+    out = run_tasks(NAME, tasks, _curve_task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root,
+                    profile=prof)
+    rnd = run_tasks(NAME, {f"random_rep{r:02d}": {"iters": b.curve_iters, "targets": tg.tolist()} for r in range(b.curve_reps)},
+                    _random_task, b, seed, units=b.curve_iters, desc=f"{NAME} random", n_jobs=n_jobs, root=root,
+                    profile=prof)
+    keys = list(tasks)
     fields = ("X", "C", "distance_m") + FIELDS
     rec_fields = ("rec_X", "rec_dx_m", "rec_dy_m", "rec_heading_change_rad", "rec_x_path_m", "rec_y_path_m")
     result = CurvingResult(tg, {f: np.stack([out[k][f] for k in keys]) for f in fields},
-                           {f: np.stack([out[k][f] for k in keys]) for f in rec_fields},
-                           dict(zip(reached["angle_rad"].tolist(), reached["reach_m"].tolist())), b.name, seed,
-                           time.perf_counter() - start)
+                           {f: np.stack([out[k][f] for k in keys]) for f in rec_fields}, reach_m,
+                           {f: np.stack([rnd[k][f] for k in rnd]) for f in ("X", "C", "distance_m")}, b.name, seed,
+                           time.perf_counter() - start, prof.name)
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+        write_summary(NAME, summary(result), b, seed, [reached, out, rnd], root=root, profile=prof)
     return result
 
 
@@ -143,22 +191,25 @@ def claims(result: CurvingResult) -> list[Claim]:
     """Claim 6 from the evaluations."""
     r = np.linalg.norm(result.targets, axis=1)
     best = np.median(result.best_so_far()[:, :, -1], axis=0) / r
+    rnd = np.median(result.best_so_far("random")[:, :, -1], axis=0) / r
     rec = np.median(result.rec_error(), axis=0) / r
     n = result.data["distance_m"].shape[1]
-    words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.0f}% (recommendation {100 * q:.0f}%)"
-                      for a, e, q in zip(TARGET_ANGLES_RAD, best, rec))
-    return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * RADIUS_M:.0f} mm), median over "
-                  f"repetitions, best of the evaluations within {n} iterations: {words} [reached if ≤ "
-                  f"{100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)))]
+    words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.0f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
+                      for a, e, q, z in zip(TARGET_ANGLES_RAD, best, rec, rnd))
+    return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * result.radius_m:.0f} mm, the reach "
+                  f"in every direction), median over repetitions, best of cBO's evaluations within {n} iterations, "
+                  f"beside its recommendation and random search with the same budget per target: {words} "
+                  f"[reached if ≤ {100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)))]
 
 
 def summary(result: CurvingResult) -> dict:
     """Headline figures and the claim."""
     rec_err = np.median(result.rec_error(), axis=0)
     return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT, "params": list(PARAM_NAMES),
-            "radius_m": RADIUS_M, "targets_m": result.targets.tolist(),
+            "radius_m": result.radius_m, "targets_m": result.targets.tolist(),
             "reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.reach_m.items()},
             "median_best_distance_m": np.median(result.best_so_far()[:, :, -1], axis=0).tolist(),
+            "random_median_best_distance_m": np.median(result.best_so_far("random")[:, :, -1], axis=0).tolist(),
             "median_recommendation_error_m": rec_err.tolist(),
             "claims": [c.as_dict() for c in claims(result)]}
 
@@ -172,7 +223,11 @@ def plot_distance(result: CurvingResult, ax=None):
     for j, a in enumerate(TARGET_ANGLES_RAD):
         it = (np.arange(best.shape[2]) + 1) * k
         ax.plot(it, np.median(best[:, j], axis=0), label=f"target at {np.degrees(a):+.1f}°")
-    ax.axhline(1e3 * REACHED_FRACTION * RADIUS_M, color="k", ls=":", lw=1, label=f"{100 * REACHED_FRACTION:.0f}% of the radius")
+    rnd = 1e3 * np.median(result.best_so_far("random")[:, :, -1], axis=0)
+    for j in range(k):
+        ax.plot([it[-1]], [rnd[j]], "x", ms=8, color=f"C{j}", label="random search, same budget" if j == 0 else None)
+    ax.axhline(1e3 * REACHED_FRACTION * result.radius_m, color="k", ls=":", lw=1,
+               label=f"{100 * REACHED_FRACTION:.0f}% of the radius")
     ax.set_yscale("log")
     ax.set_xlabel("iteration (all targets)")
     ax.set_ylabel("best final distance to target (mm)")

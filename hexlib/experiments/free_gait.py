@@ -26,6 +26,7 @@ from hexlib.experiments.common import Claim, run_tasks, write_summary
 from hexlib.experiments.mo_search import FIELDS, SPEEDS, front, parego_task
 from hexlib.experiments.objectives import straight_speed
 from hexlib.gaits import FREE_GAIT, FREE_PARAM_NAMES, GAITS, NAMED_GAITS
+from hexlib.profiles import Profile, notebook_profile
 
 NAME = "03_free_gait"
 SPEED = "straight"
@@ -41,7 +42,7 @@ class FreeGaitResult:
         data: field → (R, N) array (X: (R, N, 8)).
         named_best: gait → {"speed_m_s", "energy_j", "params", "source"}: each named gait's fastest
             evaluation in notebooks 01 and 02, by straight speed.
-        budget, seed, wall_time_s: provenance.
+        budget, seed, wall_time_s, profile: provenance.
     """
 
     data: dict
@@ -49,6 +50,7 @@ class FreeGaitResult:
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
     def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pooled over repetitions: straight speed (m/s), energy (J), θ (n x 8)."""
@@ -95,18 +97,20 @@ def _named_best(walk: bo_walk.BOWalkResult, fronts: parego_fronts.FrontsResult) 
     return out
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> FreeGaitResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        profile: "Profile | str | None" = None) -> FreeGaitResult:
     """Run (or resume) experiment 3 — and 01/02 if their results are missing — and write its summary."""
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    named = _named_best(bo_walk.run(b, seed, n_jobs, root, record=False),
-                        parego_fronts.run(b, seed, n_jobs, root, record=False))
+    named = _named_best(bo_walk.run(b, seed, n_jobs, root, record=False, profile=prof),
+                        parego_fronts.run(b, seed, n_jobs, root, record=False, profile=prof))
     config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED}
     tasks = {f"free_rep{r:02d}": config for r in range(b.free_reps)}
-    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.free_iters, desc=NAME, n_jobs=n_jobs, root=root)
+    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.free_iters, desc=NAME, n_jobs=n_jobs, root=root,
+                    profile=prof)
     data = {f: np.stack([out[k][f] for k in tasks]) for f in ("X",) + FIELDS}
-    result = FreeGaitResult(data, named, b.name, seed, time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+    result = FreeGaitResult(data, named, b.name, seed, time.perf_counter() - start, prof.name)
+    write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
 

@@ -22,9 +22,10 @@ import numpy as np
 
 from hexlib.bo import BayesOpt, ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, resumable_loop, run_tasks, write_summary
+from hexlib.experiments.common import Claim, resumable_loop, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S, walking_speed
 from hexlib.gaits import PARAM_BOUNDS
+from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import evaluate
 
 NAME = "04_incline_cbo"
@@ -47,17 +48,18 @@ def tripod_params(theta) -> np.ndarray:
     return np.concatenate([theta[..., :3], theta[..., 2:3]], axis=-1)
 
 
-def uphill_speed(theta, angle_deg: float) -> tuple[float, dict]:
+def uphill_speed(theta, angle_deg: float, profile: "Profile | str | None" = None) -> tuple[float, dict]:
     """One trial on the incline: (objective m/s, metrics)."""
-    t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=DURATION_S)
+    t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=DURATION_S,
+                 profile=profile)
     return float(walking_speed(t.speed_m_s, t.dy_m)), t.metrics()
 
 
-def _contextual_step(angle_of):
+def _contextual_step(angle_of, profile: Profile):
     def step(cbo, i):
         c = angle_of(i)
         x = cbo.ask(context=[c])
-        f, _ = uphill_speed(x, c)
+        f, _ = uphill_speed(x, c, profile)
         cbo.tell(x, [c], -f)
         return {"X": x, "C": c, "objective": f}
     return step
@@ -65,10 +67,11 @@ def _contextual_step(angle_of):
 
 def _train_task(config: dict, seed: int, checkpoint=None) -> dict:
     make = lambda: ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)  # noqa: E731
-    rows, cbo = resumable_loop(make, _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)]),
+    prof = task_profile(config)
+    rows, cbo = resumable_loop(make, _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)], prof),
                                config["iters"], checkpoint)
     rec = np.array([cbo.recommend([a]) for a in config["angles"]])
-    rec_speed = np.array([uphill_speed(x, a)[0] for x, a in zip(rec, config["angles"])])
+    rec_speed = np.array([uphill_speed(x, a, prof)[0] for x, a in zip(rec, config["angles"])])
     return {**rows, "rec_X": rec, "rec_objective": rec_speed}
 
 
@@ -77,14 +80,15 @@ def _transfer_task(config: dict, seed: int, checkpoint=None) -> dict:
         cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
         cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
         return cbo
-    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"]), config["iters"], checkpoint)
+    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"], task_profile(config)), config["iters"],
+                             checkpoint)
     return {"X": rows["X"], "objective": rows["objective"]}
 
 
 def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
     def step(opt, i):
         x = opt.ask()
-        f, _ = uphill_speed(x, config["angle"])
+        f, _ = uphill_speed(x, config["angle"], task_profile(config))
         opt.tell(x, -f)
         return {"X": x, "objective": f}
     return resumable_loop(lambda: BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed), step,
@@ -102,7 +106,7 @@ class InclineResult:
         rec_X: (R, A, 3) the recommended θ.
         transfer: angle → (R, T) uphill speeds of warm-started cBO on that new incline.
         bo: angle → (R, T) uphill speeds of BO from scratch at that angle.
-        budget, seed, wall_time_s: provenance.
+        budget, seed, wall_time_s, profile: provenance.
     """
 
     angles_deg: np.ndarray
@@ -114,6 +118,7 @@ class InclineResult:
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
     def bo_best(self, angle: float) -> float:
         """Best uphill speed BO alone found at ``angle`` over all repetitions (m/s)."""
@@ -142,16 +147,17 @@ class InclineResult:
         return float(target), out
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> InclineResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        profile: "Profile | str | None" = None) -> InclineResult:
     """Run (or resume) experiment 4 and write its summary."""
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
     angles = [float(a) for a in b.incline_angles_deg]
     base = {"n_initial": b.n_initial}
     train_tasks = {f"train_rep{r:02d}": {**base, "iters": b.incline_train_iters, "angles": angles}
                    for r in range(b.incline_reps)}
     train = run_tasks(NAME, train_tasks, _train_task, b, seed, units=b.incline_train_iters + len(angles),
-                      desc=f"{NAME} training", n_jobs=n_jobs, root=root)
+                      desc=f"{NAME} training", n_jobs=n_jobs, root=root, profile=prof)
     transfer_tasks = {f"transfer_{a:g}deg_rep{r:02d}": {
         **base, "iters": b.incline_transfer_iters, "angle": a, "train_X": train[f"train_rep{r:02d}"]["X"].tolist(),
         "train_C": train[f"train_rep{r:02d}"]["C"].tolist(), "train_y": train[f"train_rep{r:02d}"]["objective"].tolist()}
@@ -160,9 +166,9 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     bo_tasks = {f"bo_{a:g}deg_rep{r:02d}": {**base, "iters": b.incline_transfer_iters, "angle": a}
                 for a in bo_angles for r in range(b.incline_reps)}
     transfer = run_tasks(NAME, transfer_tasks, _transfer_task, b, seed, units=b.incline_transfer_iters,
-                         desc=f"{NAME} transfer", n_jobs=n_jobs, root=root)
+                         desc=f"{NAME} transfer", n_jobs=n_jobs, root=root, profile=prof)
     bo = run_tasks(NAME, bo_tasks, _bo_task, b, seed, units=b.incline_transfer_iters, desc=f"{NAME} BO alone",
-                   n_jobs=n_jobs, root=root)
+                   n_jobs=n_jobs, root=root, profile=prof)
     reps = range(b.incline_reps)
     result = InclineResult(
         angles_deg=np.array(angles),
@@ -171,8 +177,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         rec_X=np.stack([train[f"train_rep{r:02d}"]["rec_X"] for r in reps]),
         transfer={a: np.stack([transfer[f"transfer_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in TRANSFER_ANGLES_DEG},
         bo={a: np.stack([bo[f"bo_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in bo_angles},
-        budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+        budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name)
+    write_summary(NAME, summary(result), b, seed, [train, transfer, bo], root=root, profile=prof)
     return result
 
 

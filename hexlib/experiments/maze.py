@@ -28,12 +28,12 @@ import numpy as np
 from hexlib import progress, render
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import primitive_model
-from hexlib.experiments.common import Claim, results_dir, run_tasks, write_summary
+from hexlib.experiments.common import Claim, portable, resolve, results_dir, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.planning import Library, chain, distance_field, plan
 from hexlib.primitives import sobol_candidates
-from hexlib.profiles import Profile, resolve_profile
+from hexlib.profiles import Profile, notebook_profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import DEFAULT_MAZE, Scene, build_model, load_maze
 from hexlib.sim import initial_state, trial_controls
@@ -175,15 +175,16 @@ def library(model, n: int, seed: int) -> Library:
 
 
 def _maze_task(config: dict, seed: int, checkpoint=None, lib: Library | None = None) -> dict:
-    layout = load_maze(config["layout"])
+    layout = load_maze(resolve(config["layout"]))
     walls, goal, radius = layout["walls"], np.asarray(layout["goal_xy_m"]), float(layout["goal_radius_m"])
-    scene = Scene("maze", maze=config["layout"])
+    scene = Scene("maze", maze=str(resolve(config["layout"])))
+    prof = task_profile(config)
     field = distance_field(walls, goal, CLEARANCE_M)
     planner = functools.partial(plan, lib, goal=goal, goal_radius=radius, walls=walls, clearance=CLEARANCE_M,
                                 n_candidates=config["candidates"], field=field)
     start = np.array([0.0, 0.0, 0.0])
     p = planner(start=start, seed=seed)
-    open_loop = walk(scene, lambda k, pose: p.params[k] if k < len(p.params) else None)
+    open_loop = walk(scene, lambda k, pose: p.params[k] if k < len(p.params) else None, profile=prof)
 
     def closed(k, pose):
         if np.linalg.norm(pose[:2] - goal) <= radius:
@@ -191,7 +192,7 @@ def _maze_task(config: dict, seed: int, checkpoint=None, lib: Library | None = N
         q = planner(start=pose, seed=seed + k + 1)
         return q.params[0] if len(q.params) else None
 
-    closed_loop = walk(scene, closed)
+    closed_loop = walk(scene, closed, profile=prof)
     out = {"plan_params": p.params, "plan_poses": p.poses, "plan_expected_error_m": np.array(p.expected_error_m),
            "plan_reaches_goal": np.array(p.reaches_goal), "goal_xy_m": goal, "goal_radius_m": np.array(radius),
            "walls": walls}
@@ -210,7 +211,7 @@ class MazeResult:
     Attributes:
         mazes: maze name → arrays (see ``_maze_task``), and "layout": the layout file.
         library_size: primitives in the planner's library.
-        budget, seed, wall_time_s: provenance.
+        budget, seed, wall_time_s, profile: provenance.
     """
 
     mazes: dict
@@ -218,6 +219,7 @@ class MazeResult:
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
     def success_rate(self, mode: str, generated_only: bool = True) -> float:
         """Fraction of mazes solved by ``mode`` ("open" or "closed")."""
@@ -229,40 +231,48 @@ class MazeResult:
         return np.array([float(self.mazes[m][f"{mode}_final_distance_m"]) for m in self.mazes if m != "paper"])
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, root=None) -> MazeResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, root=None, profile: "Profile | str | None" = None) -> MazeResult:
     """Run (or resume) experiment 7 — fitting the primitive model on notebook 05's data — and write its summary.
 
     The mazes run one after another in this process: each needs the fitted model, and a maze takes
-    seconds.
+    seconds. Task configs name the layouts relative to the repository, so a clone anywhere reuses them.
     """
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    model = primitive_model.pooled_model(b, seed, root)
+    model = primitive_model.pooled_model(b, seed, root, profile=prof)
     lib = library(model, b.n_shooting, seed)
-    layouts = {"paper": str(DEFAULT_MAZE)}
-    maze_dir = results_dir(NAME, b, root) / "mazes"
+    layouts = {"paper": DEFAULT_MAZE}
+    maze_dir = results_dir(NAME, b, root, prof) / "mazes"
     for k in range(b.n_mazes):
         path = maze_dir / f"gen{k:02d}.json"
-        save_json(path, generate_layout(seed * 1000 + k))
-        layouts[f"gen{k:02d}"] = str(path)
-    tasks = {name: {"layout": path, "candidates": b.plan_candidates} for name, path in layouts.items()}
-    out = run_tasks(NAME, tasks, functools.partial(_maze_task, lib=lib), b, seed, units=1, desc=NAME, n_jobs=1, root=root)
-    result = MazeResult({k: {**v, "layout": layouts[k]} for k, v in out.items()}, len(lib.params), b.name, seed,
-                        time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+        if not path.exists() or load_maze(path)["description"] != generate_layout(seed * 1000 + k)["description"]:
+            save_json(path, generate_layout(seed * 1000 + k))
+        layouts[f"gen{k:02d}"] = path
+    tasks = {name: {"layout": portable(path), "candidates": b.plan_candidates} for name, path in layouts.items()}
+    out = run_tasks(NAME, tasks, functools.partial(_maze_task, lib=lib), b, seed, units=1, desc=NAME, n_jobs=1, root=root,
+                    profile=prof)
+    result = MazeResult({k: {**v, "layout": str(layouts[k])} for k, v in out.items()}, len(lib.params), b.name, seed,
+                        time.perf_counter() - start, prof.name)
+    write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
 
 def claims(result: MazeResult) -> list[Claim]:
-    """Claim 8: the paper-like maze, open loop, plus the success rates."""
+    """Claim 8: the paper-like maze walked open loop (the paper), with its margin, and the generated mazes' rates."""
     p = result.mazes["paper"]
     n = len(result.mazes) - 1
-    return [Claim.of(8, f"paper-like maze: the planned {len(p['plan_params'])} primitives, walked open loop, end "
-                  f"{1e3 * float(p['open_final_distance_m']):.1f} mm from the goal (goal radius "
-                  f"{1e3 * float(p['goal_radius_m']):.0f} mm), wall contact: {bool(p['open_wall_contact'])}; closed loop: "
-                  f"{1e3 * float(p['closed_final_distance_m']):.1f} mm, wall contact: {bool(p['closed_wall_contact'])}. "
+    radius = float(p["goal_radius_m"])
+
+    def outcome(mode):
+        d = float(p[f"{mode}_final_distance_m"])
+        return (f"ends {1e3 * d:.1f} mm from the goal, {1e3 * abs(radius - d):.1f} mm {'inside' if d <= radius else 'outside'} "
+                f"the {1e3 * radius:.0f} mm goal radius, wall contact: {bool(p[f'{mode}_wall_contact'])}")
+
+    return [Claim.of(8, f"paper-like maze: the planned sequence of {len(p['plan_params'])} primitives, walked open loop "
+                  f"(the paper), {outcome('open')}; closed loop (replanning after every primitive) {outcome('closed')}. "
                   f"Success on {n} generated mazes: open loop {100 * result.success_rate('open'):.0f}%, closed loop "
-                  f"{100 * result.success_rate('closed'):.0f}%", bool(p["open_success"]))]
+                  f"{100 * result.success_rate('closed'):.0f}% [holds if the paper-like maze is solved open loop: inside "
+                  f"the goal radius without touching a wall]", bool(p["open_success"]))]
 
 
 def summary(result: MazeResult) -> dict:
@@ -343,7 +353,8 @@ def replay_frames(result: MazeResult, name: str = "paper", mode: str = "open", f
     seq = m["plan_params"]
     n = len(seq) if max_primitives is None else min(len(seq), int(max_primitives))
     with progress.bar(total=n, desc=f"{NAME} video", unit="primitive", leave=False) as bar:
-        w = walk(Scene("maze", maze=m["layout"]), lambda k, pose: _next_primitive(seq, k, n, bar), render_fps=fps)
+        w = walk(Scene("maze", maze=m["layout"]), lambda k, pose: _next_primitive(seq, k, n, bar), render_fps=fps,
+                 profile=result.profile)
     return w.frames
 
 

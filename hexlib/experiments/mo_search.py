@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from hexlib.bo import ParEGO, pareto_front
-from hexlib.experiments.common import resumable_loop
+from hexlib.experiments.common import resumable_loop, task_profile
 from hexlib.experiments.objectives import DURATION_S, straight_speed, walking_speed
 from hexlib.gaits import param_bounds
 from hexlib.sim import evaluate
@@ -22,7 +22,7 @@ def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
     """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``."""
     def step(opt, i):
         x = opt.ask()
-        t = evaluate(config["gait"], x, duration=DURATION_S)
+        t = evaluate(config["gait"], x, duration=DURATION_S, profile=task_profile(config))
         row = {f: getattr(t, f) for f in FIELDS}
         speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}))
         opt.tell(x, [-speed, t.energy_j])

@@ -20,6 +20,7 @@ from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments.common import Claim, run_tasks, write_summary
 from hexlib.experiments.mo_search import FIELDS, SPEEDS, energy_to_reach, front, parego_task
 from hexlib.gaits import NAMED_GAITS, param_names
+from hexlib.profiles import Profile, notebook_profile
 
 NAME = "02_parego_fronts"
 SPEED = "walking"
@@ -44,7 +45,7 @@ class FrontsResult:
     Attributes:
         gaits: the G gait names.
         data: field → (G, R, N) array (X: (G, R, N, 4)).
-        budget, seed, wall_time_s: provenance.
+        budget, seed, wall_time_s, profile: provenance.
     """
 
     gaits: tuple[str, ...]
@@ -52,6 +53,7 @@ class FrontsResult:
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
     def points(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pooled over repetitions: speed (m/s), energy (J), θ (n x 4)."""
@@ -101,18 +103,19 @@ def segments(levels: np.ndarray, winners: list) -> list[tuple[str, float, float]
 
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        record: bool = True) -> FrontsResult:
+        record: bool = True, profile: "Profile | str | None" = None) -> FrontsResult:
     """Run (or resume) experiment 2 and write its summary."""
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
     config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED}
     tasks = {f"{g}_rep{r:02d}": {"gait": g, **config} for g in NAMED_GAITS for r in range(b.parego_reps)}
-    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.parego_iters, desc=NAME, n_jobs=n_jobs, root=root)
+    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.parego_iters, desc=NAME, n_jobs=n_jobs, root=root,
+                    profile=prof)
     data = {f: np.stack([np.stack([out[f"{g}_rep{r:02d}"][f] for r in range(b.parego_reps)]) for g in NAMED_GAITS])
             for f in ("X",) + FIELDS}
-    result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start)
+    result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start, prof.name)
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+        write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
 

@@ -21,21 +21,23 @@ import numpy as np
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import curving_cbo
-from hexlib.experiments.common import Claim, count, run_tasks, write_summary
+from hexlib.experiments.common import Claim, count, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.primitives import OUTPUTS, LocomotionPrimitives
+from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import evaluate_batch
 
 NAME = "06_primitive_model"
-GRID_RADII_M = (0.003, 0.004, 0.005, 0.006, 0.007)
+#: The grid's radii in units of notebook 05's radius (for 6 mm: 3, 4, 5, 6, 7 mm); at 1 they are its targets.
+GRID_RADII = (0.5, 2 / 3, 5 / 6, 1.0, 7 / 6)
 GRID_ANGLES_RAD = tuple(np.radians([-45.0, -22.5, 0.0, 22.5, 45.0]))
 N_FOLDS = 5
 
 
-def grid_targets() -> np.ndarray:
-    """(25, 2) target displacements on a polar grid inside the reachable area (m)."""
-    return np.array([[r * np.cos(a), r * np.sin(a)] for r in GRID_RADII_M for a in GRID_ANGLES_RAD])
+def grid_targets(radius: float) -> np.ndarray:
+    """(25, 2) target displacements on a polar grid around notebook 05's ``radius`` (m)."""
+    return np.array([[f * radius * np.cos(a), f * radius * np.sin(a)] for f in GRID_RADII for a in GRID_ANGLES_RAD])
 
 
 def _clean(samples: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -57,8 +59,8 @@ def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
 
 def _compare_task(config: dict, seed: int, checkpoint=None) -> dict:
     X, C, d, Y = (np.array(config[k]) for k in ("X", "C", "distance", "Y"))
-    targets = grid_targets()
-    cbo = ContextualBO(PARAM_BOUNDS, curving_cbo.CONTEXT_BOUNDS_M, seed=seed)
+    targets = np.array(config["targets"])
+    cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed)
     cbo.tell_many(X, C, d)
     theta_cbo = np.array([cbo.recommend(t) for t in targets])
     model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed).fit(X, Y)
@@ -66,7 +68,7 @@ def _compare_task(config: dict, seed: int, checkpoint=None) -> dict:
     theta_prim = np.array([s[0] for s in shots])
     out = {"theta_cbo": theta_cbo, "theta_prim": theta_prim, "predicted_prim": np.array([s[1] for s in shots])}
     for name, theta in (("cbo", theta_cbo), ("prim", theta_prim)):
-        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=DURATION_S, n_threads=1)
+        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=DURATION_S, n_threads=1, profile=task_profile(config))
         out[f"reached_{name}"] = np.array([[t.dx_m, t.dy_m] for t in trials])
     return out
 
@@ -78,20 +80,23 @@ class PrimitivesResult:
     Attributes:
         cv: "observed", "mean", "std" → (n, 3) cross-validated predictions of the pooled model.
         targets: (K, 2) grid targets (m).
+        trained: (K,) True where the grid target was one of notebook 05's contexts.
         reached: "cbo" | "prim" → (R, K, 2) displacements reached in simulation (m).
         theta: "cbo" | "prim" → (R, K, 4) the θ each method chose.
         n_train: evaluations of notebook 05 used (diverged trials dropped).
-        budget, seed, wall_time_s: provenance.
+        budget, seed, wall_time_s, profile: provenance.
     """
 
     cv: dict
     targets: np.ndarray
+    trained: np.ndarray
     reached: dict
     theta: dict
     n_train: int
     budget: str
     seed: int
     wall_time_s: float
+    profile: str = "authors"
 
     def errors(self, method: str) -> np.ndarray:
         """(R, K) distance from the reached displacement to each target (m)."""
@@ -106,11 +111,13 @@ class PrimitivesResult:
         return np.mean(np.abs(self.cv["mean"] - self.cv["observed"]) <= k * self.cv["std"], axis=0)
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None) -> PrimitivesResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        profile: "Profile | str | None" = None) -> PrimitivesResult:
     """Run (or resume) experiment 6 — and 05 if its results are missing — and write its summary."""
-    b = resolve_budget(budget)
+    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    curving = curving_cbo.run(b, seed, n_jobs, root, record=False)
+    curving = curving_cbo.run(b, seed, n_jobs, root, record=False, profile=prof)
+    grid = grid_targets(curving.radius_m)
     reps = curving.data["X"].shape[0]
     n_shooting, max_fit = b.n_shooting, b.model_fit_points
     per_rep = {}
@@ -119,17 +126,19 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         X, C, d, Y = _clean({"X": s["X"], "C": s["C"], "distance_m": s["distance_m"], "diverged": s["diverged"],
                               **{k: s[k] for k in OUTPUTS}})
         per_rep[f"compare_rep{r:02d}"] = {"X": X.tolist(), "C": C.tolist(), "distance": d.tolist(), "Y": Y.tolist(),
-                                          "n_shooting": n_shooting, "max_fit_points": max_fit}
+                                          "n_shooting": n_shooting, "max_fit_points": max_fit, "targets": grid.tolist(),
+                                          "context_bounds": curving.context_bounds_m.tolist()}
     X, _, _, Y = _clean(curving.samples())
     tasks = {"cv": {"X": X.tolist(), "Y": Y.tolist(), "max_fit_points": max_fit}, **per_rep}
-    out = run_tasks(NAME, tasks, _dispatch, b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root)
+    out = run_tasks(NAME, tasks, _dispatch, b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root, profile=prof)
     keys = list(per_rep)
+    trained = np.isclose(grid[:, None, :], curving.targets[None], rtol=0, atol=1e-9).all(axis=2).any(axis=1)
     result = PrimitivesResult(
-        cv=out["cv"], targets=grid_targets(),
+        cv=out["cv"], targets=grid, trained=trained,
         reached={m: np.stack([out[k][f"reached_{m}"] for k in keys]) for m in ("cbo", "prim")},
         theta={m: np.stack([out[k][f"theta_{m}"] for k in keys]) for m in ("cbo", "prim")},
-        n_train=len(X), budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start)
-    write_summary(NAME, summary(result), b, seed, result.wall_time_s, root=root)
+        n_train=len(X), budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name)
+    write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
 
@@ -137,23 +146,34 @@ def _dispatch(config: dict, seed: int, checkpoint=None) -> dict:
     return _compare_task(config, seed) if "C" in config else _cv_task(config, seed)
 
 
-def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None) -> LocomotionPrimitives:
+def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None,
+                 profile: "Profile | str | None" = None) -> LocomotionPrimitives:
     """The primitive model fitted on every (non-diverged) evaluation of notebook 05."""
     b = resolve_budget(budget)
-    X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root, record=False).samples())
+    X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root, record=False, profile=profile).samples())
     return LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed).fit(X, Y)
 
 
+def median_errors(result: PrimitivesResult) -> dict[str, dict[str, float]]:
+    """Median final error (m) of "cbo" and "prim" on the "trained" targets, the "new" ones and "all"."""
+    sets = {"trained": result.trained, "new": ~result.trained, "all": np.ones_like(result.trained)}
+    return {name: {m: float(np.median(result.errors(m)[:, sel])) for m in ("cbo", "prim")} for name, sel in sets.items()}
+
+
 def claims(result: PrimitivesResult) -> list[Claim]:
-    """Claim 7: median error over the grid, primitives against cBO, same data."""
-    e_cbo, e_prim = np.median(result.errors("cbo")), np.median(result.errors("prim"))
-    ratio = e_prim / e_cbo
-    new = ~np.isin(np.round(result.targets, 9), np.round(curving_cbo.targets(), 9)).all(axis=1)
-    new_ratio = np.median(result.errors("prim")[:, new]) / np.median(result.errors("cbo")[:, new])
-    return [Claim.of(7, f"median error over {len(result.targets)} grid targets and "
-                  f"{count(result.errors('cbo').shape[0], 'repetition')}: primitives {1e3 * e_prim:.2f} mm vs "
-                  f"cBO {1e3 * e_cbo:.2f} mm, ratio {ratio:.2f} "
-                  f"(on the {int(new.sum())} targets that were never a context: {new_ratio:.2f})", bool(ratio < 1.0))]
+    """Claim 7: median error over the grid, primitives against cBO with the same data; trained and new targets apart."""
+    e = median_errors(result)
+    ratio = {k: v["prim"] / v["cbo"] for k, v in e.items()}
+    n_trained, n_new = int(result.trained.sum()), int((~result.trained).sum())
+
+    def winner(k):
+        return ("the primitives" if ratio[k] < 1 else "cBO") + f" ({1e3 * e[k]['prim']:.2f} mm vs cBO {1e3 * e[k]['cbo']:.2f} mm)"
+
+    return [Claim.of(7, f"median final error, primitives vs cBO, same data, {count(result.errors('cbo').shape[0], 'repetition')}: "
+                  f"on all {len(result.targets)} grid targets {1e3 * e['all']['prim']:.2f} vs {1e3 * e['all']['cbo']:.2f} mm "
+                  f"(ratio {ratio['all']:.2f}); on the {n_trained} targets cBO was trained on, {winner('trained')} is "
+                  f"more accurate (ratio {ratio['trained']:.2f}); on the {n_new} new targets, {winner('new')} is "
+                  f"(ratio {ratio['new']:.2f}) [holds if the ratio over all targets is below 1]", bool(ratio["all"] < 1.0))]
 
 
 def summary(result: PrimitivesResult) -> dict:
@@ -162,8 +182,8 @@ def summary(result: PrimitivesResult) -> dict:
             "outputs": list(OUTPUTS), "cv_rmse": dict(zip(OUTPUTS, result.cv_rmse().tolist())),
             "cv_coverage_1sd": dict(zip(OUTPUTS, result.cv_coverage(1.0).tolist())),
             "cv_coverage_2sd": dict(zip(OUTPUTS, result.cv_coverage(2.0).tolist())),
-            "targets_m": result.targets.tolist(),
-            "median_error_m": {"cbo": float(np.median(result.errors("cbo"))), "prim": float(np.median(result.errors("prim")))},
+            "targets_m": result.targets.tolist(), "trained_target": result.trained.tolist(),
+            "median_error_m": median_errors(result),
             "median_error_by_target_m": {m: np.median(result.errors(m), axis=0).tolist() for m in ("cbo", "prim")},
             "claims": [c.as_dict() for c in claims(result)]}
 
@@ -206,7 +226,7 @@ def plot_accuracy_maps(result: PrimitivesResult):
     for ax, (m, title) in zip(axes, (("cbo", "cBO: recommend(target)"), ("prim", "primitives: shooting method"))):
         sc = ax.scatter(1e3 * result.targets[:, 0], 1e3 * result.targets[:, 1], c=errs[m], cmap="viridis", vmin=0,
                         vmax=vmax, s=260, marker="s", edgecolor="k")
-        train = curving_cbo.targets()
+        train = result.targets[result.trained]
         ax.scatter(1e3 * train[:, 0], 1e3 * train[:, 1], marker="x", color="w", s=40, linewidths=1.5,
                    label="a context in 05")
         ax.set_title(f"{title}\nmedian error {1e3 * np.median(result.errors(m)):.2f} mm", fontsize=10)

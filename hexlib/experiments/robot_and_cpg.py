@@ -12,6 +12,9 @@ from dataclasses import dataclass
 import matplotlib.pyplot as plt
 import numpy as np
 
+from hexlib.budget import Budget, resolve_budget
+from hexlib.experiments.common import run_tasks, task_profile
+from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import GAITS, NAMED_GAITS, OMEGA_BOUNDS, PHASE_VH_BOUNDS, default_params
 from hexlib.profiles import LEGACY_CONTACT, PROFILES, Profile, resolve_profile
 from hexlib.robot import constants as C
@@ -145,27 +148,39 @@ class Landscape:
         return float(self.phase_vh_rad[np.argmax(self.speed_x_m_s)])
 
 
-def landscapes(n_points: int = 24, profiles=tuple(PROFILES), gaits=NAMED_GAITS, duration: float = 1.0) -> list[Landscape]:
-    """Speed against ω, then against X at the best ω, for every gait and profile (flat ground, R = 1).
+def _landscape_task(config: dict, seed: int, checkpoint=None) -> dict:
+    """One gait's sweeps: speed over ω (default X, R = 1), then over X at the fastest ω."""
+    g, n, prof = config["gait"], config["n_points"], task_profile(config)
+    omegas = np.linspace(OMEGA_BOUNDS[1] / n, OMEGA_BOUNDS[1], n)
+    xs = np.linspace(*PHASE_VH_BOUNDS, n, endpoint=False)
+    theta = np.column_stack([omegas, np.full(n, GAITS[g].phase_vh_rad), np.ones((n, 2))])
+    speed = np.array([t.speed_m_s for t in evaluate_batch(g, theta, duration=DURATION_S, n_threads=1, profile=prof)])
+    theta_x = np.column_stack([np.full(n, omegas[np.argmax(speed)]), xs, np.ones((n, 2))])
+    speed_x = np.array([t.speed_m_s for t in evaluate_batch(g, theta_x, duration=DURATION_S, n_threads=1, profile=prof)])
+    return {"omega_rad_s": omegas, "speed_omega_m_s": speed, "phase_vh_rad": xs, "speed_x_m_s": speed_x}
+
+
+def landscapes(budget: "str | Budget | None" = None, profiles=tuple(PROFILES), gaits=NAMED_GAITS, root=None,
+               n_jobs: int | None = None) -> list[Landscape]:
+    """Speed against ω, then against X at the best ω, for every gait and profile (flat ground, R = 1, 1 s).
+
+    ω runs over (1, 60] and X over [−π, π) in ``budget.landscape_points`` equal steps. Computed once and
+    kept with the results (``00_robot_and_cpg``), like every experiment's trials.
 
     Args:
-        n_points: trials per sweep; ω runs over (1, 60] in equal steps, X over [−π, π).
-        profiles: profile names.
+        budget: sets the number of points per sweep.
+        profiles: profile names or :class:`~hexlib.profiles.Profile` variants.
         gaits: gait names.
-        duration: trial length (s).
+        root, n_jobs: as for every experiment (:func:`hexlib.experiments.common.run_tasks`).
     """
-    omegas = np.linspace(OMEGA_BOUNDS[1] / n_points, OMEGA_BOUNDS[1], n_points)
-    xs = np.linspace(*PHASE_VH_BOUNDS, n_points, endpoint=False)
+    b = resolve_budget(budget)
     out = []
-    for name in profiles:
-        prof = resolve_profile(name)
-        for g in gaits:
-            theta = np.column_stack([omegas, np.full(n_points, GAITS[g].phase_vh_rad), np.ones((n_points, 2))])
-            speed = np.array([t.speed_m_s for t in evaluate_batch(g, theta, duration=duration, profile=prof)])
-            best = omegas[np.argmax(speed)]
-            theta_x = np.column_stack([np.full(n_points, best), xs, np.ones((n_points, 2))])
-            speed_x = np.array([t.speed_m_s for t in evaluate_batch(g, theta_x, duration=duration, profile=prof)])
-            out.append(Landscape(g, prof.name, omegas, speed, xs, speed_x))
+    for p in profiles:
+        prof = resolve_profile(p)
+        tasks = {f"landscape_{g}": {"gait": g, "n_points": b.landscape_points} for g in gaits}
+        done = run_tasks(NAME, tasks, _landscape_task, b, seed=0, desc=f"{NAME} landscapes ({prof.name})", n_jobs=n_jobs,
+                         root=root, profile=prof)
+        out += [Landscape(g, prof.name, **done[f"landscape_{g}"]) for g in gaits]
     return out
 
 

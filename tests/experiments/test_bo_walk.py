@@ -27,7 +27,7 @@ def test_every_evaluation_is_kept(result):
 
 def test_resume_after_an_interruption_gives_the_uninterrupted_result(result, tmp_path):
     full, root = result
-    for f in list((root / "results" / bo_walk.NAME).glob("bo_*_rep01.npz")):
+    for f in list((root / "results" / "authors" / bo_walk.NAME).glob("bo_*_rep01.npz")):
         f.unlink()  # as if the run was killed before these repetitions finished
     resumed = bo_walk.run(TINY, seed=0, root=root)
     for method in bo_walk.METHODS:
@@ -37,8 +37,9 @@ def test_resume_after_an_interruption_gives_the_uninterrupted_result(result, tmp
 
 def test_the_summary_holds_provenance_and_claims_computed_from_data(result):
     r, root = result
-    doc = json.loads((root / "results" / bo_walk.NAME / "summary.json").read_text())
-    assert {"hexlib", "mujoco", "numpy", "git_commit", "seed", "budget", "wall_time_s"} <= set(doc["provenance"])
+    doc = json.loads((root / "results" / "authors" / bo_walk.NAME / "summary.json").read_text())
+    assert {"hexlib", "mujoco", "numpy", "code", "git_commits", "compute_s", "seed", "budget"} <= set(doc["provenance"])
+    assert doc["profile"] == "authors"
     assert [c["number"] for c in doc["claims"]] == [1, 2]
     best = {g: r.best(g)["objective_m_s"] for g in r.gaits}
     assert doc["ranking"] == sorted(best, key=lambda g: -best[g])

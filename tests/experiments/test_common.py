@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -25,7 +27,7 @@ def test_tasks_resume_and_parallel_equals_serial(tmp_path):
     tasks = {f"t{k}": {"n": 5} for k in range(4)}
     serial = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=1, root=tmp_path / "a")
     parallel = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=2, root=tmp_path / "b")
-    (tmp_path / "b" / "results" / "exp" / "t2.npz").unlink()  # as if killed before t2 finished
+    (tmp_path / "b" / "results" / "authors" / "exp" / "t2.npz").unlink()  # as if killed before t2 finished
     resumed = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=2, root=tmp_path / "b")
     for key in tasks:
         assert np.array_equal(serial[key]["x"], parallel[key]["x"]) and np.array_equal(serial[key]["x"], resumed[key]["x"])
@@ -34,7 +36,7 @@ def test_tasks_resume_and_parallel_equals_serial(tmp_path):
 def test_a_file_from_another_run_is_not_mixed_in(tmp_path):
     tasks = {"t0": {"n": 3}}
     first = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
-    path = tmp_path / "results" / "exp" / "t0.npz"
+    path = tmp_path / "results" / "authors" / "exp" / "t0.npz"
     meta, arrays = load_npz(path)
     save_npz(path, {**meta, "seed": 99}, x=arrays["x"] + 1)  # written by another seed
     with pytest.warns(UserWarning, match="another run.*seed"):
@@ -86,6 +88,53 @@ def test_a_loop_killed_mid_way_resumes_to_the_uninterrupted_result(tmp_path):
 
 def test_a_run_note_gives_short_times_and_the_budgets_own_folder():
     note = run_note("01_bo_walk", SMOKE, 0.1312)
-    assert note.startswith("0.13 s; results in build/smoke/results/01_bo_walk/")
-    assert run_note("01_bo_walk", BUDGETS["paper"], 142.3).startswith("142 s; results in data/results/01_bo_walk/")
+    assert note.startswith("0.13 s; results in build/smoke/results/authors/01_bo_walk/")
+    assert run_note("01_bo_walk", BUDGETS["paper"], 142.3).startswith("142 s; results in data/results/authors/01_bo_walk/")
     assert count(1, "repetition") == "1 repetition" and count(20, "repetition") == "20 repetitions"
+
+
+def test_a_result_of_another_profile_or_code_is_never_reused(tmp_path, monkeypatch):
+    from hexlib.experiments import common
+
+    tasks = {"t0": {"n": 3}}
+    authors = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+    robot = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path, profile="robot")
+    assert (tmp_path / "results" / "robot" / "exp" / "t0.npz").exists()  # side by side, never mixed
+    assert authors.meta["t0"]["config"]["profile"]["name"] == "authors" and robot.meta["t0"]["config"]["profile"]["name"] == "robot"
+    monkeypatch.setattr(common, "code_fingerprint", lambda: "another-simulator")
+    with pytest.warns(UserWarning, match="written by another run.*code: file '[0-9a-f]{16}' vs run 'another-simulator'"):
+        again = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+    assert again.meta["t0"]["code"] == "another-simulator"
+
+
+def test_summaries_come_from_the_tasks_and_loading_them_rewrites_nothing(tmp_path):
+    import json
+
+    from hexlib.experiments import parego_fronts
+
+    tiny = dataclasses.replace(SMOKE, parego_reps=1, parego_iters=5, n_initial=3)
+    parego_fronts.run(tiny, seed=0, root=tmp_path)
+    path = tmp_path / "results" / "authors" / parego_fronts.NAME / "summary.json"
+    first, mtime = path.read_text(), path.stat().st_mtime_ns
+    tasks = [load_npz(p)[0] for p in path.parent.glob("*_rep00.npz")]
+    doc = json.loads(first)["provenance"]
+    assert doc["git_commits"] == sorted({m["provenance"]["git_commit"] for m in tasks})
+    assert doc["compute_s"] == round(sum(m["wall_time_s"] for m in tasks), 1) and doc["budget"] == "smoke"
+    parego_fronts.run(tiny, seed=0, root=tmp_path)  # everything cached
+    assert path.read_text() == first and path.stat().st_mtime_ns == mtime
+
+
+def test_configs_name_files_relative_to_the_repository():
+    from hexlib.experiments.common import REPO_DIR, portable, resolve
+
+    assert portable(REPO_DIR / "hexlib" / "robot" / "mazes" / "paper.json") == "hexlib/robot/mazes/paper.json"
+    assert resolve("hexlib/robot/mazes/paper.json") == REPO_DIR / "hexlib" / "robot" / "mazes" / "paper.json"
+    assert portable("/elsewhere/m.json") == "/elsewhere/m.json" and resolve("/elsewhere/m.json").is_absolute()
+
+
+def test_fresh_removes_an_experiments_results(tmp_path):
+    from hexlib.experiments.common import remove_results
+
+    run_tasks("exp", {"t0": {"n": 2}}, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+    assert remove_results(["exp", "other"], SMOKE, root=tmp_path) == [tmp_path / "results" / "authors" / "exp"]
+    assert not (tmp_path / "results" / "authors" / "exp").exists()

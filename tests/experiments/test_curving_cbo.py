@@ -19,9 +19,25 @@ def run(tmp_path_factory):
 
 
 def test_targets_lie_at_the_radius_at_the_original_angles():
-    t = cc.targets()
-    np.testing.assert_allclose(np.hypot(t[:, 0], t[:, 1]), cc.RADIUS_M)
+    t = cc.targets(0.004)
+    np.testing.assert_allclose(np.hypot(t[:, 0], t[:, 1]), 0.004)
     np.testing.assert_allclose(np.degrees(np.arctan2(t[:, 1], t[:, 0])), [0, 22.5, -22.5, 45, -45])
+
+
+def test_the_radius_is_the_whole_millimetres_reached_in_every_direction(run):
+    assert cc.radius_from_reach({0.0: 0.0072, 0.4: 0.0061, -0.4: 0.0069}) == 0.006
+    assert cc.radius_from_reach({0.0: 0.00042, 1.0: 0.003}) == 0.0004  # under a millimetre: tenths
+    assert cc.radius_from_reach({0.0: 0.0}) == 0.0001  # never zero
+    r, _ = run
+    assert r.radius_m == cc.radius_from_reach(r.reach_m) and r.radius_m <= max(1e-4, min(r.reach_m.values())) + 1e-9
+    np.testing.assert_allclose(r.context_bounds_m, r.radius_m * cc.CONTEXT_BOUNDS_RADII)
+
+
+def test_random_search_gets_the_same_budget_per_target(run):
+    r, _ = run
+    assert r.random["distance_m"].shape == r.data["distance_m"].shape
+    assert r.best_so_far("random").shape == r.best_so_far().shape
+    assert "random" in cc.claims(r)[0].measured
 
 
 def test_every_evaluation_records_what_the_primitives_need(run):
@@ -35,9 +51,9 @@ def test_every_evaluation_records_what_the_primitives_need(run):
 def test_recommendation_at_an_unseen_target_beats_random_parameters(run):
     r, _ = run
     s = r.samples()
-    cbo = ContextualBO(PARAM_BOUNDS, cc.CONTEXT_BOUNDS_M, seed=0)
+    cbo = ContextualBO(PARAM_BOUNDS, r.context_bounds_m, seed=0)
     cbo.tell_many(s["X"], s["C"], s["distance_m"])
-    target = cc.RADIUS_M * np.array([np.cos(0.2), np.sin(0.2)])  # between two training targets
+    target = r.radius_m * np.array([np.cos(0.2), np.sin(0.2)])  # between two training targets
     x = cbo.recommend(target)
     assert np.all((x >= PARAM_BOUNDS[:, 0]) & (x <= PARAM_BOUNDS[:, 1]))
     error = lambda t: np.hypot(t.dx_m - target[0], t.dy_m - target[1])  # noqa: E731
@@ -49,6 +65,6 @@ def test_recommendation_at_an_unseen_target_beats_random_parameters(run):
 
 def test_resume_gives_identical_results(run):
     r, root = run
-    (root / "results" / cc.NAME / "rep00.npz").unlink()
+    (root / "results" / "authors" / cc.NAME / "rep00.npz").unlink()
     again = cc.run(TINY, seed=0, root=root)
     assert np.array_equal(r.data["X"], again.data["X"]) and np.array_equal(r.rec["rec_X"], again.rec["rec_X"])

@@ -20,7 +20,7 @@ def test_free_gait_run_compares_with_the_named_gaits(tmp_path):
     claim = free_gait.claims(r)[0]
     gain = fastest["speed_m_s"] / r.fastest_named()[1]["speed_m_s"] - 1
     assert claim.holds == (gain >= free_gait.CLAIM_MARGIN)
-    assert (tmp_path / "results" / free_gait.NAME / "summary.json").exists()
+    assert (tmp_path / "results" / "authors" / free_gait.NAME / "summary.json").exists()
 
 
 def test_leg_phase_distance_is_zero_for_the_gait_itself_under_any_shift():

@@ -41,7 +41,7 @@ def test_warm_start_knows_the_training_data(run):
 
 def test_resume_gives_identical_results(run):
     r, root = run
-    for f in (root / "results" / ic.NAME).glob("transfer_20deg_*.npz"):
+    for f in (root / "results" / "authors" / ic.NAME).glob("transfer_20deg_*.npz"):
         f.unlink()
     again = ic.run(TINY, seed=0, root=root)
     for a in r.transfer:

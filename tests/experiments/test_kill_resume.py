@@ -26,7 +26,7 @@ SCRIPT = textwrap.dedent("""
 def test_kill_and_rerun_gives_the_uninterrupted_result(tmp_path, monkeypatch):
     uninterrupted = bo_walk.run(TINY, seed=3, n_jobs=1, root=tmp_path / "a")
     root = tmp_path / "b"
-    out = root / "results" / bo_walk.NAME
+    out = root / "results" / "authors" / bo_walk.NAME
     proc = subprocess.Popen([sys.executable, "-c", SCRIPT, str(root)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     try:

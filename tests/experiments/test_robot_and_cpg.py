@@ -1,3 +1,6 @@
+import dataclasses
+
+from hexlib.budget import BUDGETS
 from hexlib.experiments import robot_and_cpg as ex
 from hexlib.experiments.common import save_figure
 from hexlib.gaits import NAMED_GAITS
@@ -15,11 +18,15 @@ def test_every_gait_has_a_row_and_the_table_shows_it():
 def test_figures_are_saved_under_data_figures(tmp_path):
     fig = ex.figure_gait_diagrams(gaits=("tripod",), seconds=0.1)
     path = save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path)
-    assert path == tmp_path / "figures" / "00_robot_and_cpg_test.png" and path.stat().st_size > 1000
+    assert path == tmp_path / "figures" / "authors" / "00_robot_and_cpg_test.png" and path.stat().st_size > 1000
+    mtime = path.stat().st_mtime_ns
+    assert save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path) == path and path.stat().st_mtime_ns == mtime  # same image: untouched
+    assert save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path, profile="robot").parent.name == "robot"
 
 
-def test_the_authors_landscape_peaks_inside_the_box_and_the_robots_at_its_edge():
-    rows = {(r.gait, r.profile): r for r in ex.landscapes(n_points=6)}  # ω = 10, 20, ..., 60
+def test_the_authors_landscape_peaks_inside_the_box_and_the_robots_at_its_edge(tmp_path):
+    tiny = dataclasses.replace(BUDGETS["smoke"], landscape_points=6)  # ω = 10, 20, ..., 60
+    rows = {(r.gait, r.profile): r for r in ex.landscapes(tiny, root=tmp_path)}
     for gait in NAMED_GAITS:  # the 20 Hz hold: at the ω bound the authors' robot barely walks
         authors = rows[gait, "authors"]
         assert authors.speed_omega_m_s[-1] < 0.5 * authors.speed_omega_m_s.max()
