@@ -1,27 +1,41 @@
-"""Gaussian-process surrogate: scikit-learn fit, warm starts, fast posterior.
+"""Gaussian-process surrogate: MAP fit, warm starts, fast posterior.
 
 The surrogate works on the unit cube (callers scale their inputs) and on
-standardised outputs. Its kernel is
+standardised outputs. Its model is
 
-    ConstantKernel * Matern(nu=2.5, one length scale per input) + WhiteKernel
+    y = m + f(u) + noise,  f ~ GP(0, ConstantKernel * Matern(nu=2.5, ARD))
 
-fitted by maximising the log marginal likelihood with
-:class:`sklearn.gaussian_process.GaussianProcessRegressor` (its optimizer is
-:class:`MarginalLikelihood`, an exact but faster evaluation of the same
-likelihood and gradient). Every fit starts from the hyperparameters of the
-previous fit (warm start). While the data are few (n <= ``neutral_until``)
-each fit also starts once from the default hyperparameters, so that a length
-scale stuck on a bound by an early, degenerate fit can recover; random
-restarts are spent only on the first few fits and then on fits 4, 8, 16, ...
-So the cost per iteration stays low as the data grow.
+with a constant mean m profiled out (its generalised-least-squares value,
+ordinary kriging) and the hyperparameters fitted by maximum a posteriori
+under the log-normal priors of :class:`HyperPrior` (length scales scaled
+with the dimension as in Hvarfner et al. 2024, noise ``LogNormal(-4, 1)``,
+signal variance ``LogNormal(0, 0.75)`` around the unit variance of the
+standardised outputs). :class:`MarginalLikelihood` evaluates that objective
+and its gradient fast; the fitted kernel is then handed to
+:class:`sklearn.gaussian_process.GaussianProcessRegressor` for the final
+factorisation. Every fit starts from the hyperparameters of the previous
+fit (warm start). While the data are few (n <= ``neutral_until``) each fit
+also starts once from the prior mode, so that a length scale stuck by an
+early, degenerate fit can recover; random restarts (drawn from the priors)
+are spent only on the first few fits and then on fits 4, 8, 16, ... So the
+cost per iteration stays low as the data grow.
+
+Why MAP and a fitted mean: under plain maximum likelihood with a zero mean
+at the sample average, a smooth objective lets the signal variance run to
+its bound with long length scales; far from the data the posterior then
+reverts to the sample mean (pulled down by the points near the optimum)
+with a huge variance, and expected improvement sends a large share of the
+proposals to the faces and corners of the box. The benchmark's ablation
+(``python -m hexlib.bench bo --suite ablation``) measures each part.
 
 For speed the posterior is computed here, vectorised in numpy, from the
-fitted regressor's ``kernel_``, ``L_`` and ``alpha_`` (no per-point sklearn
+fitted kernel, the Cholesky factor and the weights (no per-point sklearn
 overhead), together with its gradient with respect to the inputs.
 """
 
 from __future__ import annotations
 
+import copy
 import warnings
 from typing import Any
 
@@ -32,11 +46,11 @@ from scipy.optimize import minimize
 from scipy.spatial.distance import cdist
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
-from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
+from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Matern, WhiteKernel
 
 from ._utils import single_threaded_blas
 
-__all__ = ["GPSurrogate", "MarginalLikelihood", "NumericalWarning"]
+__all__ = ["GPSurrogate", "HyperPrior", "MarginalLikelihood", "NumericalWarning"]
 
 _SQRT5 = np.sqrt(5.0)
 #: Diagonal jitter levels tried in turn when the kernel matrix is not
@@ -48,54 +62,149 @@ class NumericalWarning(RuntimeWarning):
     """Raised (as a warning) when a numerical fallback was needed."""
 
 
+class HyperPrior:
+    """Log-normal priors on the GP's hyperparameters (unit-cube inputs, standardised outputs).
+
+    Each prior is the density of a log-normal on the hyperparameter itself
+    (as GPyTorch evaluates ``LogNormalPrior.log_prob``), written for the
+    log-parameters ``theta = [log signal variance, log length scales (d), log noise]``.
+    The defaults follow Hvarfner et al. (2024), "Vanilla Bayesian
+    Optimization Performs Great in High Dimensions": length scales
+    ``LogNormal(sqrt(2) + log(d) / 2, sqrt(3))``, which grows with the
+    dimension so that the prior function class does not get rougher as d
+    grows, and noise ``LogNormal(-4, 1)``. The signal variance (of
+    standardised outputs) gets ``LogNormal(0, signal_scale)``, or is held at 1
+    when ``signal_scale`` is 0.
+
+    Args:
+        d: Number of inputs.
+        signal_scale: Log-scale of the signal-variance prior; 0 holds it at 1.
+        noise_loc, noise_scale: Log-location and log-scale of the noise prior.
+    """
+
+    def __init__(self, d: int, signal_scale: float | None = 0.0, noise_loc: float = -4.0,
+                 noise_scale: float = 1.0) -> None:
+        self.d = int(d)
+        self.ls_loc = np.sqrt(2.0) + 0.5 * np.log(d)
+        self.ls_scale = np.sqrt(3.0)
+        self.signal_scale = None if signal_scale is None else float(signal_scale)
+        self.noise_loc, self.noise_scale = float(noise_loc), float(noise_scale)
+
+    @property
+    def fixed_signal(self) -> bool:
+        """Whether the signal variance is held at 1."""
+        return self.signal_scale == 0.0
+
+    def mode(self) -> np.ndarray:
+        """theta (d + 2,) at which every prior density peaks (a neutral start)."""
+        t_ls = self.ls_loc - self.ls_scale**2
+        t_noise = self.noise_loc - self.noise_scale**2
+        t_sig = 0.0 if self.signal_scale is None or self.fixed_signal else -self.signal_scale**2
+        return np.concatenate([[t_sig], np.full(self.d, t_ls), [t_noise]])
+
+    def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """n log-hyperparameter vectors (n x (d + 2)) drawn from the priors (restart points)."""
+        t_ls = rng.normal(self.ls_loc, self.ls_scale, (n, self.d))
+        t_noise = rng.normal(self.noise_loc, self.noise_scale, (n, 1))
+        if self.signal_scale is None:
+            t_sig = rng.uniform(np.log(0.1), np.log(10.0), (n, 1))
+        elif self.fixed_signal:
+            t_sig = np.zeros((n, 1))
+        else:
+            t_sig = rng.normal(0.0, self.signal_scale, (n, 1))
+        return np.hstack([t_sig, t_ls, t_noise])
+
+    def __call__(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
+        """Log prior density (up to a constant) and its gradient with respect to theta."""
+        theta = np.asarray(theta, dtype=float)
+        grad = np.zeros_like(theta)
+        t = theta[1:-1]
+        z = (t - self.ls_loc) / self.ls_scale
+        val = float(np.sum(-0.5 * z * z - t))
+        grad[1:-1] = -z / self.ls_scale - 1.0
+        zn = (theta[-1] - self.noise_loc) / self.noise_scale
+        val += -0.5 * zn * zn - theta[-1]
+        grad[-1] = -zn / self.noise_scale - 1.0
+        if self.signal_scale is not None and not self.fixed_signal:
+            zs = theta[0] / self.signal_scale
+            val += -0.5 * zs * zs - theta[0]
+            grad[0] = -zs / self.signal_scale - 1.0
+        return val, grad
+
+
 class MarginalLikelihood:
-    """Negative log marginal likelihood of the surrogate's kernel, with gradient.
+    """Negative log marginal likelihood (plus log prior: MAP) of the surrogate's kernel, with gradient.
 
     The same quantity as ``GaussianProcessRegressor.log_marginal_likelihood``
-    for ``ConstantKernel * Matern(nu=2.5, ARD) + WhiteKernel`` with diagonal
-    jitter ``alpha``, but several times faster: the per-dimension squared
-    differences are computed once per fit and every contraction is a BLAS
-    call. It is handed to the regressor as its ``optimizer``, so
-    scikit-learn still drives the fit (restarts, selection, ``L_``,
-    ``alpha_``).
+    for ``ConstantKernel * Matern(nu=2.5, ARD) + WhiteKernel`` (or ``RBF``)
+    with diagonal jitter ``alpha``, but several times faster: the
+    per-dimension squared differences are computed once per fit and every
+    contraction is a BLAS call. With a ``prior`` the log prior density is
+    added (maximum a posteriori). With ``fit_mean`` the constant prior mean
+    is profiled out: at every theta it takes its generalised-least-squares
+    value ``m = 1' K^-1 y / 1' K^-1 1`` (ordinary kriging), and by the
+    envelope theorem the gradient is that at fixed ``m``.
 
     Args:
         U: Training inputs (n x d).
         y: Standardised targets (n,).
         alpha: Diagonal jitter.
         maxiter: L-BFGS-B iteration limit.
+        kernel: ``"matern52"`` or ``"rbf"``.
+        prior: A :class:`HyperPrior`, or None for plain maximum likelihood.
+        fit_mean: Profile a constant mean instead of a zero mean.
     """
 
-    def __init__(self, U: np.ndarray, y: np.ndarray, alpha: float, maxiter: int = 200) -> None:
+    def __init__(self, U: np.ndarray, y: np.ndarray, alpha: float, maxiter: int = 200,
+                 kernel: str = "matern52", prior: "HyperPrior | None" = None, fit_mean: bool = False) -> None:
         n, d = U.shape
         diff = U[:, None, :] - U[None, :, :]
         self.D = np.ascontiguousarray((diff * diff).reshape(n * n, d))
         self.y = np.asarray(y, dtype=float)
         self.alpha = float(alpha)
         self.maxiter = maxiter
+        self.kernel = _check_kernel(kernel)
+        self.prior = prior
+        self.fit_mean = bool(fit_mean)
         self.n, self.d = n, d
         self.n_evals = 0
         self.extra_starts: list[np.ndarray] = []
 
-    def __call__(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
-        """Negative LML and its gradient with respect to theta (d + 2,)."""
-        self.n_evals += 1
+    def _cholesky(self, theta: np.ndarray):
+        """(L, shape matrix M, its radial derivative factor G) of K(theta); L None if not PD."""
         n = self.n
-        theta = np.asarray(theta, dtype=float)
         c, s2 = np.exp(theta[0]), np.exp(theta[-1])
         inv_l2 = np.exp(-2.0 * theta[1:-1])
         r2 = (self.D @ inv_l2).reshape(n, n)
-        s5r = _SQRT5 * np.sqrt(r2)
-        e = np.exp(-s5r)
-        M = (1.0 + s5r + (5.0 / 3.0) * r2) * e
+        M, G = _shape(self.kernel, r2)
         K = c * M
         K[np.diag_indices(n)] += s2 + self.alpha
         try:
-            L = cholesky(K, lower=True, check_finite=False)
+            return cholesky(K, lower=True, check_finite=False), M, G, inv_l2
         except np.linalg.LinAlgError:
+            return None, M, G, inv_l2
+
+    def mean(self, L: np.ndarray) -> float:
+        """Profiled constant mean for the factor L of K (0 without ``fit_mean``)."""
+        if not self.fit_mean:
+            return 0.0
+        ones = np.ones(self.n)
+        a1 = cho_solve((L, True), ones, check_finite=False)
+        ay = cho_solve((L, True), self.y, check_finite=False)
+        return float(ones @ ay / (ones @ a1))
+
+    def __call__(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
+        """Negative log posterior (LML + log prior) and its gradient with respect to theta (d + 2,)."""
+        self.n_evals += 1
+        n = self.n
+        theta = np.asarray(theta, dtype=float)
+        L, M, G, inv_l2 = self._cholesky(theta)
+        if L is None:
             return 1e25, np.zeros_like(theta)
-        a = cho_solve((L, True), self.y, check_finite=False)
-        lml = -0.5 * self.y @ a - np.log(np.diag(L)).sum() - 0.5 * n * np.log(2.0 * np.pi)
+        c, s2 = np.exp(theta[0]), np.exp(theta[-1])
+        r = self.y - self.mean(L)
+        a = cho_solve((L, True), r, check_finite=False)
+        lml = -0.5 * r @ a - np.log(np.diag(L)).sum() - 0.5 * n * np.log(2.0 * np.pi)
         Kinv, info = dpotri(L, lower=1)
         if info != 0:
             return 1e25, np.zeros_like(theta)
@@ -103,18 +212,22 @@ class MarginalLikelihood:
         W = np.outer(a, a) - Kinv
         grad = np.empty_like(theta)
         grad[0] = 0.5 * c * np.einsum("ij,ij->", W, M)
-        WG = W * ((5.0 / 3.0) * c * (1.0 + s5r) * e)
+        WG = W * (c * G)
         grad[1:-1] = 0.5 * (WG.reshape(-1) @ self.D) * inv_l2
         grad[-1] = 0.5 * s2 * np.trace(W)
+        if self.prior is not None:
+            lp, glp = self.prior(theta)
+            lml, grad = lml + lp, grad + glp
         if not (np.isfinite(lml) and np.all(np.isfinite(grad))):
             return 1e25, np.zeros_like(theta)
         return -float(lml), -grad
 
     def optimizer(self, obj_func, initial_theta, bounds):
-        """``GaussianProcessRegressor(optimizer=...)`` callable (ignores obj_func).
+        """L-BFGS-B from ``initial_theta`` (the warm start) and every theta in ``self.extra_starts``.
 
-        Runs L-BFGS-B from ``initial_theta`` (the warm start) and from every
-        theta in ``self.extra_starts``; returns the best optimum.
+        Has the signature of a ``GaussianProcessRegressor(optimizer=...)``
+        callable (``obj_func`` is ignored). Returns the best optimum
+        ``(theta, negative log posterior)``.
         """
         best = None
         for start in [initial_theta, *self.extra_starts]:
@@ -126,21 +239,51 @@ class MarginalLikelihood:
         return best.x, float(best.fun)
 
 
+KERNELS = ("matern52", "rbf")
+
+
+def _check_kernel(kernel: str) -> str:
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel must be one of {KERNELS}; got {kernel!r}")
+    return kernel
+
+
+def _shape(kernel: str, r2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit-variance kernel values k(r2) and ``G = -(dk/dr) / r`` (any shape).
+
+    ``dk/dU = -G * (U - U') / l^2`` elementwise, so G gives every gradient.
+    """
+    if kernel == "rbf":
+        k = np.exp(-0.5 * r2)
+        return k, k
+    s5r = _SQRT5 * np.sqrt(r2)
+    e = np.exp(-s5r)
+    return (1.0 + s5r + (5.0 / 3.0) * r2) * e, (5.0 / 3.0) * (1.0 + s5r) * e
+
+
 class GPSurrogate:
     """GP on the unit cube with standardised outputs.
 
     Args:
-        n_restarts: Random restarts of the marginal-likelihood optimiser on
-            the first ``n_restart_fits`` fits.
+        n_restarts: Random restarts of the hyperparameter optimiser on the
+            first ``n_restart_fits`` fits (drawn from the priors when there
+            are priors).
         n_restart_fits: Number of initial fits that get ``n_restarts``.
         restart_doubling: After that, one restart on fits 4, 8, 16, ...
             (False disables); all other fits only polish the warm start.
         length_scale_bounds: Bounds of each ARD length scale (unit cube).
         constant_bounds: Bounds of the signal variance (standardised units).
         noise_bounds: Bounds of the learned WhiteKernel noise variance.
-        maxiter: Maximum L-BFGS-B iterations per marginal-likelihood start.
+        maxiter: Maximum L-BFGS-B iterations per optimiser start.
         neutral_until: Up to this many observations every fit also starts
-            from the default hyperparameters (0 disables).
+            from the neutral hyperparameters (the prior mode; 0 disables).
+        kernel: ``"matern52"`` or ``"rbf"``.
+        priors: Fit by maximum a posteriori under :class:`HyperPrior`
+            (True) or by plain maximum likelihood (False).
+        signal_scale: Log-scale of the signal-variance prior; 0 holds the
+            signal variance of the standardised outputs at 1.
+        fit_mean: Profile a constant prior mean (True) or use the sample
+            mean (False).
 
     Attributes:
         theta_: Log-hyperparameters of the last fit, shape (d + 2,), ordered
@@ -148,7 +291,9 @@ class GPSurrogate:
             of the next fit (None before the first fit).
         n_fits_: Number of fits so far (drives the restart schedule).
         jitter_: Diagonal jitter used by the last fit.
-        gpr_: The fitted GaussianProcessRegressor.
+        gpr_: The fitted GaussianProcessRegressor (on the targets minus the
+            constant mean ``mean_``).
+        mean_: The constant prior mean (standardised units).
         X_train_: Training inputs (n x d) on the unit cube.
         y_mean_, y_std_: Output standardisation.
     """
@@ -158,11 +303,15 @@ class GPSurrogate:
         n_restarts: int = 3,
         n_restart_fits: int = 3,
         restart_doubling: bool = True,
-        length_scale_bounds: tuple[float, float] = (1e-2, 1e2),
+        length_scale_bounds: tuple[float, float] = (2.5e-2, 1e2),
         constant_bounds: tuple[float, float] = (1e-3, 1e3),
-        noise_bounds: tuple[float, float] = (1e-8, 1.0),
+        noise_bounds: tuple[float, float] = (1e-6, 1.0),
         maxiter: int = 200,
         neutral_until: int = 100,
+        kernel: str = "matern52",
+        priors: bool = True,
+        signal_scale: float | None = 0.75,
+        fit_mean: bool = True,
     ) -> None:
         self.n_restarts = n_restarts
         self.n_restart_fits = n_restart_fits
@@ -172,20 +321,57 @@ class GPSurrogate:
         self.noise_bounds = noise_bounds
         self.maxiter = maxiter
         self.neutral_until = neutral_until
+        self.kernel = _check_kernel(kernel)
+        self.priors = bool(priors)
+        self.signal_scale = None if signal_scale is None else float(signal_scale)
+        self.fit_mean = bool(fit_mean)
         self.theta_: np.ndarray | None = None
         self.n_fits_ = 0
         self.jitter_ = JITTERS[0]
+        self.mean_ = 0.0
         self.gpr_: GaussianProcessRegressor | None = None
 
     # ------------------------------------------------------------------ fit
+    def prior(self, d: int) -> HyperPrior | None:
+        """The :class:`HyperPrior` for d inputs, or None for maximum likelihood."""
+        return HyperPrior(d, self.signal_scale) if self.priors else None
+
+    def _fixed_signal(self) -> bool:
+        return self.priors and self.signal_scale == 0.0
+
     def _kernel(self, d: int, theta: np.ndarray | None):
-        kernel = ConstantKernel(1.0, self.constant_bounds) * Matern(
-            length_scale=np.full(d, 0.5), length_scale_bounds=self.length_scale_bounds, nu=2.5
-        ) + WhiteKernel(1e-4, self.noise_bounds)
-        if theta is not None and theta.shape == kernel.theta.shape:
-            b = kernel.bounds
-            kernel.theta = np.clip(theta, b[:, 0], b[:, 1])
+        if self._fixed_signal():
+            constant = ConstantKernel(1.0, "fixed")
+        else:
+            constant = ConstantKernel(1.0, self.constant_bounds)
+        if self.kernel == "rbf":
+            shape = RBF(length_scale=np.full(d, 0.5), length_scale_bounds=self.length_scale_bounds)
+        else:
+            shape = Matern(length_scale=np.full(d, 0.5), length_scale_bounds=self.length_scale_bounds, nu=2.5)
+        kernel = constant * shape + WhiteKernel(1e-4, self.noise_bounds)
+        if theta is None and self.priors:
+            theta = self._neutral(d)
+        if theta is not None and len(theta) == d + 2:
+            kernel.theta = self._to_kernel_theta(theta, d)
         return kernel
+
+    def _theta_bounds(self, d: int) -> np.ndarray:
+        """Bounds (d + 2 x 2) of the full log-hyperparameter vector."""
+        c = (0.0, 0.0) if self._fixed_signal() else tuple(np.log(self.constant_bounds))
+        ls = np.log(self.length_scale_bounds)
+        return np.array([c, *([tuple(ls)] * d), tuple(np.log(self.noise_bounds))], dtype=float)
+
+    def _to_kernel_theta(self, theta: np.ndarray, d: int) -> np.ndarray:
+        """sklearn's kernel.theta from the full vector (a fixed constant is not a free parameter)."""
+        b = self._theta_bounds(d)
+        full = np.clip(np.asarray(theta, dtype=float), b[:, 0], b[:, 1])
+        return full[1:] if self._fixed_signal() else full
+
+    def _neutral(self, d: int) -> np.ndarray:
+        """Neutral start: the prior mode, or sklearn's defaults without priors."""
+        if self.priors:
+            return self.prior(d).mode()
+        return np.concatenate([[0.0], np.full(d, np.log(0.5)), [np.log(1e-4)]])
 
     def _standardise(self, y: np.ndarray) -> np.ndarray:
         mean = float(np.mean(y))
@@ -213,7 +399,10 @@ class GPSurrogate:
         """Starting points besides the warm start, in log-hyperparameter space."""
         starts = []
         if self.theta_ is not None and self.neutral_until and n <= self.neutral_until:
-            starts.append(self._kernel(d, None).theta)
+            starts.append(self._neutral(d))
+        prior = self.prior(d)
+        if prior is not None:
+            return starts + list(prior.sample(n_random, rng))
         for _ in range(n_random):
             starts.append(np.concatenate([
                 rng.uniform(np.log(0.1), np.log(10.0), 1),
@@ -236,6 +425,7 @@ class GPSurrogate:
             self.
         """
         U = np.ascontiguousarray(U, dtype=float)
+        d = U.shape[1]
         ys = self._standardise(np.asarray(y, dtype=float))
         n_restarts = self.restarts_for_next_fit()
         seed = int(rng.integers(2**31 - 1))
@@ -247,33 +437,55 @@ class GPSurrogate:
             self.n_fits_ += 1
             self._fit_constant(U, ys)
             return self
-        starts = self._extra_starts(U.shape[1], len(ys), n_restarts, np.random.default_rng(seed))
-        gpr = None
+        starts = self._extra_starts(d, len(ys), n_restarts, np.random.default_rng(seed))
+        start = self._neutral(d) if self.theta_ is None or len(self.theta_) != d + 2 else self.theta_
+        bounds = self._theta_bounds(d)
+        state = None
         for jitter in JITTERS:
             try:
-                mll = MarginalLikelihood(U, ys, jitter, self.maxiter)
+                mll = self._likelihood(U, ys, jitter)
                 mll.extra_starts = starts
-                gpr = self._fit_once(U, ys, self._kernel(U.shape[1], self.theta_), jitter,
-                                     mll.optimizer, seed)
+                theta, _ = mll.optimizer(None, start, bounds)
+                state = self._factorise(U, ys, theta, jitter)
                 break
             except (np.linalg.LinAlgError, ValueError):
-                gpr = None
-        if gpr is None:  # last resort: default hyperparameters, large jitter
+                state = None
+        if state is None:  # last resort: neutral hyperparameters, large jitter
             jitter = 1e-1
-            gpr = self._fit_once(U, ys, self._kernel(U.shape[1], None), jitter, None, seed)
+            state = self._factorise(U, ys, self._neutral(d), jitter)
         if jitter != JITTERS[0]:
             warnings.warn(
                 f"kernel matrix ill-conditioned (n={len(ys)}); diagonal jitter raised to {jitter:g}",
                 NumericalWarning, stacklevel=3,
             )
         self.n_fits_ += 1
-        self._set(gpr, U, jitter)
+        self._set(*state, U, jitter)
         return self
+
+    def _likelihood(self, U: np.ndarray, ys: np.ndarray, jitter: float) -> MarginalLikelihood:
+        return MarginalLikelihood(U, ys, jitter, self.maxiter, kernel=self.kernel,
+                                  prior=self.prior(U.shape[1]), fit_mean=self.fit_mean)
+
+    def _factorise(self, U, ys, theta, jitter):
+        """(regressor, mean) for fixed hyperparameters: mean profiled, then sklearn's fit on ys - mean."""
+        d = U.shape[1]
+        mean = 0.0
+        if self.fit_mean:
+            mll = self._likelihood(U, ys, jitter)
+            L = mll._cholesky(np.clip(theta, self._theta_bounds(d)[:, 0], self._theta_bounds(d)[:, 1]))[0]
+            if L is None:
+                raise np.linalg.LinAlgError("kernel matrix not positive definite")
+            mean = mll.mean(L)
+        kernel = self._kernel(d, None)
+        kernel.theta = self._to_kernel_theta(theta, d)
+        return self._fit_once(U, ys - mean, kernel, jitter, None, 0), mean
 
     def _fit_constant(self, U: np.ndarray, ys: np.ndarray) -> None:
         theta = self.theta_
-        gpr = self._fit_once(U, ys, self._kernel(U.shape[1], None), JITTERS[-1], None, 0)
-        self._set(gpr, U, JITTERS[-1])
+        kernel = self._kernel(U.shape[1], None)
+        kernel.theta = self._to_kernel_theta(self._neutral(U.shape[1]), U.shape[1])
+        gpr = self._fit_once(U, ys, kernel, JITTERS[-1], None, 0)
+        self._set(gpr, 0.0, U, JITTERS[-1])
         self.theta_ = theta
 
     @single_threaded_blas
@@ -281,17 +493,14 @@ class GPSurrogate:
         """Rebuild a fitted state exactly from saved hyperparameters (no optimisation).
 
         ``theta`` may be None only for constant targets (fitted with the
-        default hyperparameters).
+        neutral hyperparameters).
         """
         U = np.ascontiguousarray(U, dtype=float)
         ys = self._standardise(np.asarray(y, dtype=float))
         if not np.any(ys):
             self._fit_constant(U, ys)
             return self
-        kernel = self._kernel(U.shape[1], None)
-        kernel.theta = np.asarray(theta, dtype=float)
-        gpr = self._fit_once(U, ys, kernel, jitter, None, 0)
-        self._set(gpr, U, jitter)
+        self._set(*self._factorise(U, ys, np.asarray(theta, dtype=float), jitter), U, jitter)
         return self
 
     @staticmethod
@@ -308,18 +517,60 @@ class GPSurrogate:
             raise np.linalg.LinAlgError("non-finite Cholesky factor")
         return gpr
 
-    def _set(self, gpr: GaussianProcessRegressor, U: np.ndarray, jitter: float) -> None:
+    def _set(self, gpr: GaussianProcessRegressor, mean: float, U: np.ndarray, jitter: float) -> None:
+        d = U.shape[1]
         self.gpr_ = gpr
+        self.mean_ = float(mean)
         self.jitter_ = float(jitter)
-        self.theta_ = np.array(gpr.kernel_.theta, dtype=float)
         k = gpr.kernel_
         self.constant_ = float(k.k1.k1.constant_value)
-        self.length_scale_ = np.broadcast_to(np.asarray(k.k1.k2.length_scale, dtype=float), (U.shape[1],)).copy()
+        self.length_scale_ = np.broadcast_to(np.asarray(k.k1.k2.length_scale, dtype=float), (d,)).copy()
         self.noise_ = float(k.k2.noise_level)
+        self.theta_ = np.concatenate([[np.log(self.constant_)], np.log(self.length_scale_), [np.log(self.noise_)]])
         self.X_train_ = U
         self._Z_train = U / self.length_scale_
         self._L = np.asarray(gpr.L_, dtype=float)
         self._alpha = np.asarray(gpr.alpha_, dtype=float).ravel()
+        self._targets = np.asarray(gpr.y_train_, dtype=float).ravel()  # standardised, minus mean_
+
+    def kernel_matrix(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """Latent covariance k(A, B) (standardised units) of the fitted kernel, shape (m x n)."""
+        ls = self.length_scale_
+        return self.constant_ * _shape(self.kernel, cdist(A / ls, B / ls, "sqeuclidean"))[0]
+
+    def believe(self, U: np.ndarray) -> "GPSurrogate":
+        """A copy that has also observed its own posterior mean at U (the Kriging believer).
+
+        Hyperparameters, standardisation and constant mean are kept; only
+        the data grow, so the posterior mean is unchanged and the variance
+        shrinks around U. Used for the points of a batch, and for points
+        asked but not told yet.
+
+        Args:
+            U: Points on the unit cube, shape (k x d).
+
+        Returns:
+            A new surrogate (self is unchanged).
+        """
+        U = np.atleast_2d(np.asarray(U, dtype=float))
+        if len(U) == 0:
+            return self
+        gp = copy.copy(self)
+        X = np.vstack([self.X_train_, U])
+        y = np.concatenate([self._targets, self.posterior(U)[0] - self.mean_])
+        K = self.kernel_matrix(X, X)
+        K[np.diag_indices_from(K)] += self.noise_ + self.jitter_
+        for extra in (0.0, *JITTERS[2:]):
+            try:
+                L = cholesky(K + extra * np.eye(len(K)), lower=True, check_finite=False)
+                break
+            except np.linalg.LinAlgError:
+                continue
+        else:
+            raise np.linalg.LinAlgError("kernel matrix with the believed points not positive definite")
+        gp.X_train_, gp._Z_train, gp._targets = X, X / self.length_scale_, y
+        gp._L, gp._alpha = L, cho_solve((L, True), y, check_finite=False)
+        return gp
 
     @property
     def fitted(self) -> bool:
@@ -343,11 +594,9 @@ class GPSurrogate:
         ls = self.length_scale_
         c = self.constant_
         r2 = cdist(U / ls, self._Z_train, "sqeuclidean")
-        r = np.sqrt(r2)
-        s5r = _SQRT5 * r
-        e = np.exp(-s5r)
-        k = c * (1.0 + s5r + (5.0 / 3.0) * r2) * e  # (m, n)
-        mu = k @ self._alpha
+        shape, G = _shape(self.kernel, r2)
+        k = c * shape  # (m, n)
+        mu = self.mean_ + k @ self._alpha
         v = solve_triangular(self._L, k.T, lower=True, check_finite=False)  # (n, m)
         var_raw = c - np.einsum("nm,nm->m", v, v)
         floor = 1e-12 * c
@@ -355,7 +604,7 @@ class GPSurrogate:
         if not grad:
             return mu, var
         w = solve_triangular(self._L, v, lower=True, trans="T", check_finite=False)  # K^-1 k, (n, m)
-        g = (-5.0 / 3.0) * c * (1.0 + s5r) * e  # dk/dr * 1/r, (m, n)
+        g = -c * G  # dk/dr * 1/r, (m, n)
         X = self.X_train_
         inv_ls2 = 1.0 / ls**2
         ga = g * self._alpha

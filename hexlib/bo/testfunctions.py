@@ -8,7 +8,23 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Branin", "Hartmann6", "MovingOptimum", "Rosenbrock", "Shekel", "ZDT1"]
+__all__ = [
+    "DTLZ2",
+    "Ackley",
+    "Branin",
+    "ContextualHartmann",
+    "Hartmann3",
+    "Hartmann6",
+    "Levy",
+    "Michalewicz",
+    "MovingOptimum",
+    "Noisy",
+    "Rosenbrock",
+    "Shekel",
+    "StyblinskiTang",
+    "ZDT1",
+    "ZDT2",
+]
 
 
 class Branin:
@@ -49,6 +65,115 @@ class Hartmann6:
         x = np.asarray(x, dtype=float)
         inner = np.sum(self._A * (x[..., None, :] - self._P) ** 2, axis=-1)
         return -np.sum(self._alpha * np.exp(-inner), axis=-1)
+
+
+class Hartmann3:
+    """Hartmann 3-D on [0, 1]^3; global minimum f* = -3.86278."""
+
+    bounds = np.array([[0.0, 1.0]] * 3)
+    optimum_value = -3.86278214782076
+    optimizer = np.array([0.114614, 0.555649, 0.852547])
+    _alpha = np.array([1.0, 1.2, 3.0, 3.2])
+    _A = np.array([[3.0, 10, 30], [0.1, 10, 35], [3.0, 10, 30], [0.1, 10, 35]])
+    _P = 1e-4 * np.array([[3689, 1170, 2673], [4699, 4387, 7470], [1091, 8732, 5547], [381, 5743, 8828]])
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        inner = np.sum(self._A * (x[..., None, :] - self._P) ** 2, axis=-1)
+        return -np.sum(self._alpha * np.exp(-inner), axis=-1)
+
+
+class Ackley:
+    """Ackley in d dimensions on [-32.768, 32.768]^d; minimum 0 at the origin."""
+
+    optimum_value = 0.0
+
+    def __init__(self, dim: int = 5) -> None:
+        self.dim = dim
+        self.bounds = np.array([[-32.768, 32.768]] * dim)
+        self.optimizer = np.zeros(dim)
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        a = -20.0 * np.exp(-0.2 * np.sqrt(np.mean(x * x, axis=-1)))
+        b = -np.exp(np.mean(np.cos(2.0 * np.pi * x), axis=-1))
+        return a + b + 20.0 + np.e
+
+
+class Levy:
+    """Levy in d dimensions on [-10, 10]^d; minimum 0 at (1, ..., 1)."""
+
+    optimum_value = 0.0
+
+    def __init__(self, dim: int = 4) -> None:
+        self.dim = dim
+        self.bounds = np.array([[-10.0, 10.0]] * dim)
+        self.optimizer = np.ones(dim)
+
+    def __call__(self, x):
+        w = 1.0 + (np.asarray(x, dtype=float) - 1.0) / 4.0
+        head = np.sin(np.pi * w[..., 0]) ** 2
+        mid = np.sum((w[..., :-1] - 1.0) ** 2 * (1.0 + 10.0 * np.sin(np.pi * w[..., :-1] + 1.0) ** 2), axis=-1)
+        tail = (w[..., -1] - 1.0) ** 2 * (1.0 + np.sin(2.0 * np.pi * w[..., -1]) ** 2)
+        return head + mid + tail
+
+
+class Michalewicz:
+    """Michalewicz (m = 10) in d dimensions on [0, pi]^d; f* = -4.687658 for d = 5."""
+
+    _optimum_values = {2: -1.80130341, 5: -4.687658, 10: -9.66015}
+
+    def __init__(self, dim: int = 5) -> None:
+        self.dim = dim
+        self.bounds = np.array([[0.0, np.pi]] * dim)
+        self.optimum_value = self._optimum_values.get(dim, float("nan"))
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        i = np.arange(1, self.dim + 1)
+        return -np.sum(np.sin(x) * np.sin(i * x * x / np.pi) ** 20, axis=-1)
+
+
+class StyblinskiTang:
+    """Styblinski-Tang in d dimensions on [-5, 5]^d; f* = -39.16617 d at x_i = -2.903534."""
+
+    def __init__(self, dim: int = 6) -> None:
+        self.dim = dim
+        self.bounds = np.array([[-5.0, 5.0]] * dim)
+        self.optimum_value = -39.16616570377142 * dim
+        self.optimizer = np.full(dim, -2.903534027771178)
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        return 0.5 * np.sum(x**4 - 16.0 * x**2 + 5.0 * x, axis=-1)
+
+
+class Noisy:
+    """A test function observed with additive Gaussian noise N(0, sd^2).
+
+    Calls return noisy values drawn from a Generator seeded by ``seed``
+    (so a run is reproducible); :meth:`true` is the noise-free function.
+
+    Args:
+        f: Noise-free test function (callable with ``bounds``).
+        sd: Noise standard deviation.
+        seed: Seed of the noise stream.
+    """
+
+    def __init__(self, f, sd: float, seed: int = 0) -> None:
+        self.f, self.sd = f, float(sd)
+        self.bounds = f.bounds
+        self.optimum_value = f.optimum_value
+        self.rng = np.random.default_rng(seed)
+
+    def true(self, x):
+        """Noise-free value(s) at x, shape () or (n,)."""
+        return self.f(x)
+
+    def __call__(self, x):
+        v = np.asarray(self.f(x), dtype=float)
+        noisy = v + self.sd * self.rng.standard_normal(v.shape)
+        return float(noisy) if noisy.ndim == 0 else noisy
 
 
 class Shekel:
@@ -130,6 +255,68 @@ class ZDT1:
         return r1 * r2 - 1.0 / 3.0
 
 
+class ZDT2(ZDT1):
+    """ZDT2 bi-objective problem on [0, 1]^d: a concave front ``f2 = 1 - f1^2`` at x_2.. = 0."""
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        f1 = x[..., 0]
+        g = 1.0 + 9.0 / (self.dim - 1) * np.sum(x[..., 1:], axis=-1)
+        f2 = g * (1.0 - (f1 / g) ** 2)
+        return np.stack([f1, f2], axis=-1)
+
+    @staticmethod
+    def front(n: int = 100) -> np.ndarray:
+        """n points of the true Pareto front, shape (n x 2)."""
+        f1 = np.linspace(0.0, 1.0, n)
+        return np.stack([f1, 1.0 - f1**2], axis=-1)
+
+    @staticmethod
+    def front_hypervolume(ref) -> float:
+        """Exact hypervolume of the true front for a reference point ref >= (1, 1)."""
+        r1, r2 = float(ref[0]), float(ref[1])
+        if r1 < 1.0 or r2 < 1.0:
+            raise ValueError(f"ref must be >= (1, 1); got {ref!r}")
+        return r1 * r2 - 2.0 / 3.0
+
+
+class DTLZ2:
+    """DTLZ2 with two objectives on [0, 1]^d; its front lies inside the box.
+
+    ``g = sum_{i >= 2} (x_i - 0.5)^2`` (the distance term),
+    ``f = (1 + g) * (cos(pi x_1 / 2), sin(pi x_1 / 2))``: the front is the
+    quarter circle ``f1^2 + f2^2 = 1``, reached at x_2 = ... = x_d = 0.5.
+    """
+
+    n_objectives = 2
+
+    def __init__(self, dim: int = 4) -> None:
+        if dim < 2:
+            raise ValueError(f"dim must be >= 2; got {dim}")
+        self.dim = dim
+        self.bounds = np.array([[0.0, 1.0]] * dim)
+
+    @staticmethod
+    def distance(x):
+        """The distance term g(x) (0 on the front), shape () or (n,)."""
+        x = np.asarray(x, dtype=float)
+        return np.sum((x[..., 1:] - 0.5) ** 2, axis=-1)
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        r = 1.0 + self.distance(x)
+        a = 0.5 * np.pi * x[..., 0]
+        return np.stack([r * np.cos(a), r * np.sin(a)], axis=-1)
+
+    @staticmethod
+    def front_hypervolume(ref) -> float:
+        """Exact hypervolume of the true front (unit quarter circle) for ref >= (1, 1)."""
+        r1, r2 = float(ref[0]), float(ref[1])
+        if r1 < 1.0 or r2 < 1.0:
+            raise ValueError(f"ref must be >= (1, 1); got {ref!r}")
+        return r1 * r2 - np.pi / 4.0
+
+
 class MovingOptimum:
     """Contextual test function whose optimum moves with the context.
 
@@ -151,3 +338,26 @@ class MovingOptimum:
         theta = np.asarray(theta, dtype=float)
         cc = float(np.asarray(c, dtype=float).reshape(-1)[0])
         return float((1.0 + cc) * np.sum((theta - self.optimum(cc)) ** 2) + 0.2 * cc)
+
+
+class ContextualHartmann:
+    """Hartmann-6 with its last ``n_context`` inputs as the context.
+
+    ``f(theta, c) = Hartmann6([theta, c])`` on theta in [0, 1]^(6 - n_context),
+    c in [0, 1]^n_context: the optimum over theta moves, and its value
+    changes, with the context.
+    """
+
+    def __init__(self, n_context: int = 2) -> None:
+        if not 1 <= n_context <= 5:
+            raise ValueError(f"n_context must be in [1, 5]; got {n_context!r}")
+        self.n_context = n_context
+        self.bounds = np.array([[0.0, 1.0]] * (6 - n_context))
+        self.context_bounds = np.array([[0.0, 1.0]] * n_context)
+        self._f = Hartmann6()
+
+    def __call__(self, theta, c):
+        theta = np.asarray(theta, dtype=float)
+        c = np.broadcast_to(np.asarray(c, dtype=float), theta.shape[:-1] + (self.n_context,))
+        v = self._f(np.concatenate([theta, c], axis=-1))
+        return float(v) if np.ndim(v) == 0 else v

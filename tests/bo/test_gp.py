@@ -7,7 +7,7 @@ import pytest
 from sklearn.gaussian_process import GaussianProcessRegressor
 
 import hexlib.bo.gp as gpmod
-from hexlib.bo.gp import GPSurrogate, MarginalLikelihood, NumericalWarning
+from hexlib.bo.gp import GPSurrogate, HyperPrior, MarginalLikelihood, NumericalWarning
 
 
 def _data(n=30, d=3, seed=0):
@@ -20,7 +20,7 @@ def _data(n=30, d=3, seed=0):
 def test_fast_marginal_likelihood_equals_sklearn():
     U, y = _data()
     y = (y - y.mean()) / y.std()
-    kernel = GPSurrogate()._kernel(3, None)
+    kernel = GPSurrogate(priors=False)._kernel(3, None)
     gpr = GaussianProcessRegressor(kernel, alpha=1e-8, optimizer=None).fit(U, y)
     mll = MarginalLikelihood(U, y, alpha=1e-8)
     for theta in ([0.3, -1.0, 0.2, 0.5, -5.0], [2.0, 1.0, -2.0, 0.0, -12.0]):
@@ -31,13 +31,55 @@ def test_fast_marginal_likelihood_equals_sklearn():
         np.testing.assert_allclose(-ngrad, grad, rtol=1e-8, atol=1e-8)
 
 
+@pytest.mark.parametrize("kernel", ["matern52", "rbf"])
+def test_map_objective_is_likelihood_plus_log_prior_with_exact_gradient(kernel):
+    U, y = _data()
+    y = (y - y.mean()) / y.std()
+    prior = HyperPrior(3, signal_scale=1.0)
+    plain = MarginalLikelihood(U, y, alpha=1e-8, kernel=kernel, fit_mean=True)
+    mll = MarginalLikelihood(U, y, alpha=1e-8, kernel=kernel, prior=prior, fit_mean=True)
+    theta = np.array([0.3, -1.0, 0.2, 0.5, -5.0])
+    v, g = mll(theta)
+    assert v == pytest.approx(plain(theta)[0] - prior(theta)[0], rel=1e-12)
+    h = 1e-6
+    for j in range(len(theta)):
+        e = np.zeros_like(theta)
+        e[j] = h
+        assert g[j] == pytest.approx((mll(theta + e)[0] - mll(theta - e)[0]) / (2 * h), rel=1e-5, abs=1e-6)
+
+
+def test_profiled_mean_is_the_generalised_least_squares_mean():
+    U, y = _data()
+    gp = GPSurrogate().fit(U, y + 100.0, np.random.default_rng(0))
+    K = gp.gpr_.kernel_(U) + gp.jitter_ * np.eye(len(U))
+    ys = (y + 100.0 - gp.y_mean_) / gp.y_std_
+    w = np.linalg.solve(K, np.ones(len(U)))
+    assert gp.mean_ == pytest.approx(w @ ys / w.sum(), rel=1e-8)
+    # far from the data the posterior mean reverts to that constant, not to the sample mean
+    far = gp.posterior(np.array([[40.0, 40.0, 40.0]]))[0]
+    assert far[0] == pytest.approx(gp.mean_, abs=1e-8)
+
+
+def test_map_fit_keeps_the_signal_variance_off_the_bound_maximum_likelihood_runs_to():
+    """On a smooth bowl, maximum likelihood trades ever longer length scales for an ever larger
+    signal variance, up to its bound (a model whose variance explodes away from the data); the
+    MAP fit keeps both moderate."""
+    rng = np.random.default_rng(0)
+    U = rng.random((30, 3))
+    y = np.sum((U - 0.4) ** 2, axis=1)
+    ml = GPSurrogate(priors=False, fit_mean=False).fit(U, y, np.random.default_rng(0))
+    assert ml.constant_ == pytest.approx(ml.constant_bounds[1])
+    gp = GPSurrogate().fit(U, y, np.random.default_rng(0))
+    assert gp.constant_ < 10.0 and np.all(gp.length_scale_ < 3.0)
+
+
 def test_posterior_matches_sklearn_predict_and_gradients():
     U, y = _data()
     gp = GPSurrogate().fit(U, y, np.random.default_rng(0))
     Q = np.random.default_rng(1).random((20, 3))
     mean, std = gp.predict(Q)
     sk_mean, sk_std = gp.gpr_.predict(Q, return_std=True)
-    np.testing.assert_allclose(mean, sk_mean * gp.y_std_ + gp.y_mean_, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(mean, (sk_mean + gp.mean_) * gp.y_std_ + gp.y_mean_, rtol=1e-8, atol=1e-10)
     # sklearn's std includes the WhiteKernel noise; ours is the latent std
     np.testing.assert_allclose(std**2 / gp.y_std_**2 + gp.noise_, sk_std**2, rtol=1e-6, atol=1e-10)
     mu, var, dmu, dvar = gp.posterior(Q, grad=True)
