@@ -11,6 +11,7 @@ from typing import Callable
 
 import numpy as np
 from scipy.optimize import minimize
+from scipy.spatial.distance import cdist
 from scipy.stats import qmc
 
 __all__ = ["local_candidates", "maximize", "sobol"]
@@ -67,8 +68,10 @@ def maximize(
     n_polish: int = 5,
     extra: np.ndarray | None = None,
     maxiter: int = 200,
+    exclude: np.ndarray | None = None,
+    radius: float = 0.0,
 ) -> tuple[np.ndarray, float]:
-    """Maximise ``fun`` over [0, 1]^d.
+    """Maximise ``fun`` over [0, 1]^d, away from the points in ``exclude``.
 
     Args:
         fun: ``fun(U)`` -> values (m,) for U (m x d); ``fun(U, grad=True)``
@@ -79,6 +82,12 @@ def maximize(
         n_polish: How many of the best distinct candidates L-BFGS-B polishes.
         extra: Further candidates (k x d) evaluated with the sweep.
         maxiter: L-BFGS-B iteration limit per start.
+        exclude: Points (k x d) the result must keep away from (points
+            already evaluated or pending).
+        radius: Minimum Euclidean distance of the result from every
+            excluded point; candidates and polished points closer are
+            discarded (if every candidate is, the one farthest from them
+            is returned).
 
     Returns:
         ``(u, value)``: the best point found, shape (d,), and its value.
@@ -88,6 +97,14 @@ def maximize(
         cands = np.vstack([cands, np.clip(extra, 0.0, 1.0)])
     vals = np.asarray(fun(cands), dtype=float)
     vals = np.where(np.isfinite(vals), vals, -np.inf)
+    too_close = _near(exclude, radius)
+    if too_close is not None:
+        near = too_close(cands)
+        if np.all(near):
+            gap = np.min(cdist(cands, np.atleast_2d(exclude)), axis=1)
+            i = int(np.argmax(gap))
+            return cands[i].copy(), float(vals[i])
+        vals = np.where(near, -np.inf, vals)
     order = np.argsort(-vals, kind="stable")
     best_i = int(order[0])
     best_u, best_v = cands[best_i].copy(), float(vals[best_i])
@@ -110,7 +127,21 @@ def maximize(
     for u0 in starts:
         res = minimize(neg, u0, jac=True, method="L-BFGS-B", bounds=box, options={"maxiter": maxiter})
         u = np.clip(res.x, 0.0, 1.0)
+        if too_close is not None and too_close(u[None, :])[0]:
+            continue
         v = float(np.asarray(fun(u[None, :]))[0])
         if np.isfinite(v) and v > best_v:
             best_u, best_v = u, v
     return best_u, best_v
+
+
+def _near(exclude: np.ndarray | None, radius: float):
+    """``U (m x d) -> mask (m,)`` of points within ``radius`` of an excluded point, or None."""
+    if exclude is None or radius <= 0 or len(exclude) == 0:
+        return None
+    E = np.atleast_2d(np.asarray(exclude, dtype=float))
+
+    def near(U: np.ndarray) -> np.ndarray:
+        return np.min(cdist(U, E), axis=1) < radius
+
+    return near

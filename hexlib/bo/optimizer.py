@@ -23,6 +23,7 @@ import inspect
 import json
 import os
 import time
+import zipfile
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -49,6 +50,11 @@ __all__ = ["BaseOptimizer", "BayesOpt", "Trace"]
 
 _FORMAT = "hexlib.bo"
 _VERSION = 1
+#: A proposal keeps at least this Euclidean distance (unit cube of the
+#: optimised inputs) from every point already evaluated or pending in the
+#: same context: on a deterministic objective a repeat tells nothing, and on
+#: a noisy one a point this close is as good as a repeat.
+MIN_DISTANCE = 1e-4
 
 
 @dataclass(frozen=True)
@@ -206,6 +212,39 @@ class BaseOptimizer:
             raise ValueError(f"{name} must have length n_objectives = {k}; got shape {arr.shape}")
         return arr
 
+    def _check_values(self, y: Any, n: int, name: str = "y") -> np.ndarray:
+        """Validate the values of n evaluations: (n,) for one objective, (n x k) for k.
+
+        Every entry is checked as :meth:`tell` checks one value, so None or
+        a string is an error (not a failed evaluation), and shapes are not
+        silently flattened.
+
+        Returns:
+            Float array of shape (n,) or (n x k).
+
+        Raises:
+            ValueError: Naming the field and what it must be.
+        """
+        k = self._n_objectives
+        want = f"({n},)" if k == 1 else f"({n}, {k})"
+        if y is None:
+            raise ValueError(f"{name} must be an array of shape {want} of real numbers "
+                             f"(NaN/inf mark a failed evaluation); got None")
+        arr = y if isinstance(y, np.ndarray) else np.asarray(y, dtype=object)
+        ok_shapes = ((n,), (n, 1)) if k == 1 else ((n, k),)
+        if arr.shape not in ok_shapes:
+            raise ValueError(f"{name} must have one value per row of X, shape {want}; got shape {arr.shape}")
+        out = np.empty(arr.size)
+        for i, v in enumerate(arr.reshape(-1)):
+            if v is None or isinstance(v, (bool, np.bool_, str, bytes, np.str_, np.bytes_)):
+                raise ValueError(f"{name}[{i // k if k > 1 else i}] must be a real number "
+                                 f"(NaN/inf mark a failed evaluation); got {v!r}")
+            try:
+                out[i] = float(v)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{name}[{i // k if k > 1 else i}] must be a real number; got {v!r}") from exc
+        return out if k == 1 else out.reshape(n, k)
+
     def _record(self, x: np.ndarray, c: np.ndarray, y: Any) -> None:
         now = time.time()
         t_ask = now
@@ -301,7 +340,8 @@ class BaseOptimizer:
 
         mu_obs = gp.posterior(full(U_obs))[0]
         best = float(np.min(mu_obs))
-        acq = self._acquisition_fn(gp, best)
+        U_pend, C_pend = self._pending_unit()
+        acq = self._acquisition_fn(gp.believe(np.hstack([U_pend, C_pend])), best)
 
         def fun(U: np.ndarray, grad: bool = False):
             if not grad:
@@ -311,8 +351,45 @@ class BaseOptimizer:
 
         top = U_obs[np.argsort(mu_obs, kind="stable")[:3]]
         extra = local_candidates(top, 32, self.rng_)
-        u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra)
+        exclude = self._same_context(np.vstack([U_obs, U_pend]),
+                                     np.vstack([self._context_unit(self.C_), C_pend]), c_unit)
+        u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra,
+                        exclude=exclude, radius=MIN_DISTANCE)
         return u
+
+    def _context_unit(self, C: np.ndarray) -> np.ndarray:
+        """Contexts (n x d_c) on their unit cube ((n x 0) without contexts)."""
+        return to_unit(C, self._context_bounds) if self._context_dim else np.empty((len(C), 0))
+
+    def _pending_unit(self) -> tuple[np.ndarray, np.ndarray]:
+        """Points asked but not told, on the unit cubes: (k x d), (k x d_c)."""
+        k = len(self.pending_)
+        U = to_unit(np.array([p[0] for p in self.pending_], dtype=float).reshape(k, self.dim), self.bounds)
+        C = np.array([p[1] for p in self.pending_], dtype=float).reshape(k, self._context_dim)
+        return U, self._context_unit(C)
+
+    @staticmethod
+    def _same_context(U: np.ndarray, C: np.ndarray, c_unit: np.ndarray | None) -> np.ndarray:
+        """Rows of U whose context is (within MIN_DISTANCE) ``c_unit``; all rows without contexts."""
+        if c_unit is None or C.shape[1] == 0:
+            return U
+        return U[np.linalg.norm(C - c_unit, axis=1) < MIN_DISTANCE]
+
+    def _ask_points(self, n: int | None, c: np.ndarray | None = None) -> np.ndarray:
+        """``n`` points for parallel workers ((n x d)), or one (d,) if n is None.
+
+        Each point is recorded as pending; the next ones are proposed with
+        the pending points believed observed at their posterior mean (the
+        Kriging believer), so a batch holds distinct points.
+        """
+        if n is not None:
+            n = check_positive_int(n, "n", 1)
+            return np.array([self._ask_points(None, c) for _ in range(n)]).reshape(n, self.dim)
+        cu = None if c is None else to_unit(c, self._context_bounds)
+        x = from_unit(self._propose(cu), self.bounds)
+        self.n_asks_ += 1
+        self.pending_.append((x.copy(), np.empty(0) if c is None else c.copy(), time.time()))
+        return x
 
     def _before_fit(self) -> None:
         """Hook run before each acquisition fit (ParEGO draws its weights here)."""
@@ -421,12 +498,22 @@ class BaseOptimizer:
             ValueError: If the file is not a hexlib.bo save of this class.
         """
         name = repr(os.fspath(path)) if isinstance(path, (str, os.PathLike)) else "the file"
-        with np.load(path, allow_pickle=False) as f:
-            arrays = {k: f[k] for k in f.files}
+        not_a_save = f"{name} is not a hexlib.bo save file (an .npz archive written by save())"
+        try:
+            f = np.load(path, allow_pickle=False)
+        except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:
+            raise ValueError(not_a_save) from exc
+        if not isinstance(f, np.lib.npyio.NpzFile):
+            raise ValueError(not_a_save)
+        try:
+            with f:
+                arrays = {k: f[k] for k in f.files}
+        except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:
+            raise ValueError(not_a_save) from exc
         try:
             meta = json.loads(str(arrays.pop("meta")))
         except (KeyError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{name} is not a hexlib.bo save file") from exc
+            raise ValueError(not_a_save) from exc
         if meta.get("format") != _FORMAT or meta.get("version") != _VERSION:
             raise ValueError(f"{name}: unsupported format {meta.get('format')!r} v{meta.get('version')!r}")
         if meta["class"] != cls.__name__:
@@ -479,13 +566,17 @@ class BayesOpt(BaseOptimizer):
 
     The first ``n_initial`` asks (while fewer evaluations are known) return
     the Sobol design; later asks maximise the acquisition of the GP fitted to
-    everything told so far. Points asked but not yet told are not modelled:
-    for parallel evaluation ask the design first, or tell before asking
-    again.
+    everything told so far. ``ask(n=q)`` returns q distinct points for q
+    parallel workers (the Kriging believer: each point is proposed as if the
+    ones before it had been observed at the model's prediction), and
+    ``tell_many`` takes them back; points asked and not told are believed
+    the same way by every later ask. No proposal lies within
+    :data:`MIN_DISTANCE` (unit cube) of a point evaluated or pending.
 
     Example:
         >>> opt = BayesOpt([[-5, 10], [0, 15]], seed=0)
         >>> x = opt.ask(); opt.tell(x, float(x @ x))
+        >>> X = opt.ask(n=2); opt.tell_many(X, [float(x @ x) for x in X])
 
     Attributes:
         rng_: The Generator behind every random choice.
@@ -508,12 +599,20 @@ class BayesOpt(BaseOptimizer):
         self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed)
         self._reset()
 
-    def ask(self) -> np.ndarray:
-        """Next point to evaluate, shape (d,)."""
-        x = from_unit(self._propose(), self.bounds)
-        self.n_asks_ += 1
-        self.pending_.append((x.copy(), np.empty(0), time.time()))
-        return x
+    def ask(self, n: int | None = None) -> np.ndarray:
+        """Next point to evaluate, or a batch of ``n`` distinct points for parallel workers.
+
+        Points asked and not yet told are pending: later asks treat them as
+        observed at the model's prediction (the Kriging believer), so each
+        worker gets a different point. Tell the results in any order.
+
+        Args:
+            n: None for one point, or the batch size q >= 1.
+
+        Returns:
+            Shape (d,), or (n x d) for a batch.
+        """
+        return self._ask_points(n)
 
     def tell(self, x, y) -> None:
         """Record that ``f(x) = y``.
@@ -531,11 +630,17 @@ class BayesOpt(BaseOptimizer):
         self._record(x, np.empty(0), self._check_y(y))
 
     def tell_many(self, X, y) -> None:
-        """Record several evaluations: X of shape (n x d), y of shape (n,)."""
+        """Record several evaluations (for example a batch from ``ask(n=q)``).
+
+        Args:
+            X: Points of shape (n x d) inside ``bounds``.
+            y: Values of shape (n,) (or (n, 1)); NaN/inf mark failures.
+
+        Raises:
+            ValueError: As :meth:`tell`, for any row; nothing is recorded then.
+        """
         X = check_points(X, self.bounds, "X", "bounds")
-        y = np.asarray(y, dtype=float).reshape(-1)
-        if y.shape[0] != X.shape[0]:
-            raise ValueError(f"y must have one value per row of X ({X.shape[0]}); got {y.shape[0]}")
+        y = self._check_values(y, X.shape[0])
         for xi, yi in zip(X, y):
             self._record(xi, np.empty(0), float(yi))
 

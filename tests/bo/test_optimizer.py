@@ -301,3 +301,43 @@ def test_save_load_through_a_file_object():
         empty = io.BytesIO()
         np.savez(empty, x=np.zeros(2))
         BayesOpt.load(io.BytesIO(empty.getvalue()))
+
+
+# ------------------------------------------------------------ no repeats, input checks of tell_many and load
+def test_pure_exploitation_never_re_proposes_an_evaluated_point():
+    """UCB with kappa = 0 maximises minus the posterior mean, which peaks at the best evaluated
+    point of a converged bowl: without the distance guard it would propose that point again."""
+    from hexlib.bo.optimizer import MIN_DISTANCE
+
+    opt = BayesOpt([[-1, 1], [-1, 1]], seed=0, acquisition="ucb", kappa=0.0, n_initial=6)
+    opt.minimize(lambda x: float(np.sum((x - 0.2) ** 2)), 40)
+    U = (opt.X_ + 1.0) / 2.0
+    gaps = [np.min(np.linalg.norm(U[:i] - U[i], axis=1)) for i in range(6, 40)]
+    assert min(gaps) >= MIN_DISTANCE
+
+
+@pytest.mark.parametrize("y, match", [
+    (None, r"y must be an array of shape \(2,\) of real numbers .* got None"),
+    ([1.0, None], r"y\[1\] must be a real number .* got None"),
+    (["a", "b"], r"y\[0\] must be a real number .* got 'a'"),
+    ([[1.0, 2.0]], r"y must have one value per row of X, shape \(2,\); got shape \(1, 2\)"),
+    ([1.0, True], r"y\[1\] must be a real number"),
+])
+def test_tell_many_rejects_what_tell_rejects(y, match):
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0)
+    with pytest.raises(ValueError, match=match):
+        opt.tell_many([[0.1, 0.2], [0.3, 0.4]], y)
+    assert opt.n_observations == 0
+    opt.tell_many([[0.1, 0.2], [0.3, 0.4]], np.array([[1.0], [np.nan]]))  # a column is fine; NaN = failed
+    assert opt.trace.failed.tolist() == [False, True]
+
+
+def test_load_of_a_file_that_is_not_a_save_names_the_problem(tmp_path):
+    for name, content in (("notes.txt", b"hello"), ("a.npy", None)):
+        path = tmp_path / name
+        if content is None:
+            np.save(path, np.zeros(3))
+        else:
+            path.write_bytes(content)
+        with pytest.raises(ValueError, match="is not a hexlib.bo save file"):
+            BayesOpt.load(path)
