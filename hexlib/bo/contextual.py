@@ -11,8 +11,6 @@ for a context never tried, so the optimiser generalises across contexts
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from ._utils import check_bounds, check_point, check_points, from_unit, to_unit
@@ -67,24 +65,23 @@ class ContextualBO(BaseOptimizer):
             raise ValueError(f"{name} is required: an array of length {self.context_dim} inside context_bounds")
         return check_point(context, self.context_bounds, name, "context_bounds")
 
-    def ask(self, context) -> np.ndarray:
-        """Parameters to evaluate next in ``context``.
+    def ask(self, context, n: int | None = None) -> np.ndarray:
+        """Parameters to evaluate next in ``context`` (or n distinct ones for parallel workers).
 
         Args:
             context: Context c of shape (d_c,) inside ``context_bounds``.
+            n: None for one point, or the batch size q >= 1 (Kriging
+                believer over the pending points, as in
+                :meth:`~hexlib.bo.optimizer.BayesOpt.ask`).
 
         Returns:
-            theta of shape (d,).
+            theta of shape (d,), or (n x d).
 
         Raises:
             ValueError: If the context has the wrong length or lies outside
                 ``context_bounds``.
         """
-        c = self._check_context(context)
-        x = from_unit(self._propose(to_unit(c, self.context_bounds)), self.bounds)
-        self.n_asks_ += 1
-        self.pending_.append((x.copy(), c.copy(), time.time()))
-        return x
+        return self._ask_points(n, self._check_context(context))
 
     def tell(self, x, context, y) -> None:
         """Record ``f(x, context) = y`` (NaN/inf: failed evaluation).
@@ -107,9 +104,9 @@ class ContextualBO(BaseOptimizer):
         """
         X = check_points(X, self.bounds, "X", "bounds")
         C = check_points(C, self.context_bounds, "C", "context_bounds")
-        y = np.asarray(y, dtype=float).reshape(-1)
-        if not (len(X) == len(C) == len(y)):
-            raise ValueError(f"X, C and y must have the same length; got {len(X)}, {len(C)}, {len(y)}")
+        if len(X) != len(C):
+            raise ValueError(f"X and C must have the same length; got {len(X)} and {len(C)}")
+        y = self._check_values(y, len(X))
         for xi, ci, yi in zip(X, C, y):
             self._record(xi, ci, float(yi))
 

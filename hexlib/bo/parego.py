@@ -13,11 +13,10 @@ fits the GP to the scalarised values, and maximises expected improvement.
 from __future__ import annotations
 
 import itertools
-import time
 
 import numpy as np
 
-from ._utils import check_float, check_point, check_points, check_positive_int, from_unit
+from ._utils import check_float, check_point, check_points, check_positive_int
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
 
@@ -90,12 +89,13 @@ class ParEGO(BaseOptimizer):
         self.weight_: np.ndarray | None = None
 
     # -------------------------------------------------------------- ask/tell
-    def ask(self) -> np.ndarray:
-        """Next point to evaluate, shape (d,)."""
-        x = from_unit(self._propose(), self.bounds)
-        self.n_asks_ += 1
-        self.pending_.append((x.copy(), np.empty(0), time.time()))
-        return x
+    def ask(self, n: int | None = None) -> np.ndarray:
+        """Next point to evaluate (d,), or ``n`` distinct points (n x d) for parallel workers.
+
+        Each model-based point of a batch draws its own weight vector; the
+        points before it are believed observed at the model's prediction.
+        """
+        return self._ask_points(n)
 
     def tell(self, x, y) -> None:
         """Record the objective vector ``y`` (k,) observed at ``x`` (d,).
@@ -112,9 +112,7 @@ class ParEGO(BaseOptimizer):
     def tell_many(self, X, Y) -> None:
         """Record several evaluations: X (n x d), Y (n x k)."""
         X = check_points(X, self.bounds, "X", "bounds")
-        Y = np.asarray(Y, dtype=float)
-        if Y.shape != (X.shape[0], self.n_objectives):
-            raise ValueError(f"Y must have shape ({X.shape[0]}, {self.n_objectives}); got {Y.shape}")
+        Y = self._check_values(Y, X.shape[0], "Y")
         for xi, yi in zip(X, Y):
             self._record(xi, np.empty(0), yi)
 

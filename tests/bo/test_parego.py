@@ -103,3 +103,12 @@ def test_bad_input():
         mo.tell([0.5, 3.0], [1.0, 2.0])
     with pytest.raises(AttributeError, match="use pareto"):
         mo.best
+
+
+def test_tell_many_checks_every_row():
+    mo = ParEGO([[0, 1]], n_objectives=2, seed=0)
+    with pytest.raises(ValueError, match=r"Y\[1\] must be a real number .* got None"):
+        mo.tell_many([[0.1], [0.2]], [[1.0, 2.0], [None, 1.0]])
+    with pytest.raises(ValueError, match=r"Y must have one value per row of X, shape \(2, 2\)"):
+        mo.tell_many([[0.1], [0.2]], [1.0, 2.0, 3.0, 4.0])
+    assert mo.n_observations == 0
