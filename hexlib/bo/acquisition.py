@@ -18,13 +18,15 @@ from __future__ import annotations
 from typing import Callable
 
 import numpy as np
-from scipy.special import erfcx, log_ndtr, ndtr
+from scipy.linalg import cholesky
+from scipy.special import erfcx, log_ndtr, logsumexp, ndtr
 
 from .gp import GPSurrogate
 
 __all__ = [
     "ACQUISITIONS",
     "LogExpectedImprovement",
+    "NoisyExpectedImprovement",
     "UpperConfidenceBound",
     "expected_improvement",
     "log_expected_improvement",
@@ -38,7 +40,9 @@ _INV_SQRT_EPS = 1.0 / np.sqrt(np.finfo(float).eps)
 _INV_SQRT2 = 1.0 / np.sqrt(2.0)
 
 #: Names accepted by ``acquisition=`` options.
-ACQUISITIONS = ("ei", "ucb")
+ACQUISITIONS = ("ei", "nei", "ucb")
+#: Fantasies of the noisy EI (joint posterior samples at the observed points).
+N_FANTASIES = 32
 
 
 def _log1mexp(x: np.ndarray) -> np.ndarray:
@@ -155,10 +159,74 @@ class UpperConfidenceBound:
         return self.kappa * sigma - mu, self.kappa * dvar / (2.0 * sigma)[:, None] - dmu
 
 
-def make_acquisition(name: str, gp: GPSurrogate, best: float, kappa: float) -> Callable:
-    """Build the acquisition ``name`` (one of :data:`ACQUISITIONS`)."""
+class NoisyExpectedImprovement:
+    """log noisy EI (Letham et al. 2019): EI averaged over fantasies of the incumbent.
+
+    Draws S joint samples ``F_s`` of the latent function at the incumbent
+    candidates Z (the observed points) from the posterior, conditions the
+    GP on each as exact values, and averages the analytic EI below
+    ``min_i F_s(z_i)``. Unlike plug-in EI it accounts for the uncertainty of
+    which observed point is best, which matters when the noise is large
+    compared with the differences between the good points.
+
+    Args:
+        gp: Fitted surrogate (possibly with believed pending points).
+        Z: Incumbent candidates on the unit cube, shape (k x d).
+        rng: Source of the fantasies (S x k standard normals per call).
+        n_fantasies: S.
+    """
+
+    def __init__(self, gp: GPSurrogate, Z: np.ndarray, rng: np.random.Generator,
+                 n_fantasies: int = N_FANTASIES) -> None:
+        mu, cov = gp.joint(Z)
+        L = _psd_factor(cov)
+        F = mu[:, None] + L @ rng.standard_normal((len(mu), n_fantasies))
+        self.gp = gp.condition(Z, F, noisy=False)
+        self.best = F.min(axis=0)  # (S,)
+        self.log_s = np.log(n_fantasies)
+
+    def __call__(self, U: np.ndarray, grad: bool = False):
+        if not grad:
+            mu, var = self.gp.posterior(U)
+            sigma = np.sqrt(var)[:, None]
+            return logsumexp(np.log(sigma) + log_h((self.best - mu) / sigma), axis=1) - self.log_s
+        mu, var, dmu, dvar = self.gp.posterior(U, grad=True)
+        sigma = np.sqrt(var)
+        z = (self.best - mu) / sigma[:, None]  # (m, S)
+        lh = log_h(z)
+        lei = np.log(sigma)[:, None] + lh
+        val = logsumexp(lei, axis=1) - self.log_s
+        wts = np.exp(lei - (val + self.log_s)[:, None])  # softmax over the fantasies
+        dsigma = dvar / (2.0 * sigma)[:, None]  # (m, d)
+        dz = (-dmu - z[:, :, None] * dsigma[:, None, :]) / sigma[:, None, None]  # (m, S, d)
+        g_s = dsigma[:, None, :] / sigma[:, None, None] + _dlog_h(z, lh)[:, :, None] * dz
+        return val, np.einsum("ms,msd->md", wts, g_s)
+
+
+def _psd_factor(cov: np.ndarray) -> np.ndarray:
+    """A factor L with L L' = cov (symmetric PSD), by Cholesky with jitter, else eigenvalues."""
+    scale = max(float(np.max(np.diag(cov))), 1e-300)
+    for jitter in (1e-10, 1e-8, 1e-6):
+        try:
+            return cholesky(cov + jitter * scale * np.eye(len(cov)), lower=True, check_finite=False)
+        except np.linalg.LinAlgError:
+            continue
+    w, V = np.linalg.eigh(0.5 * (cov + cov.T))
+    return V * np.sqrt(np.clip(w, 0.0, None))
+
+
+def make_acquisition(name: str, gp: GPSurrogate, best: float, kappa: float,
+                     Z: np.ndarray | None = None, rng: np.random.Generator | None = None) -> Callable:
+    """Build the acquisition ``name`` (one of :data:`ACQUISITIONS`).
+
+    ``Z`` (incumbent candidates, k x d) and ``rng`` are needed by ``"nei"`` only.
+    """
     if name == "ei":
         return LogExpectedImprovement(gp, best)
+    if name == "nei":
+        if Z is None or rng is None:
+            raise ValueError("acquisition 'nei' needs the incumbent candidates Z and an rng")
+        return NoisyExpectedImprovement(gp, Z, rng)
     if name == "ucb":
         return UpperConfidenceBound(gp, kappa)
     raise ValueError(f"acquisition must be one of {ACQUISITIONS}; got {name!r}")

@@ -242,6 +242,16 @@ class MarginalLikelihood:
 KERNELS = ("matern52", "rbf")
 
 
+def _robust_cholesky(K: np.ndarray, scale: float) -> np.ndarray:
+    """Lower Cholesky factor of K, adding diagonal jitter (relative to ``scale``) until it succeeds."""
+    for extra in (0.0, *JITTERS):
+        try:
+            return cholesky(K + (extra * scale) * np.eye(len(K)), lower=True, check_finite=False)
+        except np.linalg.LinAlgError:
+            continue
+    raise np.linalg.LinAlgError("kernel matrix not positive definite even with jitter")
+
+
 def _check_kernel(kernel: str) -> str:
     if kernel not in KERNELS:
         raise ValueError(f"kernel must be one of {KERNELS}; got {kernel!r}")
@@ -550,24 +560,45 @@ class GPSurrogate:
             U: Points on the unit cube, shape (k x d).
 
         Returns:
-            A new surrogate (self is unchanged).
+            A new surrogate (self itself if U is empty).
         """
         U = np.atleast_2d(np.asarray(U, dtype=float))
-        if len(U) == 0:
+        if U.size == 0:
             return self
-        gp = copy.copy(self)
+        return self.condition(U, self.posterior(U)[0], noisy=True)
+
+    def joint(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Joint latent posterior at U (k x d): mean (k,) and covariance (k x k), standardised units."""
+        U = np.atleast_2d(np.asarray(U, dtype=float))
+        V = solve_triangular(self._L, self.kernel_matrix(self.X_train_, U), lower=True, check_finite=False)
+        return self.posterior(U)[0], self.kernel_matrix(U, U) - V.T @ V
+
+    def condition(self, U: np.ndarray, values: np.ndarray, noisy: bool) -> "GPSurrogate":
+        """A copy conditioned on further observations at U, hyperparameters kept.
+
+        Args:
+            U: Points on the unit cube, shape (k x d).
+            values: Observed values there in standardised units, shape (k,),
+                or (k x S) for S alternative sets (fantasies): the copy's
+                posterior mean then has one column per set.
+            noisy: Observations with the fitted noise (True) or exact
+                latent values (False).
+
+        Returns:
+            A new surrogate.
+        """
+        U = np.atleast_2d(np.asarray(U, dtype=float))
+        values = np.asarray(values, dtype=float)
+        old = self._targets if values.ndim == 1 else np.repeat(np.atleast_2d(self._targets).reshape(-1, 1),
+                                                                values.shape[1], axis=1)
         X = np.vstack([self.X_train_, U])
-        y = np.concatenate([self._targets, self.posterior(U)[0] - self.mean_])
+        y = np.concatenate([old, values - self.mean_])
         K = self.kernel_matrix(X, X)
-        K[np.diag_indices_from(K)] += self.noise_ + self.jitter_
-        for extra in (0.0, *JITTERS[2:]):
-            try:
-                L = cholesky(K + extra * np.eye(len(K)), lower=True, check_finite=False)
-                break
-            except np.linalg.LinAlgError:
-                continue
-        else:
-            raise np.linalg.LinAlgError("kernel matrix with the believed points not positive definite")
+        n = len(self.X_train_)
+        K[np.arange(n), np.arange(n)] += self.noise_ + self.jitter_
+        K[np.arange(n, len(X)), np.arange(n, len(X))] += (self.noise_ if noisy else 0.0) + self.jitter_
+        L = _robust_cholesky(K, self.constant_)
+        gp = copy.copy(self)
         gp.X_train_, gp._Z_train, gp._targets = X, X / self.length_scale_, y
         gp._L, gp._alpha = L, cho_solve((L, True), y, check_finite=False)
         return gp
@@ -588,7 +619,9 @@ class GPSurrogate:
         Returns:
             ``(mu, var)`` each of shape (m,), or with ``grad`` also
             ``(dmu, dvar)`` each of shape (m x d). ``var`` excludes the
-            observation noise and is floored at a tiny positive value.
+            observation noise and is floored at a tiny positive value. A
+            surrogate conditioned on S fantasies (:meth:`condition`) has
+            ``mu`` of shape (m x S) and ``dmu`` of shape (m x S x d).
         """
         U = np.atleast_2d(np.asarray(U, dtype=float))
         ls = self.length_scale_
@@ -607,8 +640,12 @@ class GPSurrogate:
         g = -c * G  # dk/dr * 1/r, (m, n)
         X = self.X_train_
         inv_ls2 = 1.0 / ls**2
-        ga = g * self._alpha
-        dmu = (U * ga.sum(axis=1)[:, None] - ga @ X) * inv_ls2
+        if self._alpha.ndim == 1:
+            ga = g * self._alpha
+            dmu = (U * ga.sum(axis=1)[:, None] - ga @ X) * inv_ls2
+        else:  # one mean per column of alpha: (m, S, d)
+            ga = g @ self._alpha
+            dmu = (U[:, None, :] * ga[:, :, None] - np.einsum("mn,ns,nd->msd", g, self._alpha, X)) * inv_ls2
         gw = g * w.T
         dvar = -2.0 * (U * gw.sum(axis=1)[:, None] - gw @ X) * inv_ls2
         dvar[var_raw <= floor] = 0.0

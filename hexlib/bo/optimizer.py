@@ -317,8 +317,9 @@ class BaseOptimizer:
     def _in_design(self) -> bool:
         return self.n_design_asked_ < self.n_initial and self.n_observations < self.n_initial
 
-    def _acquisition_fn(self, gp: GPSurrogate, best: float) -> Callable:
-        return make_acquisition(self.acquisition, gp, best, self.kappa)
+    def _acquisition_fn(self, gp: GPSurrogate, best: float, Z: np.ndarray) -> Callable:
+        """The acquisition to maximise; Z (k x (d + d_c)): the observed points at the asked context."""
+        return make_acquisition(self.acquisition, gp, best, self.kappa, Z=Z, rng=self.rng_)
 
     @single_threaded_blas
     def _propose(self, c_unit: np.ndarray | None = None) -> np.ndarray:
@@ -341,7 +342,8 @@ class BaseOptimizer:
         mu_obs = gp.posterior(full(U_obs))[0]
         best = float(np.min(mu_obs))
         U_pend, C_pend = self._pending_unit()
-        acq = self._acquisition_fn(gp.believe(np.hstack([U_pend, C_pend])), best)
+        ok = ~self.failed_ if np.any(~self.failed_) else np.ones(self.n_observations, dtype=bool)
+        acq = self._acquisition_fn(gp.believe(np.hstack([U_pend, C_pend])), best, full(U_obs[ok]))
 
         def fun(U: np.ndarray, grad: bool = False):
             if not grad:
@@ -555,8 +557,11 @@ class BayesOpt(BaseOptimizer):
 
     Args:
         bounds: Box of shape (d, 2), one ``[low, high]`` row per input.
-        acquisition: ``"ei"`` (log expected improvement) or ``"ucb"``
-            (lower confidence bound ``mu - kappa * sigma``).
+        acquisition: ``"ei"`` (log expected improvement below the best
+            posterior mean at an evaluated point), ``"nei"`` (log noisy EI,
+            averaged over joint fantasies of the evaluated points: for
+            strong noise) or ``"ucb"`` (lower confidence bound
+            ``mu - kappa * sigma``).
         n_initial: Size of the scrambled Sobol initial design.
         kappa: Exploration weight of UCB.
         n_candidates: Size of the Sobol sweep over the acquisition.

@@ -81,3 +81,42 @@ def test_acquisition_objects_and_names():
         make_acquisition("pi", gp, 0.0, 2.0)
     ucb = UpperConfidenceBound(gp, kappa=0.0)
     np.testing.assert_allclose(ucb(U), -gp.posterior(U)[0])
+
+
+# ------------------------------------------------------------ noisy EI
+def _noisy_gp(noise=0.3, n=25, seed=0):
+    rng = np.random.default_rng(seed)
+    U = rng.random((n, 2))
+    y = np.sin(6 * U[:, 0]) + U[:, 1] ** 2 + noise * rng.standard_normal(n)
+    return GPSurrogate().fit(U, y, np.random.default_rng(1)), U
+
+
+def test_noisy_ei_gradient_matches_finite_differences_and_is_reproducible():
+    from hexlib.bo.acquisition import NoisyExpectedImprovement
+
+    gp, U = _noisy_gp()
+    acq = NoisyExpectedImprovement(gp, U, np.random.default_rng(5))
+    Q = np.random.default_rng(2).random((6, 2))
+    v, g = acq(Q, grad=True)
+    np.testing.assert_allclose(v, acq(Q))
+    h = 1e-6
+    for j in range(2):
+        e = np.zeros(2)
+        e[j] = h
+        np.testing.assert_allclose(g[:, j], (acq(Q + e) - acq(Q - e)) / (2 * h), rtol=1e-4, atol=1e-5)
+    again = NoisyExpectedImprovement(gp, U, np.random.default_rng(5))
+    np.testing.assert_array_equal(again(Q), acq(Q))
+
+
+def test_noisy_ei_averages_ei_over_fantasy_incumbents():
+    """By hand: condition on each fantasy as exact values and average the analytic EI."""
+    from hexlib.bo.acquisition import NoisyExpectedImprovement, expected_improvement
+
+    gp, U = _noisy_gp()
+    acq = NoisyExpectedImprovement(gp, U, np.random.default_rng(0), n_fantasies=8)
+    Q = np.random.default_rng(3).random((5, 2))
+    mu, var = acq.gp.posterior(Q)
+    by_hand = np.mean([expected_improvement(mu[:, s], np.sqrt(var), acq.best[s]) for s in range(8)], axis=0)
+    np.testing.assert_allclose(np.exp(acq(Q)), by_hand, rtol=1e-8)
+    # the fantasies are exact: the conditioned GP has (almost) no variance left at the observed points
+    assert np.max(acq.gp.posterior(U)[1]) < 1e-4 * gp.constant_
