@@ -28,7 +28,7 @@ test: $(VENV)/.installed
 bench: $(VENV)/.installed
 	$(PY) -m hexlib.bench sim
 	$(PY) -m pip install --quiet torch==2.13.0 botorch scikit-optimize
-	$(PY) -m hexlib.bench bo
+	$(PY) -m hexlib.bench bo --suite full
 
 lab: $(VENV)/.installed
 	$(VENV)/bin/jupyter lab notebooks/

@@ -1,39 +1,24 @@
-"""Optimiser benchmark: ``python -m hexlib.bench bo [--quick] [--seeds N]``.
+"""Optimiser benchmark: ``python -m hexlib.bench bo [--suite full|quick|ablation|batch|hexapod]``.
 
-Prints, in one run, on the same problems and seeds, side by side:
+``full`` (the default) and ``quick`` compare, on the same problems and seeds,
 
-* hexlib — :class:`hexlib.bo.BayesOpt` with its defaults (log EI, Sobol
-  initial design of 10);
-* random search — uniform points from the same seed;
-* scikit-optimize — ``gp_minimize`` with its defaults, except the initial
-  design: 10 Sobol points;
-* BoTorch — ``SingleTaskGP`` (with ``Standardize``) fitted by
-  ``fit_gpytorch_mll``, ``LogExpectedImprovement`` maximised by
-  ``optimize_acqf(num_restarts=10, raw_samples=512)``, after 10 Sobol points.
+* hexlib: :class:`hexlib.bo.BayesOpt` / :class:`~hexlib.bo.ParEGO` /
+  :class:`~hexlib.bo.ContextualBO` with their defaults (on the noisy
+  problems also ``acquisition="nei"``, the documented choice under noise);
+* BoTorch, skopt and random search, as described in :mod:`hexlib.bench.bo_peers`.
 
-Two tables:
+and print medians with interquartile ranges, per-seed win-loss counts of
+hexlib against each peer, the seconds per iteration at d = 6 with n = 100 and
+300 observations (every contender live, interleaved on one thread), and the
+requirement lines with PASS or FAIL. The peers' scores are replayed from
+their record (:mod:`hexlib.bench.bo_suite`) unless ``--peers live``; keys
+missing from the record are run live (``--record`` writes them back).
 
-1. median best value after N evaluations over the seeds, on Branin (N = 40)
-   and Hartmann-6 (N = 80);
-2. median seconds per iteration (one ask + evaluation + tell) once n
-   observations are known, on Shekel-10 (d = 4, n = 50) and Hartmann-6
-   (d = 6, n = 250). Each optimiser is told the same random points and
-   makes warm-up iterations up to n - 1 observations (hexlib 3, past the
-   first fits that spend marginal-likelihood restarts; the peers, which
-   refit from scratch every iteration, 1), then one timed iteration with n
-   observations known. Every contender runs on one thread (BLAS and torch:
-   the matrices are small, and multi-threaded BLAS/torch on a busy machine
-   stalls at random) and they are interleaved per seed, so a busy machine
-   slows them alike.
+``ablation`` measures which part of the model fixed the losses on Levy-4
+and Styblinski-Tang-6; ``batch`` and ``hexapod`` benchmark ``ask(n=q)``
+(:mod:`hexlib.bench.bo_batch`).
 
-The optimisation runs are independent and deterministic, so they share the
-cores (``--jobs``, one thread per run); the timing runs alone.
-
-The peers are optional (``pip install 'hexlib[bench]'``); a missing one is
-reported and skipped. The run ends with the requirements of the project
-(hexlib's median best at least as good as both peers' on both problems,
-and faster per iteration than BoTorch at n = 250, d = 6) and returns 1 if
-one fails.
+Returns 1 if a requirement of the full suite fails.
 """
 
 from __future__ import annotations
@@ -44,25 +29,31 @@ import os
 import platform
 import time
 import warnings
-from typing import Callable
 
 import numpy as np
 from tqdm.auto import tqdm
 
 from hexlib.bo import BayesOpt
-from hexlib.bo.testfunctions import Branin, Hartmann6, Shekel
+from hexlib.bo.testfunctions import Hartmann6
 
-N_INITIAL = 10
-WARMUP = 3  # hexlib: past its first fits (which spend restarts); the peers refit from scratch: 1
-METHODS = ("hexlib", "random", "skopt", "botorch")
-TITLES = {"hexlib": "hexlib", "random": "random", "skopt": "skopt gp_minimize", "botorch": "BoTorch LogEI"}
+from .bo_peers import N_INITIAL, BoTorchLoop
+from .bo_suite import SUITES, PeerRecord, Problem, problem, run_job
+
+PEERS = ("botorch", "skopt", "random")
+TITLES = {"hexlib": "hexlib", "hexlib-nei": "hexlib nei", "botorch": "BoTorch", "skopt": "skopt", "random": "random"}
 BENCH_HINT = "needs the `bench` extra: pip install 'hexlib[bench]'"
+#: Problems on which hexlib has to keep its lead over BoTorch (the issue's wins).
+KEEP_WINS = ("Ackley-5", "Rosenbrock-4", "Michalewicz-5", "ZDT1-3", "ZDT2-3")
+MAX_LOSSES = 7  # of 10 seeds, against BoTorch
+SPEED_RATIO = 0.5  # hexlib's s/iter at most this fraction of BoTorch's at n = 300, d = 6
+TIMING_N = (100, 300)
+TIMING_SEEDS = 3
 
 
 # ----------------------------------------------------------------- peers
 def _peer_status() -> dict[str, str | None]:
     """None if the peer imports, else the reason it is skipped."""
-    out: dict[str, str | None] = {}
+    out: dict[str, str | None] = {"random": None}
     for name, modules in (("skopt", ("skopt",)), ("botorch", ("torch", "botorch", "gpytorch"))):
         try:
             for m in modules:
@@ -73,129 +64,49 @@ def _peer_status() -> dict[str, str | None]:
     return out
 
 
-def _versions() -> str:
+def _versions() -> dict[str, str]:
     from importlib import metadata
 
-    parts = [f"python {platform.python_version()}"]
+    out = {"python": platform.python_version()}
     for dist in ("numpy", "scipy", "scikit-learn", "scikit-optimize", "torch", "botorch", "gpytorch"):
         try:
-            parts.append(f"{dist} {metadata.version(dist)}")
+            out[dist] = metadata.version(dist)
         except metadata.PackageNotFoundError:
-            parts.append(f"{dist} -")
-    return ", ".join(parts)
+            out[dist] = "-"
+    return out
 
 
-def _scale(U: np.ndarray, bounds: np.ndarray) -> np.ndarray:
-    return bounds[:, 0] + U * (bounds[:, 1] - bounds[:, 0])
+def _methods_for(p: Problem, methods: list[str]) -> list[str]:
+    from .bo_peers import RUNNERS
+
+    out = [m for m in methods if m in RUNNERS[p.kind] or (m == "hexlib-nei" and p.noise_sd)]
+    return out
 
 
-# ------------------------------------------------------- full optimisations
-def run_hexlib(f, bounds, n, seed) -> float:
+# ------------------------------------------------------------------ runs
+def _run_all(jobs, n_jobs: int) -> list:
+    if not jobs:
+        return []
+    if n_jobs > 1:
+        from joblib import Parallel, delayed
+
+        gen = Parallel(n_jobs=n_jobs, return_as="generator_unordered")(delayed(run_job)(*j) for j in jobs)
+    else:
+        gen = (run_job(*j) for j in jobs)
+    return list(tqdm(gen, total=len(jobs), desc="optimisation runs", leave=False))
+
+
+def _score(v) -> float:
+    """The scalar a run is ranked by (MO runs: minus the hypervolume)."""
+    return float(v[0]) if isinstance(v, (list, tuple)) else float(v)
+
+
+# ---------------------------------------------------------------- timing
+def _time_hexlib(U, y, bounds, seed) -> float:
     opt = BayesOpt(bounds, seed=seed, n_initial=N_INITIAL)
-    return float(opt.minimize(lambda x: float(f(x)), n)[1])
-
-
-def run_random(f, bounds, n, seed) -> float:
-    rng = np.random.default_rng(seed)
-    return float(np.min(f(_scale(rng.random((n, len(bounds))), bounds))))
-
-
-def run_skopt(f, bounds, n, seed) -> float:
-    from skopt import gp_minimize
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        res = gp_minimize(
-            lambda x: float(f(np.asarray(x, dtype=float))),
-            [(float(lo), float(hi)) for lo, hi in bounds],
-            n_calls=n, n_initial_points=N_INITIAL, initial_point_generator="sobol", random_state=seed,
-        )
-    return float(res.fun)
-
-
-class _BoTorchLoop:
-    """Minimal BoTorch loop on the unit cube (BoTorch maximises: Y = -f)."""
-
-    def __init__(self, f, bounds, seed):
-        import torch
-
-        self.torch = torch
-        self.f, self.bounds, self.d = f, bounds, len(bounds)
-        self.dtype = torch.float64
-        torch.manual_seed(seed)
-        self.X = torch.empty((0, self.d), dtype=self.dtype)
-        self.Y = torch.empty((0, 1), dtype=self.dtype)
-
-    def add(self, U: np.ndarray) -> None:
-        torch = self.torch
-        y = np.atleast_1d(self.f(_scale(np.atleast_2d(U), self.bounds)))
-        self.X = torch.cat([self.X, torch.as_tensor(np.atleast_2d(U), dtype=self.dtype)])
-        self.Y = torch.cat([self.Y, -torch.as_tensor(y, dtype=self.dtype).reshape(-1, 1)])
-
-    def step(self) -> np.ndarray:
-        from botorch.acquisition import LogExpectedImprovement
-        from botorch.fit import fit_gpytorch_mll
-        from botorch.models import SingleTaskGP
-        from botorch.models.transforms.outcome import Standardize
-        from botorch.optim import optimize_acqf
-        from gpytorch.mlls import ExactMarginalLogLikelihood
-
-        torch = self.torch
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            model = SingleTaskGP(self.X, self.Y, outcome_transform=Standardize(m=1))
-            fit_gpytorch_mll(ExactMarginalLogLikelihood(model.likelihood, model))
-            acq = LogExpectedImprovement(model, best_f=self.Y.max())
-            box = torch.stack([torch.zeros(self.d, dtype=self.dtype), torch.ones(self.d, dtype=self.dtype)])
-            cand, _ = optimize_acqf(acq, bounds=box, q=1, num_restarts=10, raw_samples=512)
-        u = cand.detach().numpy().reshape(-1)
-        self.add(u)
-        return u
-
-    def best(self) -> float:
-        return float(-self.Y.max())
-
-
-def run_botorch(f, bounds, n, seed) -> float:
-    from torch.quasirandom import SobolEngine
-
-    loop = _BoTorchLoop(f, bounds, seed)
-    init = SobolEngine(len(bounds), scramble=True, seed=seed).draw(min(N_INITIAL, n)).double().numpy()
-    loop.add(init)
-    for _ in range(n - len(init)):
-        loop.step()
-    return loop.best()
-
-
-RUNNERS: dict[str, Callable] = {
-    "hexlib": run_hexlib, "random": run_random, "skopt": run_skopt, "botorch": run_botorch,
-}
-PROBLEMS = {"Branin": Branin, "Hartmann-6": Hartmann6}
-
-
-def _job(pname: str, method: str, n: int, seed: int) -> tuple[str, str, float]:
-    """One optimisation run in a worker process, on one thread."""
-    from threadpoolctl import threadpool_limits
-
-    if method == "botorch":
-        import torch
-
-        torch.set_num_threads(1)
-    f = PROBLEMS[pname]()
-    with threadpool_limits(1):
-        return pname, method, RUNNERS[method](f, f.bounds, n, seed)
-
-
-# ------------------------------------------------------------------ timing
-def _preload(f, bounds, n, seed) -> tuple[np.ndarray, np.ndarray]:
-    U = np.random.default_rng(1000 + seed).random((n, len(bounds)))
-    return U, np.asarray(f(_scale(U, bounds)), dtype=float)
-
-
-def time_hexlib(f, bounds, U, y, seed) -> float:
-    opt = BayesOpt(bounds, seed=seed, n_initial=N_INITIAL)
-    opt.tell_many(_scale(U[:-WARMUP], bounds), y[:-WARMUP])
-    for _ in range(WARMUP):
+    opt.tell_many(U[:-3], y[:-3])
+    f = Hartmann6()
+    for _ in range(3):  # past the first fits, which spend restarts
         x = opt.ask()
         opt.tell(x, float(f(x)))
     t = time.perf_counter()
@@ -204,186 +115,302 @@ def time_hexlib(f, bounds, U, y, seed) -> float:
     return time.perf_counter() - t
 
 
-def time_random(f, bounds, U, y, seed) -> float:
-    rng = np.random.default_rng(seed)
+def _time_botorch(U, y, bounds, seed) -> float:
+    loop = BoTorchLoop(len(bounds), seed)
+    loop.add(U[:-1], y[:-1])
+    f = Hartmann6()
+    u = loop.propose()
+    loop.add(u[None, :], [f(u)])
     t = time.perf_counter()
-    float(f(_scale(rng.random(len(bounds)), bounds)))
+    u = loop.propose()
+    loop.add(u[None, :], [f(u)])
     return time.perf_counter() - t
 
 
-def time_skopt(f, bounds, U, y, seed) -> float:
+def _time_skopt(U, y, bounds, seed) -> float:
     from skopt import Optimizer
     from skopt.utils import cook_estimator, normalize_dimensions
 
     dims = [(float(lo), float(hi)) for lo, hi in bounds]
+    f = Hartmann6()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        # what gp_minimize builds, through its ask/tell Optimizer
         est = cook_estimator("GP", space=normalize_dimensions(dims), random_state=seed, noise="gaussian")
-        opt = Optimizer(
-            dims, est, n_initial_points=N_INITIAL, initial_point_generator="sobol", acq_func="gp_hedge",
-            acq_optimizer="auto", random_state=seed,
-            acq_optimizer_kwargs={"n_points": 10000, "n_restarts_optimizer": 5, "n_jobs": 1},
-            acq_func_kwargs={"xi": 0.01, "kappa": 1.96},
-        )
-        opt.tell([list(map(float, r)) for r in _scale(U[:-1], bounds)], [float(v) for v in y[:-1]])
-        for _ in range(1):
-            x = opt.ask()
-            opt.tell(x, float(f(np.asarray(x))))
+        opt = Optimizer(dims, est, n_initial_points=N_INITIAL, initial_point_generator="sobol", acq_func="gp_hedge",
+                        acq_optimizer="auto", random_state=seed,
+                        acq_optimizer_kwargs={"n_points": 10000, "n_restarts_optimizer": 5, "n_jobs": 1},
+                        acq_func_kwargs={"xi": 0.01, "kappa": 1.96})
+        opt.tell([list(map(float, r)) for r in U[:-1]], [float(v) for v in y[:-1]])
         t = time.perf_counter()
         x = opt.ask()
         opt.tell(x, float(f(np.asarray(x))))
         return time.perf_counter() - t
 
 
-def time_botorch(f, bounds, U, y, seed) -> float:
-    loop = _BoTorchLoop(f, bounds, seed)
-    loop.add(U[:-1])
-    loop.step()
-    t = time.perf_counter()
-    loop.step()
-    return time.perf_counter() - t
+TIMERS = {"hexlib": _time_hexlib, "botorch": _time_botorch, "skopt": _time_skopt}
 
 
-TIMERS: dict[str, Callable] = {
-    "hexlib": time_hexlib, "random": time_random, "skopt": time_skopt, "botorch": time_botorch,
-}
-
-
-# -------------------------------------------------------------------- main
-def _fmt(v: float | None, digits: int = 6) -> str:
-    if v is None:
-        return "skipped"
-    return f"{v:.{digits}g}"
-
-
-def _fmt_s(v: float | None) -> str:
-    if v is None:
-        return "skipped"
-    return f"{v:.2e}" if v < 1e-3 else f"{v:.3f}"
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m hexlib.bench bo", description=__doc__.split("\n")[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="fast check: 2 seeds, fewer evaluations, smaller timing sizes")
-    parser.add_argument("--seeds", type=int, default=None, help="number of seeds (default 5, quick 2)")
-    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                        help="worker processes for the optimisation runs (the timing runs alone)")
-    parser.add_argument("--methods", default=",".join(METHODS),
-                        help=f"comma-separated subset of {','.join(METHODS)}")
-    args = parser.parse_args(argv)
-    seeds = list(range(args.seeds if args.seeds is not None else (2 if args.quick else 5)))
-    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
-    bad = [m for m in methods if m not in METHODS]
-    if bad or not seeds:
-        parser.error(f"--methods must be a subset of {','.join(METHODS)} (got {bad}); --seeds must be >= 1")
-
-    problems = [("Branin", Branin(), 25 if args.quick else 40), ("Hartmann-6", Hartmann6(), 40 if args.quick else 80)]
-    timings = [("Shekel-10", Shekel(10), 4, 30 if args.quick else 50),
-               ("Hartmann-6", Hartmann6(), 6, 80 if args.quick else 250)]
-
-    status = _peer_status()
-    active = [m for m in methods if status.get(m) is None]
-    t_start = time.perf_counter()
-    print("hexlib.bo benchmark" + (" (--quick)" if args.quick else ""))
-    print(_versions())
-    for m in methods:
-        if status.get(m) is not None:
-            print(f"  {TITLES[m]}: skipped, {BENCH_HINT} ({status[m]})")
-
-    # Quality: the runs are independent, so they share the cores (one thread
-    # each, longest first); only the timing below runs alone.
-    best: dict[tuple[str, str], list[float]] = {}
-    cost = {"random": 0, "hexlib": 1, "botorch": 2, "skopt": 3}
-    jobs = sorted(((p[0], m, p[2], s) for p in problems for s in seeds for m in active),
-                  key=lambda j: (-j[2], -cost[j[1]]))
-    if args.jobs > 1:
-        from joblib import Parallel, delayed
-
-        results = Parallel(n_jobs=args.jobs, return_as="generator_unordered")(delayed(_job)(*j) for j in jobs)
-    else:
-        results = (_job(*j) for j in jobs)
-    for pname, m, value in tqdm(results, total=len(jobs), desc="optimisation runs"):
-        best.setdefault((pname, m), []).append(value)
-
-    # Timing: every contender on one thread (BLAS and torch), interleaved per
-    # seed. Their matrices are small, and multi-threaded BLAS/torch on a busy
-    # 2-core machine stalls for seconds at random, which would time the load.
+def _timing(methods: list[str], seeds: int) -> dict[tuple[int, str], list[float]]:
+    """Seconds per iteration on Hartmann-6 with n observations known; interleaved, one thread each."""
     from threadpoolctl import threadpool_limits
 
-    secs: dict[tuple[str, str], list[float]] = {}
-    tjobs = [(t, s) for t in timings for s in seeds]
+    secs: dict[tuple[int, str], list[float]] = {}
     torch_threads = None
-    if "botorch" in active:
+    if "botorch" in methods:
         import torch
 
         torch_threads = torch.get_num_threads()
         torch.set_num_threads(1)
+    f = Hartmann6()
     try:
         with threadpool_limits(1):
-            for (tname, f, d, n), s in tqdm(tjobs, desc="timing"):
-                U, y = _preload(f, f.bounds, n, s)
-                for m in active:
-                    secs.setdefault((f"{tname}:{n}", m), []).append(TIMERS[m](f, f.bounds, U, y, s))
+            for n in TIMING_N:
+                for s in range(seeds):
+                    U = np.random.default_rng(1000 + s).random((n, 6))
+                    y = np.asarray(f(U), dtype=float)
+                    for m in methods:
+                        if m in TIMERS:
+                            secs.setdefault((n, m), []).append(TIMERS[m](U, y, f.bounds, s))
     finally:
         if torch_threads is not None:
             torch.set_num_threads(torch_threads)
+    return secs
 
-    def med(table, key, m):
-        return float(np.median(table[(key, m)])) if (key, m) in table else None
 
-    w = 14
-    head = "".join(f"{TITLES[m]:>{w + 4}}" for m in methods)
-    print()
-    print(f"Median best value after N evaluations over {len(seeds)} seeds (minimisation; "
-          f"initial design {N_INITIAL} for all but random)")
-    print(f"{'problem':<14}{'optimum':>12}{'N':>5}{head}")
-    for pname, f, n in problems:
-        row = "".join(f"{_fmt(med(best, pname, m)):>{w + 4}}" for m in methods)
-        print(f"{pname:<14}{f.optimum_value:>12.6g}{n:>5}{row}")
-    print()
-    print(f"Median seconds per iteration (one ask + evaluation + tell with n observations known; "
-          f"one thread each), {len(seeds)} seeds")
-    print(f"{'problem':<14}{'d':>12}{'n':>5}{head}")
-    for tname, f, d, n in timings:
-        row = "".join(f"{_fmt_s(med(secs, f'{tname}:{n}', m)):>{w + 4}}" for m in methods)
-        print(f"{tname:<14}{d:>12}{n:>5}{row}")
+# ---------------------------------------------------------------- report
+def _stats(v: list[float]) -> tuple[float, float, float]:
+    a = np.asarray(v, dtype=float)
+    return float(np.median(a)), float(np.percentile(a, 25)), float(np.percentile(a, 75))
 
-    print()
-    ok = True
-    tag = "check (quick, indicative)" if args.quick else "requirement"
 
-    def verdict(passed: bool) -> str:
-        if args.quick:
-            return "hexlib ahead" if passed else "hexlib behind"
-        return "PASS" if passed else "FAIL"
+def _fmt(v: float, digits: int = 4) -> str:
+    return f"{v:.{digits}g}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"
 
-    peers = [m for m in ("skopt", "botorch") if m in methods]
-    for pname, f, n in problems:
-        h = med(best, pname, "hexlib")
-        for m in peers:
-            p = med(best, pname, m)
-            if h is None or p is None:
-                print(f"{tag}  {pname}: hexlib median best <= {TITLES[m]}: SKIPPED ({BENCH_HINT})")
-                continue
-            passed = h <= p
-            ok &= passed
-            print(f"{tag}  {pname}, N={n}: hexlib median best {h:.6g} <= {TITLES[m]} {p:.6g}: {verdict(passed)}")
-    tname, f, d, n = timings[1]
-    h, b = med(secs, f"{tname}:{n}", "hexlib"), med(secs, f"{tname}:{n}", "botorch")
-    if "botorch" in methods:
-        if h is None or b is None:
-            print(f"{tag}  s/iter at n={n}, d={d}: hexlib < BoTorch: SKIPPED ({BENCH_HINT})")
+
+def _cell(v: list[float] | None, sign: float = 1.0) -> str:
+    if not v:
+        return "-"
+    med, lo, hi = _stats([sign * x for x in v])
+    lo, hi = min(lo, hi), max(lo, hi)
+    return f"{_fmt(med)} [{_fmt(lo)}, {_fmt(hi)}]"
+
+
+def _win_loss(h: dict[int, float], p: dict[int, float]) -> tuple[int, int, int]:
+    """(wins, losses, ties) of hexlib against a peer over the seeds both ran (lower is better)."""
+    w = l_ = t = 0
+    for s in sorted(set(h) & set(p)):
+        tol = 1e-9 * max(1.0, abs(h[s]), abs(p[s]))
+        if h[s] < p[s] - tol:
+            w += 1
+        elif h[s] > p[s] + tol:
+            l_ += 1
         else:
-            passed = h < b
-            ok &= passed
-            print(f"{tag}  s/iter at n={n}, d={d}: hexlib {h:.3f} < BoTorch {b:.3f} "
-                  f"({b / h:.1f}x faster): {verdict(passed)}")
-    if args.quick:
-        print("(--quick runs fewer seeds, evaluations and observations than the requirements are stated for)")
+            t += 1
+    return w, l_, t
+
+
+def _wl(h, p) -> str:
+    if not h or not p:
+        return "-"
+    w, l_, t = _win_loss(h, p)
+    return f"{w}-{l_}" + (f" ({t} tied)" if t else "")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m hexlib.bench bo", description=__doc__.split("\n")[0])
+    parser.add_argument("--suite", choices=("full", "quick", "ablation", "batch", "hexapod"), default="full")
+    parser.add_argument("--quick", action="store_true", help="same as --suite quick")
+    parser.add_argument("--seeds", type=int, default=None, help="number of seeds (default: the suite's)")
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                        help="worker processes for the optimisation runs (the timing runs alone)")
+    parser.add_argument("--methods", default="hexlib,hexlib-nei,botorch,skopt,random",
+                        help="comma-separated subset of hexlib,hexlib-nei,botorch,skopt,random")
+    parser.add_argument("--peers", choices=("recorded", "live"), default="recorded",
+                        help="replay the peers' recorded scores (default) or run them all live")
+    parser.add_argument("--record", action="store_true", help="write peer runs made live into the record")
+    parser.add_argument("--problems", default=None, help="comma-separated subset of the suite's problems")
+    args = parser.parse_args(argv)
+    suite = "quick" if args.quick else args.suite
+    if suite in ("ablation", "batch", "hexapod"):
+        from . import bo_batch
+
+        return bo_batch.main(suite, args.seeds, args.jobs)
+    problems, n_seeds = SUITES[suite]
+    if args.problems:
+        problems = [problem(name.strip()) for name in args.problems.split(",")]
+    seeds = list(range(args.seeds if args.seeds is not None else n_seeds))
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    bad = [m for m in methods if m not in TITLES]
+    if bad or not seeds:
+        parser.error(f"--methods must be a subset of {','.join(TITLES)} (got {bad}); --seeds must be >= 1")
+    t_start = time.perf_counter()
+    status = _peer_status()
+    active = [m for m in methods if status.get(m) is None]
+    versions = _versions()
+    print(f"hexlib.bo benchmark, suite {suite}: {len(problems)} problems, seeds 0-{seeds[-1]}")
+    print(", ".join(f"{k} {v}" for k, v in versions.items()))
+    for m in methods:
+        if status.get(m) is not None:
+            print(f"  {TITLES[m]}: skipped, {BENCH_HINT} ({status[m]})")
+
+    record = PeerRecord().load()
+    scores: dict[tuple[str, str], dict[int, object]] = {}
+    jobs, replayed = [], 0
+    for p in problems:
+        for m in _methods_for(p, active):
+            for s in seeds:
+                key = PeerRecord.key(m, p, s)
+                if m in PEERS and args.peers == "recorded" and key in record.scores:
+                    scores.setdefault((p.name, m), {})[s] = record.scores[key]
+                    replayed += 1
+                else:
+                    jobs.append((m, p.name, s))
+    n_live_peers = sum(j[0] in PEERS for j in jobs)
+    print(f"peer runs: {replayed} replayed from {record.path.name} (recorded with "
+          f"{', '.join(f'{k} {v}' for k, v in record.versions.items() if k in ('botorch', 'scikit-optimize')) or '-'}), "
+          f"{n_live_peers} run live; hexlib runs: all {len(jobs) - n_live_peers} live")
+    cost = {"random": 0, "hexlib": 1, "hexlib-nei": 1, "skopt": 3, "botorch": 3}
+    jobs.sort(key=lambda j: -cost[j[0]] * problem(j[1]).n * (3 if problem(j[1]).kind == "mo" else 1))
+    for m, name, s, score in _run_all(jobs, args.jobs):
+        scores.setdefault((name, m), {})[s] = score
+        if m in PEERS and args.record:
+            record.scores[PeerRecord.key(m, problem(name), s)] = score
+    if args.record and n_live_peers:
+        record.save(versions)
+    secs = _timing(active, TIMING_SEEDS if suite == "full" else 1)
+
+    ok = _report(problems, seeds, methods, scores, secs, suite)
     print(f"total wall time {time.perf_counter() - t_start:.0f} s")
-    return 0 if (ok or args.quick) else 1
+    return 0 if (ok or suite != "full") else 1
+
+
+def _report(problems, seeds, methods, scores, secs, suite) -> bool:
+    def runs(name, m):
+        return {s: _score(v) for s, v in scores.get((name, m), {}).items() if s in seeds}
+
+    peers = [m for m in ("botorch", "skopt", "random") if m in methods]
+    hexes = [m for m in ("hexlib", "hexlib-nei") if m in methods]
+    cols = hexes + peers
+    print()
+    print(f"Median [IQR] over {len(seeds)} seeds, lower is better; W-L: seeds hexlib wins-loses against the peer")
+    sections = (
+        ("single", "Single objective, noise-free: best value after N evaluations"),
+        ("noisy", "Single objective, noisy: true value at the recommendation after N evaluations"),
+        ("mo", f"Multi-objective (ParEGO vs qLogNParEGO): minus hypervolume (ref [1.1, 1.1]); "
+               f"median distance term of the evaluated front"),
+        ("contextual", f"Contextual: mean regret of the recommendation at {8} unseen contexts"),
+    )
+    for kind, title in sections:
+        rows = [p for p in problems if (p.kind == kind if kind != "noisy" else p.noise_sd) and
+                not (kind == "single" and p.noise_sd)]
+        if not rows:
+            continue
+        print()
+        print(title)
+        head = f"{'problem':<22}{'N':>4}  " + "".join(f"{TITLES[m]:<28}" for m in cols)
+        head += "".join(f"{'W-L vs ' + TITLES[m]:>18}" for m in peers if m != "random") + f"{'W-L vs random':>16}"
+        print(head)
+        for p in rows:
+            line = f"{p.name:<22}{p.n:>4}  "
+            for m in cols:
+                line += f"{_cell(list(runs(p.name, m).values())):<28}"
+            for m in peers:
+                line += f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>18}" if m != "random" else \
+                    f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>16}"
+            print(line)
+            if p.kind == "mo":
+                dist = []
+                for m in cols:
+                    d = [v[1] for s, v in scores.get((p.name, m), {}).items() if s in seeds]
+                    dist.append(f"{TITLES[m]} {np.nanmedian(d):.3g}" if d and np.any(np.isfinite(d)) else None)
+                if any(dist):
+                    print(f"{'':<26}distance term: " + ", ".join(x for x in dist if x))
+
+    if secs:
+        print()
+        print("Seconds per iteration (ask + evaluation + tell) on Hartmann-6 (d = 6) with n observations known;"
+              " every contender live, interleaved, one thread; median")
+        tm = [m for m in ("hexlib", "botorch", "skopt") if m in methods]
+        print(f"{'n':>6}" + "".join(f"{TITLES[m]:>12}" for m in tm) + f"{'hexlib/BoTorch':>16}")
+        for n in TIMING_N:
+            row = f"{n:>6}"
+            for m in tm:
+                v = secs.get((n, m))
+                row += f"{np.median(v):>12.3f}" if v else f"{'-':>12}"
+            h, b = secs.get((n, "hexlib")), secs.get((n, "botorch"))
+            row += f"{np.median(h) / np.median(b):>16.2f}" if h and b else f"{'-':>16}"
+            print(row)
+
+    return _requirements(problems, seeds, scores, secs, runs, suite)
+
+
+def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
+    print()
+    tag = "requirement" if suite == "full" else "check (quick, indicative)"
+    ok = True
+
+    def line(text: str, passed: bool | None) -> None:
+        nonlocal ok
+        verdict = "MISSING" if passed is None else ("PASS" if passed else "FAIL")
+        if passed is not None:
+            ok &= passed
+        else:
+            ok = False
+        print(f"{tag}  {text}: {verdict}")
+
+    for p in problems:
+        hx = "hexlib-nei" if p.noise_sd else "hexlib"
+        h = runs(p.name, hx)
+        meds = {m: _stats(list(runs(p.name, m).values())) for m in ("botorch", "skopt") if runs(p.name, m)}
+        if not h or not meds:
+            line(f"{p.name}: hexlib within the IQR of the better peer", None)
+            continue
+        better = min(meds, key=lambda m: meds[m][0])
+        hm = _stats(list(h.values()))[0]
+        line(f"{p.name}: {TITLES[hx]} median {_fmt(hm)} <= q75 {_fmt(meds[better][2])} of the better peer "
+             f"({TITLES[better]}, median {_fmt(meds[better][0])})", hm <= meds[better][2])
+    for p in problems:
+        hx = "hexlib-nei" if p.noise_sd else "hexlib"
+        h, b = runs(p.name, hx), runs(p.name, "botorch")
+        if not h or not b:
+            line(f"{p.name}: loses to BoTorch on at most {MAX_LOSSES} of 10 seeds", None)
+            continue
+        w, l_, t = _win_loss(h, b)
+        n = len(set(h) & set(b))
+        line(f"{p.name}: {TITLES[hx]} vs BoTorch per seed {w}-{l_}, at most {MAX_LOSSES * n // 10} losses of {n}",
+             l_ <= MAX_LOSSES * n // 10)
+    for name in KEEP_WINS:
+        if name not in [p.name for p in problems]:
+            continue
+        h, b = runs(name, "hexlib"), runs(name, "botorch")
+        if not h or not b:
+            line(f"{name}: keeps its win over BoTorch", None)
+            continue
+        w, l_, _ = _win_loss(h, b)
+        hm, bm = np.median(list(h.values())), np.median(list(b.values()))
+        line(f"{name}: keeps its win over BoTorch (median {_fmt(hm)} < {_fmt(bm)}, seeds {w}-{l_})",
+             bool(hm < bm and w >= l_))
+    for p in problems:
+        if not p.noise_sd:
+            continue
+        h, b = runs(p.name, "hexlib-nei"), runs(p.name, "botorch")
+        if not h or not b:
+            line(f"{p.name}: recommend() at least as good as BoTorch's posterior-mean recommendation", None)
+            continue
+        hm, bm = np.median(list(h.values())), np.median(list(b.values()))
+        line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
+             f"{_fmt(bm)}", bool(hm <= bm))
+    n = TIMING_N[-1]
+    h, b = secs.get((n, "hexlib")), secs.get((n, "botorch"))
+    if h and b:
+        hm, bm = float(np.median(h)), float(np.median(b))
+        line(f"s/iter at n={n}, d=6: hexlib {hm:.3f} <= {SPEED_RATIO} x BoTorch {bm:.3f} (ratio {hm / bm:.2f})",
+             hm <= SPEED_RATIO * bm)
+    else:
+        line(f"s/iter at n={n}, d=6: hexlib <= {SPEED_RATIO} x BoTorch", None)
+    if suite != "full":
+        print("(--suite quick runs fewer problems and seeds than the requirements are stated for)")
+    return ok
 
 
 if __name__ == "__main__":
