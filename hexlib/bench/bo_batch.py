@@ -26,7 +26,7 @@ __all__ = ["main"]
 
 BATCH_SIZES = (1, 2, 4)
 HEXAPOD_DURATION_S = 4.0  # a longer trial than the experiments' 1 s, so a trial costs more than a BO step
-HEXAPOD_EVALS = 40
+HEXAPOD_EVALS = 60
 
 
 # ------------------------------------------------------------------ batch
@@ -103,9 +103,11 @@ def _hexapod(seeds: int) -> None:
     print()
     print(f"Hexapod, tripod gait, {HEXAPOD_DURATION_S:g} s trials, {HEXAPOD_EVALS} evaluations, {seeds} seeds; "
           f"q = 2 runs two trials at once on 2 threads")
-    horizon = [10, 20, 40, 80]
-    print(f"{'q':>3}{'wall s, total':>15}" + "".join(f"{'best m/s at ' + str(t) + ' s':>18}" for t in horizon)
-          + f"{'best m/s at end':>17}")
+    q1_total = float(np.median([res[(1, s)][0][-1] for s in range(seeds)]))
+    horizon = [round(q1_total * frac, 1) for frac in (0.25, 0.5, 0.75, 1.0)]  # fractions of q = 1's run
+    print(f"{'q':>3}{'wall s, total':>15}" + "".join(f"{'best at ' + str(t) + ' s':>18}" for t in horizon)
+          + f"{'best at end':>17}")
+    print("    (best speed in mm/s, median over seeds)")
     for q in (1, 2):
         total = np.median([res[(q, s)][0][-1] for s in range(seeds)])
         row = f"{q:>3}{total:>15.1f}"
@@ -115,8 +117,8 @@ def _hexapod(seeds: int) -> None:
                 tt, bb = res[(q, s)]
                 k = np.searchsorted(tt, t, side="right")
                 vals.append(bb[k - 1] if k else np.nan)
-            row += f"{np.nanmedian(vals) * 1000:>15.2f}e-3" if np.any(np.isfinite(vals)) else f"{'-':>18}"
-        row += f"{np.median([res[(q, s)][1][-1] for s in range(seeds)]) * 1000:>14.2f}e-3"
+            row += f"{np.nanmedian(vals) * 1000:>18.2f}" if np.any(np.isfinite(vals)) else f"{'-':>18}"
+        row += f"{np.median([res[(q, s)][1][-1] for s in range(seeds)]) * 1000:>17.2f}"
         print(row)
 
 
