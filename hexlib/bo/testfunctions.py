@@ -218,6 +218,14 @@ class Rosenbrock:
         return np.sum(100.0 * (x[..., 1:] - x[..., :-1] ** 2) ** 2 + (1 - x[..., :-1]) ** 2, axis=-1)
 
 
+def _front_hypervolume(ref, area_above: float) -> float:
+    """Hypervolume of a front in [0, 1]^2 below ref >= (1, 1), given the area it leaves above it."""
+    r1, r2 = float(ref[0]), float(ref[1])
+    if r1 < 1.0 or r2 < 1.0:
+        raise ValueError(f"ref must be >= (1, 1); got {ref!r}")
+    return r1 * r2 - area_above
+
+
 class ZDT1:
     """ZDT1 bi-objective problem on [0, 1]^d (minimise both objectives).
 
@@ -226,6 +234,7 @@ class ZDT1:
     """
 
     n_objectives = 2
+    _area_above_front = 1.0 / 3.0  # area of the unit square not dominated by the front
 
     def __init__(self, dim: int = 3) -> None:
         if dim < 2:
@@ -233,51 +242,38 @@ class ZDT1:
         self.dim = dim
         self.bounds = np.array([[0.0, 1.0]] * dim)
 
+    @staticmethod
+    def _shape(h):
+        """f2 / g on the front as a function of h = f1 / g."""
+        return 1.0 - np.sqrt(h)
+
     def __call__(self, x):
         x = np.asarray(x, dtype=float)
         f1 = x[..., 0]
         g = 1.0 + 9.0 / (self.dim - 1) * np.sum(x[..., 1:], axis=-1)
-        f2 = g * (1.0 - np.sqrt(f1 / g))
+        f2 = g * self._shape(f1 / g)
         return np.stack([f1, f2], axis=-1)
 
-    @staticmethod
-    def front(n: int = 100) -> np.ndarray:
+    @classmethod
+    def front(cls, n: int = 100) -> np.ndarray:
         """n points of the true Pareto front, shape (n x 2)."""
         f1 = np.linspace(0.0, 1.0, n)
-        return np.stack([f1, 1.0 - np.sqrt(f1)], axis=-1)
+        return np.stack([f1, cls._shape(f1)], axis=-1)
 
-    @staticmethod
-    def front_hypervolume(ref) -> float:
+    @classmethod
+    def front_hypervolume(cls, ref) -> float:
         """Exact hypervolume of the true front for a reference point ref >= (1, 1)."""
-        r1, r2 = float(ref[0]), float(ref[1])
-        if r1 < 1.0 or r2 < 1.0:
-            raise ValueError(f"ref must be >= (1, 1); got {ref!r}")
-        return r1 * r2 - 1.0 / 3.0
+        return _front_hypervolume(ref, cls._area_above_front)
 
 
 class ZDT2(ZDT1):
     """ZDT2 bi-objective problem on [0, 1]^d: a concave front ``f2 = 1 - f1^2`` at x_2.. = 0."""
 
-    def __call__(self, x):
-        x = np.asarray(x, dtype=float)
-        f1 = x[..., 0]
-        g = 1.0 + 9.0 / (self.dim - 1) * np.sum(x[..., 1:], axis=-1)
-        f2 = g * (1.0 - (f1 / g) ** 2)
-        return np.stack([f1, f2], axis=-1)
+    _area_above_front = 2.0 / 3.0
 
     @staticmethod
-    def front(n: int = 100) -> np.ndarray:
-        """n points of the true Pareto front, shape (n x 2)."""
-        f1 = np.linspace(0.0, 1.0, n)
-        return np.stack([f1, 1.0 - f1**2], axis=-1)
-
-    @staticmethod
-    def front_hypervolume(ref) -> float:
-        """Exact hypervolume of the true front for a reference point ref >= (1, 1)."""
-        r1, r2 = float(ref[0]), float(ref[1])
-        if r1 < 1.0 or r2 < 1.0:
-            raise ValueError(f"ref must be >= (1, 1); got {ref!r}")
-        return r1 * r2 - 2.0 / 3.0
+    def _shape(h):
+        return 1.0 - h**2
 
 
 class DTLZ2:
@@ -311,10 +307,7 @@ class DTLZ2:
     @staticmethod
     def front_hypervolume(ref) -> float:
         """Exact hypervolume of the true front (unit quarter circle) for ref >= (1, 1)."""
-        r1, r2 = float(ref[0]), float(ref[1])
-        if r1 < 1.0 or r2 < 1.0:
-            raise ValueError(f"ref must be >= (1, 1); got {ref!r}")
-        return r1 * r2 - np.pi / 4.0
+        return _front_hypervolume(ref, np.pi / 4.0)
 
 
 class MovingOptimum:
