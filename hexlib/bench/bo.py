@@ -228,6 +228,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--peers", choices=("recorded", "live"), default="recorded",
                         help="replay the peers' recorded scores (default) or run them all live")
     parser.add_argument("--record", action="store_true", help="write peer runs made live into the record")
+    parser.add_argument("--missing", choices=("run", "skip"), default="run",
+                        help="peer runs missing from the record: run them live (default) or leave them out")
     parser.add_argument("--problems", default=None, help="comma-separated subset of the suite's problems")
     args = parser.parse_args(argv)
     suite = "quick" if args.quick else args.suite
@@ -255,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
 
     record = PeerRecord().load()
     scores: dict[tuple[str, str], dict[int, object]] = {}
-    jobs, replayed = [], 0
+    jobs, replayed, skipped = [], 0, 0
     for p in problems:
         for m in _methods_for(p, active):
             for s in seeds:
@@ -263,12 +265,15 @@ def main(argv: list[str] | None = None) -> int:
                 if m in PEERS and args.peers == "recorded" and key in record.scores:
                     scores.setdefault((p.name, m), {})[s] = record.scores[key]
                     replayed += 1
+                elif m in PEERS and args.peers == "recorded" and args.missing == "skip":
+                    skipped += 1
                 else:
                     jobs.append((m, p.name, s))
     n_live_peers = sum(j[0] in PEERS for j in jobs)
     print(f"peer runs: {replayed} replayed from {record.path.name} (recorded with "
           f"{', '.join(f'{k} {v}' for k, v in record.versions.items() if k in ('botorch', 'scikit-optimize')) or '-'}), "
-          f"{n_live_peers} run live; hexlib runs: all {len(jobs) - n_live_peers} live")
+          f"{n_live_peers} run live" + (f", {skipped} not recorded and left out" if skipped else "")
+          + f"; hexlib runs: all {len(jobs) - n_live_peers} live")
     cost = {"random": 0, "hexlib": 1, "hexlib-nei": 1, "skopt": 3, "botorch": 3}
     jobs.sort(key=lambda j: -cost[j[0]] * problem(j[1]).n * (3 if problem(j[1]).kind == "mo" else 1))
     for m, name, s, score in _run_all(jobs, args.jobs):
