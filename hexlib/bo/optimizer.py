@@ -332,18 +332,14 @@ class BaseOptimizer:
         if self.n_observations == 0:
             return self.rng_.random(d)
         self._before_fit()
-        gp = self._fitted_gp(commit=True)
         U_obs = to_unit(self.X_, self.bounds)
         fix = None if c_unit is None else np.broadcast_to(c_unit, (1, len(c_unit)))
 
         def full(U: np.ndarray) -> np.ndarray:
             return U if fix is None else np.hstack([U, np.broadcast_to(fix, (len(U), fix.shape[1]))])
 
-        mu_obs = gp.posterior(full(U_obs))[0]
-        best = float(np.min(mu_obs))
         U_pend, C_pend = self._pending_unit()
-        ok = ~self.failed_ if np.any(~self.failed_) else np.ones(self.n_observations, dtype=bool)
-        acq = self._acquisition_fn(gp.believe(np.hstack([U_pend, C_pend])), best, full(U_obs[ok]))
+        acq, rank = self._model_acquisition(full, U_obs, np.hstack([U_pend, C_pend]))
 
         def fun(U: np.ndarray, grad: bool = False):
             if not grad:
@@ -351,13 +347,29 @@ class BaseOptimizer:
             v, g = acq(full(U), grad=True)
             return v, g[:, :d]
 
-        top = U_obs[np.argsort(mu_obs, kind="stable")[:3]]
+        top = U_obs[np.argsort(rank, kind="stable")[:3]]
         extra = local_candidates(top, 32, self.rng_)
         exclude = self._same_context(np.vstack([U_obs, U_pend]),
                                      np.vstack([self._context_unit(self.C_), C_pend]), c_unit)
         u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra,
                         exclude=exclude, radius=MIN_DISTANCE)
         return u
+
+    def _model_acquisition(self, full: Callable, U_obs: np.ndarray, pending: np.ndarray) -> tuple[Callable, np.ndarray]:
+        """The acquisition of the fitted model, and a ranking (n,) of the evaluated points (lower: better).
+
+        Args:
+            full: Maps points of the optimised inputs (m x d) to the GP's
+                inputs (contexts appended).
+            U_obs: Evaluated points on the unit cube (n x d).
+            pending: Pending points in the GP's inputs (k x (d + d_c)),
+                believed observed at the posterior mean.
+        """
+        gp = self._fitted_gp(commit=True)
+        mu_obs = gp.posterior(full(U_obs))[0]
+        ok = ~self.failed_ if np.any(~self.failed_) else np.ones(self.n_observations, dtype=bool)
+        acq = self._acquisition_fn(gp.believe(pending), float(np.min(mu_obs)), full(U_obs[ok]))
+        return acq, mu_obs
 
     def _context_unit(self, C: np.ndarray) -> np.ndarray:
         """Contexts (n x d_c) on their unit cube ((n x 0) without contexts)."""

@@ -7,7 +7,15 @@ Chebyshev function
 
     f_lambda(x) = max_j(lambda_j f_j(x)) + rho * sum_j(lambda_j f_j(x)),
 
-fits the GP to the scalarised values, and maximises expected improvement.
+and maximises expected improvement of f_lambda. Two models:
+
+* ``model="objectives"`` (default): one GP per normalised objective, and
+  the EI of the scalarisation of their joint posterior, by quasi-Monte
+  Carlo (the way BoTorch's qNParEGO scalarises). Each objective is smooth
+  where the scalarisation has a kink along the front, so the model is
+  accurate near the front, and an interior front (DTLZ2) converges.
+* ``model="scalarized"``: Knowles's original, one GP fitted to the
+  scalarised values.
 """
 
 from __future__ import annotations
@@ -15,12 +23,22 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+from scipy.special import logsumexp, ndtri
 
-from ._utils import check_float, check_point, check_points, check_positive_int
+from ._utils import check_float, check_point, check_points, check_positive_int, single_threaded_blas
+from .gp import GPSurrogate
+from .optimize import sobol
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
 
-__all__ = ["ParEGO", "simplex_lattice"]
+__all__ = ["MODELS", "ParEGO", "simplex_lattice"]
+
+#: Names accepted by ``ParEGO(model=...)``.
+MODELS = ("objectives", "scalarized")
+#: Quasi-Monte-Carlo samples of the objectives' posterior per proposal.
+N_SAMPLES = 64
+#: Smoothing of the improvement max(0, .) (normalised objective units).
+TAU = 1e-3
 
 
 def simplex_lattice(k: int, s: int) -> np.ndarray:
@@ -52,7 +70,11 @@ class ParEGO(BaseOptimizer):
         n_divisions: Lattice divisions s of the weight simplex (default 10
             for k = 2, 4 for k = 3, 3 beyond).
         rho: Augmentation coefficient of the Chebyshev scalarisation.
-        acquisition: ``"ei"`` (as in ParEGO) or ``"ucb"``.
+        acquisition: ``"ei"`` (as in ParEGO) or ``"ucb"``; with
+            ``model="objectives"`` the acquisition is always the
+            scalarisation's EI.
+        model: ``"objectives"`` (one GP per objective) or ``"scalarized"``
+            (one GP on the scalarised values, Knowles 2006).
         n_initial, kappa, n_candidates, n_polish, gp_restarts, seed: As in
             :class:`~hexlib.bo.optimizer.BayesOpt`.
 
@@ -74,7 +96,11 @@ class ParEGO(BaseOptimizer):
         n_polish: int = 5,
         gp_restarts: int = 3,
         seed=None,
+        model: str = "objectives",
     ) -> None:
+        if model not in MODELS:
+            raise ValueError(f"model must be one of {MODELS}; got {model!r}")
+        self.model = model
         self.n_objectives = check_positive_int(n_objectives, "n_objectives", 2)
         self.n_divisions = None if n_divisions is None else check_positive_int(n_divisions, "n_divisions", 1)
         self.rho = check_float(rho, "rho", 0.0)
@@ -87,6 +113,8 @@ class ParEGO(BaseOptimizer):
         s = self.n_divisions or _default_divisions(self.n_objectives)
         self.weights_ = simplex_lattice(self.n_objectives, s)
         self.weight_: np.ndarray | None = None
+        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts) for _ in range(self.n_objectives)]
+        self._gps_fit_n: int | None = None  # number of observations the objective GPs are fitted on
 
     # -------------------------------------------------------------- ask/tell
     def ask(self, n: int | None = None) -> np.ndarray:
@@ -164,9 +192,126 @@ class ParEGO(BaseOptimizer):
             out[~ok] = out[ok].max()
         return out
 
+    def _normalised(self) -> np.ndarray:
+        """Objectives scaled to [0, 1] by their observed ranges (n x k); failures at the worst."""
+        ok = ~self.failed_
+        ref = self.Y_[ok] if ok.any() else np.zeros((1, self.n_objectives))
+        lo, hi = ref.min(axis=0), ref.max(axis=0)
+        Z = (np.where(ok[:, None], self.Y_, hi) - lo) / np.where(hi - lo > 0, hi - lo, 1.0)
+        return np.nan_to_num(Z, nan=1.0, posinf=1.0, neginf=0.0)
+
+    @single_threaded_blas
+    def _objective_gps(self) -> list[GPSurrogate]:
+        """One GP per normalised objective, fitted on the current data (cached, warm-started)."""
+        if self._gps_fit_n != self.n_observations:
+            U, Z = self._inputs(), self._normalised()
+            for j, gp in enumerate(self.gps_):
+                gp.fit(U, Z[:, j], self.rng_)
+            self._gps_fit_n = self.n_observations
+        return self.gps_
+
+    def _model_acquisition(self, full, U_obs, pending):
+        if self.model == "scalarized":
+            return super()._model_acquisition(full, U_obs, pending)
+        gps = [gp.believe(pending) for gp in self._objective_gps()]
+        ok = ~self.failed_
+        scal = self._chebyshev(self._normalised())
+        best = float(np.min(scal[ok])) if ok.any() else float(np.min(scal))
+        base = ndtri(np.clip(sobol(N_SAMPLES, self.n_objectives, self.rng_), 1e-6, 1 - 1e-6))
+        return _ScalarisedEI(gps, self.weight_, self.rho, best, base), scal
+
+    def _chebyshev(self, Z: np.ndarray) -> np.ndarray:
+        wz = Z * self.weight_
+        return wz.max(axis=-1) + self.rho * wz.sum(axis=-1)
+
     def _extra_state(self):
         arrays = {"weight": self.weight_} if self.weight_ is not None else {}
-        return {}, arrays
+        gps = []
+        for j, gp in enumerate(self.gps_):
+            if gp.theta_ is not None:
+                arrays[f"gp{j}_theta"] = gp.theta_
+            gps.append({"n_fits": gp.n_fits_, "jitter": gp.jitter_})
+        fitted = self._gps_fit_n == self.n_observations and all(gp.fitted for gp in self.gps_)
+        return {"gps": gps, "gps_fitted": bool(fitted and self.n_observations)}, arrays
 
     def _set_extra_state(self, meta, arrays) -> None:
         self.weight_ = arrays["weight"].copy() if "weight" in arrays else None
+        for j, (gp, gm) in enumerate(zip(self.gps_, meta.get("gps", []))):
+            gp.n_fits_, gp.jitter_ = int(gm["n_fits"]), float(gm["jitter"])
+            gp.theta_ = arrays[f"gp{j}_theta"].copy() if f"gp{j}_theta" in arrays else None
+        if meta.get("gps_fitted"):
+            # fitted on exactly this data: rebuild without optimisation (the RNG untouched)
+            U, Z = self._inputs(), self._normalised()
+            for j, gp in enumerate(self.gps_):
+                gp.restore(U, Z[:, j], gp.theta_, gp.jitter_)
+            self._gps_fit_n = self.n_observations
+
+
+def _log_softplus(x: np.ndarray) -> np.ndarray:
+    """log(log(1 + exp(x))), stable for every x."""
+    return np.where(x > 30.0, np.log(np.maximum(x, 30.0)),
+                    np.where(x < -30.0, x, np.log(np.log1p(np.exp(np.clip(x, -30.0, 30.0))))))
+
+
+def _dlog_softplus(x: np.ndarray) -> np.ndarray:
+    """d/dx log(softplus(x)) = sigmoid(x) / softplus(x)."""
+    xc = np.clip(x, -30.0, 30.0)
+    mid = 1.0 / ((1.0 + np.exp(-xc)) * np.log1p(np.exp(xc)))
+    return np.where(x > 30.0, 1.0 / np.maximum(x, 30.0), np.where(x < -30.0, 1.0, mid))
+
+
+class _ScalarisedEI:
+    """log EI of the augmented Chebyshev scalarisation of independent objective GPs (maximised).
+
+    The improvement ``max(0, best - s)`` of each of S quasi-Monte-Carlo
+    samples s of the scalarised objectives is smoothed as
+    ``TAU * softplus((best - s) / TAU)`` (positive everywhere, so far from
+    the incumbent the log still ranks points), then averaged.
+
+    Args:
+        gps: One fitted surrogate per normalised objective.
+        weight: Weight vector (k,).
+        rho: Augmentation coefficient.
+        best: Incumbent: the smallest scalarised observed value.
+        base: Standard-normal base samples (S x k).
+    """
+
+    def __init__(self, gps, weight, rho, best, base) -> None:
+        self.gps, self.w, self.rho, self.best, self.base = gps, np.asarray(weight), float(rho), float(best), base
+
+    def _marginals(self, U, grad):
+        out = []
+        for gp in self.gps:
+            if grad:
+                mu, var, dmu, dvar = gp.posterior(U, grad=True)
+            else:
+                mu, var = gp.posterior(U)
+            sd = np.sqrt(var)
+            item = [mu * gp.y_std_ + gp.y_mean_, sd * gp.y_std_]
+            if grad:
+                item += [dmu * gp.y_std_, dvar / (2.0 * sd)[:, None] * gp.y_std_]
+            out.append(item)
+        return out
+
+    def __call__(self, U: np.ndarray, grad: bool = False):
+        marg = self._marginals(U, grad)
+        mu = np.stack([m[0] for m in marg], axis=-1)  # (m, k)
+        sd = np.stack([m[1] for m in marg], axis=-1)
+        F = mu[:, None, :] + sd[:, None, :] * self.base[None, :, :]  # (m, S, k)
+        wz = F * self.w
+        s = wz.max(axis=2) + self.rho * wz.sum(axis=2)  # (m, S)
+        x = (self.best - s) / TAU
+        lsp = _log_softplus(x)
+        n = self.base.shape[0]
+        val = logsumexp(lsp, axis=1) - np.log(n) + np.log(TAU)
+        if not grad:
+            return val
+        wts = np.exp(lsp - logsumexp(lsp, axis=1, keepdims=True))  # (m, S)
+        top = (wz == wz.max(axis=2, keepdims=True)).astype(float)
+        ds_dF = self.w * (top + self.rho)  # (m, S, k)
+        coef = wts * _dlog_softplus(x) * (-1.0 / TAU)  # (m, S)
+        g = np.zeros_like(U, dtype=float)
+        for j, m in enumerate(marg):
+            a = coef * ds_dF[:, :, j]  # (m, S)
+            g += a.sum(axis=1)[:, None] * m[2] + (a * self.base[None, :, j]).sum(axis=1)[:, None] * m[3]
+        return val, g

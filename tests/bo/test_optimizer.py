@@ -244,7 +244,7 @@ def test_bad_bounds(bounds, match):
 
 def test_bad_options():
     b = [[0, 1]]
-    with pytest.raises(ValueError, match=r"acquisition must be one of \('ei', 'ucb'\); got 'pi'"):
+    with pytest.raises(ValueError, match=r"acquisition must be one of \('ei', 'nei', 'ucb'\); got 'pi'"):
         BayesOpt(b, acquisition="pi")
     with pytest.raises(ValueError, match="n_initial must be an integer >= 1; got 0"):
         BayesOpt(b, n_initial=0)

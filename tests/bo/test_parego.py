@@ -91,6 +91,24 @@ def test_resume_is_identical(tmp_path):
     np.testing.assert_array_equal(loaded.weight_, ref.weight_)
 
 
+@pytest.mark.parametrize("model", ["objectives", "scalarized"])
+def test_resume_right_after_a_model_based_ask_and_mid_batch(tmp_path, model):
+    """The objective GPs fitted for the pending batch are rebuilt exactly, without optimisation."""
+    f = ZDT1(3)
+    ref = ParEGO(f.bounds, n_objectives=2, seed=5, n_initial=6, model=model)
+    opt = ParEGO(f.bounds, n_objectives=2, seed=5, n_initial=6, model=model)
+    for o in (ref, opt):
+        o.minimize(f, 10)
+    Xr, Xo = ref.ask(n=2), opt.ask(n=2)
+    np.testing.assert_array_equal(Xr, Xo)
+    opt.tell(Xo[0], f(Xo[0]))
+    opt.save(tmp_path / "m.npz")
+    loaded = ParEGO.load(tmp_path / "m.npz")
+    loaded.tell(Xo[1], f(Xo[1]))
+    ref.tell_many(Xr, f(Xr))
+    np.testing.assert_array_equal(loaded.ask(n=2), ref.ask(n=2))
+
+
 def test_bad_input():
     with pytest.raises(ValueError, match="n_objectives must be an integer >= 2"):
         ParEGO([[0, 1]], n_objectives=1)
@@ -112,3 +130,40 @@ def test_tell_many_checks_every_row():
     with pytest.raises(ValueError, match=r"Y must have one value per row of X, shape \(2, 2\)"):
         mo.tell_many([[0.1], [0.2]], [1.0, 2.0, 3.0, 4.0])
     assert mo.n_observations == 0
+
+
+def test_objective_models_converge_closer_to_an_interior_front_than_one_scalarised_model():
+    """DTLZ2's front lies inside the box (x_2.. = 0.5). Modelling each smooth objective and
+    scalarising their posterior gets the evaluated front nearer to it than modelling the kinked
+    scalarisation itself (median over 3 seeds of the front's mean distance term)."""
+    from hexlib.bo.testfunctions import DTLZ2
+
+    f = DTLZ2(4)
+    dist = {}
+    for model in ("objectives", "scalarized"):
+        d = []
+        for seed in range(3):
+            mo = ParEGO(f.bounds, n_objectives=2, seed=seed, model=model)
+            X, _ = mo.minimize(f, 40)
+            d.append(np.mean(f.distance(X)))
+        dist[model] = np.median(d)
+    assert dist["objectives"] < 0.7 * dist["scalarized"], dist
+
+
+def test_scalarised_ei_gradient_matches_finite_differences():
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=3)
+    mo.minimize(f, 14)
+    mo._before_fit()
+    acq, rank = mo._model_acquisition(lambda U: U, mo.X_, np.empty((0, 3)))
+    np.testing.assert_allclose(rank, mo._chebyshev(mo._normalised()))
+    Q = np.random.default_rng(0).random((4, 3)) * 0.8 + 0.1
+    v, g = acq(Q, grad=True)
+    h = 1e-6
+    fd = np.array([(acq(Q + h * e) - acq(Q - h * e)) / (2 * h) for e in np.eye(3)]).T
+    np.testing.assert_allclose(g, fd, rtol=1e-3, atol=1e-3 * np.abs(g).max())
+
+
+def test_bad_model():
+    with pytest.raises(ValueError, match=r"model must be one of \('objectives', 'scalarized'\); got 'x'"):
+        ParEGO([[0, 1]], model="x")
