@@ -287,7 +287,10 @@ class GPSurrogate:
         maxiter: Maximum L-BFGS-B iterations per optimiser start.
         neutral_until: Up to this many observations every fit also starts
             from the neutral hyperparameters (the prior mode; 0 disables).
-        kernel: ``"matern52"`` or ``"rbf"``.
+        kernel: ``"matern52"``, ``"rbf"``, or ``"auto"``: on every fit
+            that spends restarts (the first ones, then fits 4, 8, 16, ...)
+            both are fitted and the one of higher log posterior kept
+            (``kernel_``); other fits polish that one.
         priors: Fit by maximum a posteriori under :class:`HyperPrior`
             (True) or by plain maximum likelihood (False).
         signal_scale: Log-scale of the signal-variance prior; 0 holds the
@@ -304,6 +307,7 @@ class GPSurrogate:
         gpr_: The fitted GaussianProcessRegressor (on the targets minus the
             constant mean ``mean_``).
         mean_: The constant prior mean (standardised units).
+        kernel_: The kernel in use, ``"matern52"`` or ``"rbf"``.
         X_train_: Training inputs (n x d) on the unit cube.
         y_mean_, y_std_: Output standardisation.
     """
@@ -331,7 +335,10 @@ class GPSurrogate:
         self.noise_bounds = noise_bounds
         self.maxiter = maxiter
         self.neutral_until = neutral_until
-        self.kernel = _check_kernel(kernel)
+        if kernel not in (*KERNELS, "auto"):
+            raise ValueError(f"kernel must be one of {(*KERNELS, 'auto')}; got {kernel!r}")
+        self.kernel = kernel
+        self.kernel_ = "matern52" if kernel == "auto" else kernel
         self.priors = bool(priors)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
         self.fit_mean = bool(fit_mean)
@@ -354,7 +361,7 @@ class GPSurrogate:
             constant = ConstantKernel(1.0, "fixed")
         else:
             constant = ConstantKernel(1.0, self.constant_bounds)
-        if self.kernel == "rbf":
+        if self.kernel_ == "rbf":
             shape = RBF(length_scale=np.full(d, 0.5), length_scale_bounds=self.length_scale_bounds)
         else:
             shape = Matern(length_scale=np.full(d, 0.5), length_scale_bounds=self.length_scale_bounds, nu=2.5)
@@ -449,20 +456,16 @@ class GPSurrogate:
             return self
         starts = self._extra_starts(d, len(ys), n_restarts, np.random.default_rng(seed))
         start = self._neutral(d) if self.theta_ is None or len(self.theta_) != d + 2 else self.theta_
-        bounds = self._theta_bounds(d)
-        state = None
-        for jitter in JITTERS:
-            try:
-                mll = self._likelihood(U, ys, jitter)
-                mll.extra_starts = starts
-                theta, _ = mll.optimizer(None, start, bounds)
-                state = self._factorise(U, ys, theta, jitter)
-                break
-            except (np.linalg.LinAlgError, ValueError):
-                state = None
-        if state is None:  # last resort: neutral hyperparameters, large jitter
-            jitter = 1e-1
-            state = self._factorise(U, ys, self._neutral(d), jitter)
+        kernels = [self.kernel_]
+        if self.kernel == "auto" and (n_restarts or self.theta_ is None):
+            kernels = list(KERNELS)  # a restart fit also re-selects the kernel
+        best = None
+        for kernel in kernels:
+            self.kernel_ = kernel
+            fitted = self._fit_kernel(U, ys, start, starts)
+            if best is None or fitted[0] < best[0]:
+                best = (*fitted, kernel)
+        _, state, jitter, self.kernel_ = best
         if jitter != JITTERS[0]:
             warnings.warn(
                 f"kernel matrix ill-conditioned (n={len(ys)}); diagonal jitter raised to {jitter:g}",
@@ -472,8 +475,23 @@ class GPSurrogate:
         self._set(*state, U, jitter)
         return self
 
+    def _fit_kernel(self, U, ys, start, starts):
+        """MAP fit of the current kernel: (negative log posterior, (regressor, mean), jitter)."""
+        d = U.shape[1]
+        bounds = self._theta_bounds(d)
+        for jitter in JITTERS:
+            try:
+                mll = self._likelihood(U, ys, jitter)
+                mll.extra_starts = starts
+                theta, value = mll.optimizer(None, start, bounds)
+                return value, self._factorise(U, ys, theta, jitter), jitter
+            except (np.linalg.LinAlgError, ValueError):
+                continue
+        jitter = 1e-1  # last resort: neutral hyperparameters, large jitter
+        return np.inf, self._factorise(U, ys, self._neutral(d), jitter), jitter
+
     def _likelihood(self, U: np.ndarray, ys: np.ndarray, jitter: float) -> MarginalLikelihood:
-        return MarginalLikelihood(U, ys, jitter, self.maxiter, kernel=self.kernel,
+        return MarginalLikelihood(U, ys, jitter, self.maxiter, kernel=self.kernel_,
                                   prior=self.prior(U.shape[1]), fit_mean=self.fit_mean)
 
     def _factorise(self, U, ys, theta, jitter):
@@ -546,7 +564,7 @@ class GPSurrogate:
     def kernel_matrix(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
         """Latent covariance k(A, B) (standardised units) of the fitted kernel, shape (m x n)."""
         ls = self.length_scale_
-        return self.constant_ * _shape(self.kernel, cdist(A / ls, B / ls, "sqeuclidean"))[0]
+        return self.constant_ * _shape(self.kernel_, cdist(A / ls, B / ls, "sqeuclidean"))[0]
 
     def believe(self, U: np.ndarray) -> "GPSurrogate":
         """A copy that has also observed its own posterior mean at U (the Kriging believer).
@@ -627,7 +645,7 @@ class GPSurrogate:
         ls = self.length_scale_
         c = self.constant_
         r2 = cdist(U / ls, self._Z_train, "sqeuclidean")
-        shape, G = _shape(self.kernel, r2)
+        shape, G = _shape(self.kernel_, r2)
         k = c * shape  # (m, n)
         mu = self.mean_ + k @ self._alpha
         v = solve_triangular(self._L, k.T, lower=True, check_finite=False)  # (n, m)
@@ -665,4 +683,4 @@ class GPSurrogate:
 
     def state(self) -> dict[str, Any]:
         """JSON-able counters of the warm-start state (theta is saved as an array)."""
-        return {"n_fits": self.n_fits_, "jitter": self.jitter_}
+        return {"n_fits": self.n_fits_, "jitter": self.jitter_, "kernel": self.kernel_}

@@ -477,6 +477,7 @@ class BaseOptimizer:
                 "theta": None if gp.theta_ is None else [float(v) for v in gp.theta_],
                 "n_fits": gp.n_fits_,
                 "jitter": gp.jitter_,
+                "kernel": gp.kernel_,
                 "fit_key": self._fit_key if (
                     gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None,
             },
@@ -555,6 +556,7 @@ class BaseOptimizer:
         theta = None if gmeta["theta"] is None else np.array(gmeta["theta"], dtype=float)
         obj.gp_.n_fits_ = int(gmeta["n_fits"])
         obj.gp_.jitter_ = float(gmeta["jitter"])
+        obj.gp_.kernel_ = str(gmeta.get("kernel", "matern52"))
         obj.gp_.theta_ = theta
         if gmeta["fit_key"] is not None:
             # The saved GP was fitted on exactly this data: rebuild it without

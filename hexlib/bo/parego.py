@@ -230,14 +230,14 @@ class ParEGO(BaseOptimizer):
         for j, gp in enumerate(self.gps_):
             if gp.theta_ is not None:
                 arrays[f"gp{j}_theta"] = gp.theta_
-            gps.append({"n_fits": gp.n_fits_, "jitter": gp.jitter_})
+            gps.append(gp.state())
         fitted = self._gps_fit_n == self.n_observations and all(gp.fitted for gp in self.gps_)
         return {"gps": gps, "gps_fitted": bool(fitted and self.n_observations)}, arrays
 
     def _set_extra_state(self, meta, arrays) -> None:
         self.weight_ = arrays["weight"].copy() if "weight" in arrays else None
         for j, (gp, gm) in enumerate(zip(self.gps_, meta.get("gps", []))):
-            gp.n_fits_, gp.jitter_ = int(gm["n_fits"]), float(gm["jitter"])
+            gp.n_fits_, gp.jitter_, gp.kernel_ = int(gm["n_fits"]), float(gm["jitter"]), str(gm["kernel"])
             gp.theta_ = arrays[f"gp{j}_theta"].copy() if f"gp{j}_theta" in arrays else None
         if meta.get("gps_fitted"):
             # fitted on exactly this data: rebuild without optimisation (the RNG untouched)

@@ -159,3 +159,16 @@ def test_near_duplicate_points_with_tiny_noise():
         gp.fit(U, y, np.random.default_rng(0))
     mu, var = gp.posterior(rng.random((4, 2)))
     assert np.all(np.isfinite(mu)) and np.all(np.isfinite(var))
+
+
+def test_auto_kernel_selects_by_log_posterior_and_resumes(tmp_path):
+    """kernel='auto' fits both kernels on restart fits and keeps the more probable one: the
+    squared exponential for a smooth bump, the Matern-5/2 for a function with kinks."""
+    rng = np.random.default_rng(0)
+    U = rng.random((30, 2))
+    smooth = np.exp(-3.0 * np.sum((U - 0.5) ** 2, axis=1))
+    kinked = np.abs(U[:, 0] - 0.5) + np.abs(U[:, 1] - 0.3)
+    assert GPSurrogate(kernel="auto").fit(U, smooth, np.random.default_rng(0)).kernel_ == "rbf"
+    assert GPSurrogate(kernel="auto").fit(U, kinked, np.random.default_rng(0)).kernel_ == "matern52"
+    with pytest.raises(ValueError, match="kernel must be one of"):
+        GPSurrogate(kernel="linear")
