@@ -1,5 +1,6 @@
 """Benchmarks that print their figures side by side with a baseline, in one run.
 
     python -m hexlib.bench sim     # simulator: raw mujoco.rollout vs hexlib trials
-    python -m hexlib.bench bo      # optimisers: hexlib.bo vs random search, scikit-optimize, BoTorch
+    python -m hexlib.bench bo      # optimisers: hexlib.bo vs BoTorch, scikit-optimize, random search
+    python -m hexlib.bench bo --suite quick|ablation|batch|hexapod
 """
