@@ -312,13 +312,13 @@ def _report(problems, seeds, methods, scores, secs, suite) -> bool:
             continue
         print()
         print(title)
-        head = f"{'problem':<22}{'N':>4}  " + "".join(f"{TITLES[m]:<28}" for m in cols)
+        head = f"{'problem':<22}{'N':>4}  " + "".join(f"{TITLES[m]:<32}" for m in cols)
         head += "".join(f"{'W-L vs ' + TITLES[m]:>18}" for m in peers if m != "random") + f"{'W-L vs random':>16}"
         print(head)
         for p in rows:
             line = f"{p.name:<22}{p.n:>4}  "
             for m in cols:
-                line += f"{_cell(list(runs(p.name, m).values())):<28}"
+                line += f"{_cell(list(runs(p.name, m).values())):<32}"
             for m in peers:
                 line += f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>18}" if m != "random" else \
                     f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>16}"
