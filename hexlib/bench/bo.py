@@ -187,12 +187,12 @@ def _fmt(v: float, digits: int = 4) -> str:
     return f"{v:.{digits}g}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"
 
 
-def _cell(v: list[float] | None, sign: float = 1.0) -> str:
+def _cell(v: list[float] | None, n_seeds: int) -> str:
+    """Median [IQR]; with the number of runs when fewer seeds than the suite's were run or recorded."""
     if not v:
         return "-"
-    med, lo, hi = _stats([sign * x for x in v])
-    lo, hi = min(lo, hi), max(lo, hi)
-    return f"{_fmt(med)} [{_fmt(lo)}, {_fmt(hi)}]"
+    med, lo, hi = _stats(v)
+    return f"{_fmt(med)} [{_fmt(lo)}, {_fmt(hi)}]" + (f" n={len(v)}" if len(v) < n_seeds else "")
 
 
 def _win_loss(h: dict[int, float], p: dict[int, float]) -> tuple[int, int, int]:
@@ -297,7 +297,8 @@ def _report(problems, seeds, methods, scores, secs, suite) -> bool:
     hexes = [m for m in ("hexlib", "hexlib-nei") if m in methods]
     cols = hexes + peers
     print()
-    print(f"Median [IQR] over {len(seeds)} seeds, lower is better; W-L: seeds hexlib wins-loses against the peer")
+    print(f"Median [IQR] over {len(seeds)} seeds (n=k: only k runs recorded), lower is better; "
+          f"W-L: seeds on which hexlib wins-loses against the peer")
     sections = (
         ("single", "Single objective, noise-free: best value after N evaluations"),
         ("noisy", "Single objective, noisy: true value at the recommendation after N evaluations"),
@@ -318,7 +319,7 @@ def _report(problems, seeds, methods, scores, secs, suite) -> bool:
         for p in rows:
             line = f"{p.name:<22}{p.n:>4}  "
             for m in cols:
-                line += f"{_cell(list(runs(p.name, m).values())):<32}"
+                line += f"{_cell(list(runs(p.name, m).values()), len(seeds)):<32}"
             for m in peers:
                 line += f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>18}" if m != "random" else \
                     f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>16}"
