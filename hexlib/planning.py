@@ -160,8 +160,13 @@ def plan(library: Library, start: np.ndarray, goal: np.ndarray, goal_radius: flo
     drawn from the library, rejects extensions whose chord passes within ``clearance`` of a wall,
     and keeps the ``beam`` partial sequences closest to the goal by walking distance (plus their
     accumulated position uncertainty). Sequences whose predicted end lies in the goal region are
-    complete; the one with the smallest expected error to the goal wins.
+    complete; the one with the smallest expected error to the goal wins. With an empty library the
+    plan is empty (and does not reach the goal).
     """
+    if len(library.params) == 0:
+        start = np.asarray(start, dtype=float)
+        return Plan(np.zeros(0, dtype=int), library.params[:0], start[None, :],
+                    float(np.linalg.norm(start[:2] - goal)), False, 0)
     rng = np.random.default_rng(seed)
     field, origin, cell = field if field is not None else distance_field(walls, goal, clearance)
     per = max(1, n_candidates // beam)

@@ -49,3 +49,11 @@ def test_the_planner_goes_around_a_corner():
     assert p.reaches_goal
     assert not path_hits_walls(p.poses[:, :2], walls, 0.3)
     np.testing.assert_allclose(p.poses, chain(np.zeros(3), steps[p.indices]))
+
+
+def test_with_no_primitive_to_choose_the_plan_is_empty_and_fails_honestly():
+    empty = Library(np.zeros((0, 4)), np.zeros((0, 3)), np.zeros((0, 3)))
+    walls = np.array([[-0.01, 0.02, 0.05, 0.02]])
+    p = plan(empty, np.zeros(3), np.array([0.03, 0.0]), 0.006, walls, clearance=0.005)
+    assert len(p.params) == 0 and p.poses.shape == (1, 3) and not p.reaches_goal
+    assert p.expected_error_m == 0.03

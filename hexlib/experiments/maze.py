@@ -146,6 +146,9 @@ def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render
         poses.append(pose)
         params.append(np.asarray(theta, float))
     if renderer:
+        if not frames:  # nothing walked: the robot where it stands
+            renderer.update_scene(data, camera=cam)
+            frames.append(renderer.render())
         renderer.close()
     return Walk(np.array(params).reshape(-1, 4), np.array(poses), np.array(path).reshape(-1, 2), bool(contact),
                 np.stack(frames) if frames else None)

@@ -41,3 +41,8 @@ def test_a_replay_can_stop_after_the_first_primitives():
     whole = maze.replay_frames(result, "paper", fps=5)
     first = maze.replay_frames(result, "paper", fps=5, max_primitives=1)
     assert len(first) < len(whole) / 2 and np.array_equal(first, whole[:len(first)])
+
+
+def test_an_empty_plan_walks_nothing_and_still_shows_the_robot():
+    w = maze.walk(Scene("maze"), lambda k, pose: None, render_fps=10, size=(60, 80))
+    assert len(w.params) == 0 and w.poses.shape == (1, 3) and w.frames.shape == (1, 60, 80, 3)
