@@ -13,7 +13,7 @@ import mediapy
 import mujoco
 import numpy as np
 
-from hexlib import progress
+from hexlib import progress, timing
 from hexlib.gaits import check_gait, check_params, default_params
 from hexlib.profiles import Profile, resolve_profile
 from hexlib.robot import constants as C
@@ -80,6 +80,11 @@ def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration
     Returns:
         (F, H, W, 3) uint8 frames.
     """
+    with timing.timed("video"):
+        return _trial_frames(gait, params, scene, duration, fps, size, view, distance, incline_deg, profile)
+
+
+def _trial_frames(gait, params, scene, duration, fps, size, view, distance, incline_deg, profile) -> np.ndarray:
     check_gait(gait)
     p = check_params(gait, default_params(gait) if params is None else params)
     if p.shape[0] != 1:

@@ -32,7 +32,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from hexlib import progress
+from hexlib import progress, timing
 from hexlib.budget import resolve_budget
 from hexlib.profiles import PROFILES
 
@@ -159,9 +159,10 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
             out_dir = Path(build_dir) / "notebooks" / (prof or "")
             out_dir.mkdir(parents=True, exist_ok=True)
             report_to = Path(tmp) / f"{nb.stem}-{prof}.json"
+            clock = Path(tmp) / "timing" / f"{nb.stem}-{prof}"
             start = time.perf_counter()
             status, error = "ok", None
-            with _environment(**{progress.ENV: str(report_to)}), \
+            with _environment(**{progress.ENV: str(report_to), timing.ENV: str(clock)}), \
                     progress.Follower(report_to, f"[{k + 1}/{len(todo)}] {label}"):
                 try:
                     papermill.execute_notebook(str(nb), str(out_dir / nb.name),
@@ -174,7 +175,7 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
                     error = f"{type(err).__name__}: {lines[-1] if lines else ''}"
             seconds = time.perf_counter() - start
             runs[nb, prof] = {"name": nb.stem, "profile": prof, "path": str(out_dir / nb.name), "status": status,
-                              "seconds": seconds, "error": error}
+                              "seconds": seconds, "error": error, "breakdown_s": breakdown(out_dir / nb.name, clock)}
             print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
     root = output_root(b)
     claims_path = write_claims(root)
@@ -186,6 +187,32 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
         print(f"failed notebooks: {', '.join(failed)}", file=sys.stderr)
         return 1
     return 0
+
+
+def breakdown(executed: Path, clock: Path) -> dict[str, float]:
+    """Where a notebook's time went (s): kernel start and imports, simulation, optimiser, video, the rest.
+
+    ``kernel and imports`` is the notebook's wall time outside its cells plus its first cell (the
+    imports); ``simulation``, ``video`` and ``optimiser`` (an experiment's tasks less their simulation:
+    GP fits and acquisition search) are CPU-seconds summed over the kernel and its worker processes
+    (:mod:`hexlib.timing`), so with two workers they can add up to more than the wall time.
+    """
+    import nbformat
+
+    try:
+        nb = nbformat.read(str(executed), as_version=4)
+    except (OSError, ValueError):
+        return {}
+    cells = [c for c in nb.cells if c.cell_type == "code"]
+    durations = [float(c.metadata.get("papermill", {}).get("duration") or 0.0) for c in cells]
+    tags = [set(c.metadata.get("tags", [])) for c in cells]
+    first = next((k for k, t in enumerate(tags) if not t & {"parameters", "injected-parameters"}), None)
+    total = float(nb.metadata.get("papermill", {}).get("duration") or sum(durations))
+    spent = timing.collect(clock)
+    out = {"wall": total, "kernel and imports": total - sum(durations) + (durations[first] if first is not None else 0.0),
+           "simulation": spent.get("simulation", 0.0), "video": spent.get("video", 0.0),
+           "optimiser": max(0.0, spent.get("task", 0.0) - spent.get("simulation in tasks", 0.0))}
+    return {k: round(v, 1) for k, v in out.items()}
 
 
 def _remove_results(todo: list[tuple[Path, str | None]], budget) -> None:

@@ -27,7 +27,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from hexlib import cpg
+from hexlib import cpg, timing
 from hexlib.gaits import as_float_array, check_gait, check_params, default_params, leg_phases_and_amps
 from hexlib.profiles import Profile, resolve_profile
 from hexlib.robot import constants as C
@@ -133,10 +133,11 @@ def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: f
 def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, profile: Profile,
          n_threads: int | None) -> list[Trial]:
     """Trials of validated inputs: controls, one rollout, metrics."""
-    model = build_model(scene, profile.contact)
-    controls, n_settle = trial_controls(gait, params, model, duration, profile)
-    states, sensors = _rollout(model, controls, n_threads, profile)
-    return [_measure(scene, model, s, y, n_settle, profile.name) for s, y in zip(states, sensors)]
+    with timing.timed("simulation"):
+        model = build_model(scene, profile.contact)
+        controls, n_settle = trial_controls(gait, params, model, duration, profile)
+        states, sensors = _rollout(model, controls, n_threads, profile)
+        return [_measure(scene, model, s, y, n_settle, profile.name) for s, y in zip(states, sensors)]
 
 
 def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: float,

@@ -39,7 +39,7 @@ import numpy as np
 from joblib import Parallel, delayed, parallel_config
 
 import hexlib
-from hexlib import progress
+from hexlib import progress, timing
 from hexlib.budget import Budget
 from hexlib.profiles import Profile, notebook_profile
 from hexlib.robot.scene import DATA_DIR
@@ -194,10 +194,12 @@ def _load_if_current(path: Path, expected: dict, with_meta: bool = False):
 
 
 def _difference(key: str, old, new) -> str:
-    """One stale field, briefly: the whole values for scalars, the differing entries of dicts."""
+    """One stale field, briefly: the values of scalars, the differing entries of dicts, "differs" for long values."""
     if isinstance(old, dict) and isinstance(new, dict):
         keys = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         return f"{key}: " + ", ".join(_difference(k, old.get(k), new.get(k)) for k in keys)
+    if max(len(repr(old)), len(repr(new))) > 60:
+        return f"{key} differs"
     return f"{key}: file {old!r} vs run {new!r}"
 
 
@@ -263,7 +265,8 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
 
 def _run_one(key: str, config: dict, fn, seed: int, checkpoint: "Checkpoint"):
     start = time.perf_counter()
-    arrays = fn(config, seed, checkpoint)
+    with timing.timed("task"):
+        arrays = fn(config, seed, checkpoint)
     return key, arrays, time.perf_counter() - start
 
 

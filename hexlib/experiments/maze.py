@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt
 import mujoco
 import numpy as np
 
-from hexlib import progress, render
+from hexlib import progress, render, timing
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import primitive_model
 from hexlib.experiments.common import Claim, portable, resolve, results_dir, run_tasks, task_profile, write_summary
@@ -108,7 +108,11 @@ def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render
     Commands are continuous: the first primitive starts with the usual settle ramp, and each later
     one blends from the previous command over its first ``BLEND_S`` seconds.
     """
-    prof = resolve_profile(profile)
+    with timing.timed("video" if render_fps else "simulation"):
+        return _walk(scene, choose_next, max_primitives, render_fps, size, resolve_profile(profile))
+
+
+def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None, size, prof: Profile) -> Walk:
     model = build_model(scene, prof.contact)
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)

@@ -138,3 +138,10 @@ def test_fresh_removes_an_experiments_results(tmp_path):
     run_tasks("exp", {"t0": {"n": 2}}, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
     assert remove_results(["exp", "other"], SMOKE, root=tmp_path) == [tmp_path / "results" / "authors" / "exp"]
     assert not (tmp_path / "results" / "authors" / "exp").exists()
+
+
+def test_a_stale_file_is_named_with_what_differs_briefly():
+    from hexlib.experiments.common import _difference
+
+    assert _difference("config", {"iters": 8, "X": list(range(50))}, {"iters": 6, "X": list(range(1, 51))}) == \
+        "config: X differs, iters: file 8 vs run 6"
