@@ -24,9 +24,9 @@ V-REP scenes (github.com/bhyang/microrobot-locomotion):
 interpolated at the physics rate, R as oscillator amplitudes (with the coupling w·r), the saturated
 √2·cos mapping, and the robot's own millisecond position servos (the MJCF's actuators).
 
-Both profiles use the same contact (:data:`hexlib.robot.CONTACT`), which holds the robot on a slope;
-:data:`LEGACY_CONTACT` is hexlib 0.1's, which let a standing robot creep downhill (kept for the
-ablation of notebook 08).
+Both profiles use the MJCF's contact (elliptic cone with no-slip iterations; the reasons are in
+:mod:`hexlib.robot`), which holds a standing robot on a slope; :data:`LEGACY_CONTACT` is hexlib 0.1's,
+which let it creep downhill (kept for the ablation of notebook 08).
 
     >>> import hexlib
     >>> hexlib.evaluate("tripod", profile="robot").speed_m_s > 0
@@ -151,7 +151,7 @@ class Contact:
 
 #: hexlib 0.1's contact: soft pyramidal friction, critically damped 2 ms contacts at a 1 ms step. A
 #: standing robot crept downhill at 0.23, 0.76, 1.6 and 3.7 mm/s on 5°, 15°, 20° and 25° — see
-#: :data:`hexlib.robot.CONTACT` for why, and for the contact that replaced it.
+#: :mod:`hexlib.robot` for why, and for the contact that replaced it.
 LEGACY_CONTACT = Contact(solref=(0.002, 1.0), solimp=(0.95, 0.99, 0.0001, 0.5, 2.0), cone="pyramidal",
                          noslip_iterations=0)
 
@@ -174,7 +174,7 @@ class Profile:
         amplitude: "multiplier" (R_l, R_r scale the legs' motor commands) or "cpg" (R_l, R_r are the
             oscillators' amplitude targets, and scale the coupling).
         joint_law: the motors' law (:class:`JointLaw`), or None for the MJCF's own servos.
-        contact: the foot–ground contact, or None for the MJCF's own (:data:`hexlib.robot.CONTACT`).
+        contact: the foot–ground contact, or None for the MJCF's own (see :mod:`hexlib.robot`).
     """
 
     name: str

@@ -14,6 +14,7 @@ from hexlib.gaits import param_bounds
 from hexlib.sim import evaluate
 
 FIELDS = ("speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "diverged")
+PAREGO_MODEL = "scalarized"
 SPEEDS = {"walking": lambda d: walking_speed(d["speed_m_s"], d["dy_m"]),
           "straight": lambda d: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"])}
 
@@ -28,7 +29,10 @@ def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
         opt.tell(x, [-speed, t.energy_j])
         return {"X": x, **row}
 
-    make = lambda: ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    # The authors' optimiser (moo.py, discovery.py): opto.PAREGO, Knowles's ParEGO with EI on one GP of the
+    # scalarised objective — also ~8x cheaper per iteration than the per-objective model.
+    make = lambda: ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"],  # noqa: E731
+                          seed=seed, model=PAREGO_MODEL)
     return resumable_loop(make, step, config["iters"], checkpoint)[0]
 
 
