@@ -120,18 +120,39 @@ def git_commit() -> str:
         return "unknown"
 
 
-@functools.lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """A hash of the code that computes results: hexlib's source and model files, and ``environment.lock``.
+#: Parts of hexlib that never change a result's numbers: benchmarks, the command line, the pipeline that
+#: runs the notebooks, the report, progress bars, timing, plots and video. Editing them keeps results current.
+NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "reproduce.py", "report.py", "progress.py",
+                                "timing.py", "plots.py", "render.py"})
 
-    A result file written by other code (another simulator model, optimiser, or set of pinned
-    packages) carries another fingerprint and is recomputed rather than reused.
+
+def code_fingerprint(package: "Path | str | None" = None) -> str:
+    """A hash of the code that computes results: hexlib's source, model and data files, and ``environment.lock``.
+
+    A result file written by other code (another simulator model, optimiser, maze layout or set of pinned
+    packages) carries another fingerprint and is recomputed rather than reused. The modules in
+    :data:`NOT_IN_FINGERPRINT` compute no results and are left out.
+
+    Args:
+        package: the hexlib package folder to hash (default: this one); ``environment.lock`` is looked
+            for beside it.
 
     Returns:
         16 hex digits of a SHA-256 over the files' paths and contents.
     """
-    package = Path(__file__).resolve().parent
-    files = sorted(p for p in package.rglob("*") if p.suffix in (".py", ".xml") and "__pycache__" not in p.parts)
+    if package is None:
+        return _own_fingerprint()
+    return _fingerprint(Path(package).resolve())
+
+
+@functools.lru_cache(maxsize=1)
+def _own_fingerprint() -> str:
+    return _fingerprint(Path(__file__).resolve().parent)
+
+
+def _fingerprint(package: Path) -> str:
+    files = sorted(p for p in package.rglob("*") if p.suffix in (".py", ".xml", ".json")
+                   and not ({"__pycache__"} | NOT_IN_FINGERPRINT) & set(p.relative_to(package).parts))
     lock = package.parent / "environment.lock"
     digest = hashlib.sha256()
     for path in files + ([lock] if lock.exists() else []):

@@ -1,7 +1,11 @@
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from hexlib.storage import ResultFileError, load_json, load_npz, provenance, save_json, save_npz
+import hexlib
+from hexlib.storage import ResultFileError, code_fingerprint, load_json, load_npz, provenance, save_json, save_npz
 
 
 def test_round_trip_without_pickle(tmp_path):
@@ -53,3 +57,18 @@ def test_result_files_get_ordinary_permissions(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
+
+
+def test_the_fingerprint_follows_the_code_that_computes_results(tmp_path):
+    package = tmp_path / "hexlib"
+    shutil.copytree(Path(hexlib.__file__).parent, package, ignore=shutil.ignore_patterns("__pycache__"))
+    (tmp_path / "environment.lock").write_text("numpy==1\n")
+    base = code_fingerprint(package)
+    assert base == code_fingerprint(package)
+    for presentation in ("report.py", "cli.py", "bench/sim.py"):
+        (package / presentation).write_text((package / presentation).read_text() + "\n# a comment\n")
+        assert code_fingerprint(package) == base, presentation
+    for computing in ("sim.py", "robot/mazes/paper.json", "robot/assets/hexapod.xml", "../environment.lock"):
+        before = code_fingerprint(package)
+        (package / computing).write_text((package / computing).read_text() + "\n ")
+        assert code_fingerprint(package) != before, computing

@@ -196,7 +196,7 @@ def claims(result: CurvingResult) -> list[Claim]:
     n = result.data["distance_m"].shape[1]
     words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.0f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
                       for a, e, q, z in zip(TARGET_ANGLES_RAD, best, rec, rnd))
-    return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * result.radius_m:.0f} mm, the reach "
+    return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * result.radius_m:g} mm, the reach "
                   f"in every direction), median over repetitions, best of cBO's evaluations within {n} iterations, "
                   f"beside its recommendation and random search with the same budget per target: {words} "
                   f"[reached if ≤ {100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)))]

@@ -238,11 +238,13 @@ class MazeResult:
         return np.array([float(self.mazes[m][f"{mode}_final_distance_m"]) for m in self.mazes if m != "paper"])
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, root=None, profile: "Profile | str | None" = None) -> MazeResult:
+def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
+        profile: "Profile | str | None" = None) -> MazeResult:
     """Run (or resume) experiment 7 — fitting the primitive model on notebook 05's data — and write its summary.
 
-    The mazes run one after another in this process: each needs the fitted model, and a maze takes
-    seconds. Task configs name the layouts relative to the repository, so a clone anywhere reuses them.
+    The model is fitted once here; the mazes then run in parallel workers (``n_jobs``, default all
+    cores), each walking its own layout with that library. Task configs name the layouts relative to
+    the repository, so a clone anywhere reuses them.
     """
     b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
@@ -256,7 +258,7 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, root=None, profile:
             save_json(path, generate_layout(seed * 1000 + k))
         layouts[f"gen{k:02d}"] = path
     tasks = {name: {"layout": portable(path), "candidates": b.plan_candidates} for name, path in layouts.items()}
-    out = run_tasks(NAME, tasks, functools.partial(_maze_task, lib=lib), b, seed, units=1, desc=NAME, n_jobs=1, root=root,
+    out = run_tasks(NAME, tasks, functools.partial(_maze_task, lib=lib), b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root,
                     profile=prof)
     result = MazeResult({k: {**v, "layout": str(layouts[k])} for k, v in out.items()}, len(lib.params), b.name, seed,
                         time.perf_counter() - start, prof.name)

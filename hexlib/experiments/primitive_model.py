@@ -166,14 +166,16 @@ def claims(result: PrimitivesResult) -> list[Claim]:
     ratio = {k: v["prim"] / v["cbo"] for k, v in e.items()}
     n_trained, n_new = int(result.trained.sum()), int((~result.trained).sum())
 
-    def winner(k):
-        return ("the primitives" if ratio[k] < 1 else "cBO") + f" ({1e3 * e[k]['prim']:.2f} mm vs cBO {1e3 * e[k]['cbo']:.2f} mm)"
+    def part(k, where):
+        better = "the primitives are" if ratio[k] < 1 else "cBO is"
+        return (f"{where} {better} more accurate (primitives {1e3 * e[k]['prim']:.2f} mm vs cBO {1e3 * e[k]['cbo']:.2f} mm, "
+                f"ratio {ratio[k]:.2f})")
 
-    return [Claim.of(7, f"median final error, primitives vs cBO, same data, {count(result.errors('cbo').shape[0], 'repetition')}: "
-                  f"on all {len(result.targets)} grid targets {1e3 * e['all']['prim']:.2f} vs {1e3 * e['all']['cbo']:.2f} mm "
-                  f"(ratio {ratio['all']:.2f}); on the {n_trained} targets cBO was trained on, {winner('trained')} is "
-                  f"more accurate (ratio {ratio['trained']:.2f}); on the {n_new} new targets, {winner('new')} is "
-                  f"(ratio {ratio['new']:.2f}) [holds if the ratio over all targets is below 1]", bool(ratio["all"] < 1.0))]
+    return [Claim.of(7, f"median final error with the same data, {count(result.errors('cbo').shape[0], 'repetition')}: "
+                  f"{part('all', f'over all {len(result.targets)} grid targets')}; "
+                  f"{part('trained', f'on the {n_trained} targets cBO was trained on')}; "
+                  f"{part('new', f'on the {n_new} new targets')} [holds if the ratio over all targets is below 1]",
+                  bool(ratio["all"] < 1.0))]
 
 
 def summary(result: PrimitivesResult) -> dict:
