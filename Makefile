@@ -9,6 +9,8 @@ export MUJOCO_GL ?= egl
 # Jupyter refuses to start as root unless told; containers and CI run as root.
 LAB_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 LAB_ARGS ?=
+# e.g. make reproduce ARGS='--profile all' (both profiles and notebook 08), ARGS=--fresh (recompute all)
+ARGS ?=
 
 .PHONY: reproduce test bench lab lock clean
 
@@ -22,7 +24,7 @@ $(VENV)/.installed: bootstrap.lock environment.lock pyproject.toml
 	touch $@
 
 reproduce: $(VENV)/.installed
-	$(PY) -m hexlib reproduce --budget $(BUDGET)
+	$(PY) -m hexlib reproduce --budget $(BUDGET) $(ARGS)
 
 test: $(VENV)/.installed
 	HEXLIB_BUDGET=smoke $(PY) -m pytest -q --nbval-lax -p no:cacheprovider

@@ -219,16 +219,18 @@ def _remove_results(todo: list[tuple[Path, str | None]], budget) -> None:
     """Delete the results of the notebooks about to run (``--fresh``), for their profiles."""
     import importlib
 
+    from hexlib.budget import ablation_budget
     from hexlib.experiments.common import remove_results
 
     for nb, prof in todo:
-        if prof is None:  # a cross-profile notebook: its module knows its result folders
+        if prof is None:  # a cross-profile notebook: its module knows its variants, experiments and budget
             module = importlib.import_module(f"hexlib.experiments.{nb.stem.split('_', 1)[1]}")
-            for variant in module.VARIANTS:
-                remove_results(module.EXPERIMENTS, budget, profile=variant)
+            removed = [folder for variant in module.VARIANTS.values()
+                       for folder in remove_results(module.EXPERIMENTS, ablation_budget(budget), profile=variant)]
         else:
-            for folder in remove_results([nb.stem], budget, profile=prof):
-                print(f"--fresh: removed {folder}", flush=True)
+            removed = remove_results([nb.stem], budget, profile=prof)
+        for folder in removed:
+            print(f"--fresh: removed {folder}", flush=True)
 
 
 @contextlib.contextmanager

@@ -64,6 +64,25 @@ def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path)
     assert any("profile = \"robot\"" in c.source for c in executed.cells)  # papermill set the parameter
 
 
+def test_fresh_removes_the_selected_results_and_the_comparison_only_its_own(tmp_path, monkeypatch, capsys):
+    from hexlib import reproduce as rep
+    from hexlib.budget import ablation_budget, resolve_budget
+    from hexlib.experiments import common, what_the_claims_depend_on as wcd
+
+    monkeypatch.setattr(common, "output_root", lambda budget, root=None: tmp_path / resolve_budget(budget).name)
+    paper, ablation = resolve_budget("paper"), ablation_budget("paper")
+    kept = [common.results_dir(name, paper, profile=p) for name in wcd.EXPERIMENTS for p in ("authors", "robot")]
+    gone = [common.results_dir(name, ablation, profile=v) for name in wcd.EXPERIMENTS for v in wcd.VARIANTS.values()]
+    for folder in kept + gone:
+        folder.mkdir(parents=True)
+    rep._remove_results([(Path("notebooks/08_what_the_claims_depend_on.ipynb"), None)], paper)
+    assert all(f.exists() for f in kept) and not any(f.exists() for f in gone)
+    rep._remove_results([(Path("notebooks/01_bo_walk.ipynb"), "robot")], paper)
+    assert not common.results_dir("01_bo_walk", paper, profile="robot").exists()
+    assert common.results_dir("01_bo_walk", paper, profile="authors").exists()
+    assert "--fresh: removed" in capsys.readouterr().out
+
+
 def test_only_selects_by_prefix_and_rejects_unknown_ones():
     assert [nb.name[:2] for nb in notebooks(["00", "07"])] == ["00", "07"]
     with pytest.raises(ValueError, match="only must be comma-separated notebook prefixes.*'42' names no notebook"):
