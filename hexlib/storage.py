@@ -130,7 +130,8 @@ def code_fingerprint(package: "Path | str | None" = None) -> str:
     """A hash of the code that computes results: hexlib's source, model and data files, and ``environment.lock``.
 
     A result file written by other code (another simulator model, optimiser, maze layout or set of pinned
-    packages) carries another fingerprint and is recomputed rather than reused. The modules in
+    packages) carries another fingerprint and is recomputed rather than reused. Python files count by
+    their syntax tree without docstrings, so comments, docstrings and layout do not; the modules in
     :data:`NOT_IN_FINGERPRINT` compute no results and are left out.
 
     Args:
@@ -156,8 +157,23 @@ def _fingerprint(package: Path) -> str:
     lock = package.parent / "environment.lock"
     digest = hashlib.sha256()
     for path in files + ([lock] if lock.exists() else []):
-        digest.update(path.relative_to(package.parent).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+        content = _code_of(path.read_text()) if path.suffix == ".py" else path.read_bytes()
+        digest.update(path.relative_to(package.parent).as_posix().encode() + b"\0" + content + b"\0")
     return digest.hexdigest()[:16]
+
+
+def _code_of(source: str) -> bytes:
+    """A module's syntax tree without its docstrings: comments, docstrings and layout change no result."""
+    import ast
+
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and body
+                and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False).encode()
 
 
 def provenance(**extra) -> dict:

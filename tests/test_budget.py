@@ -26,3 +26,12 @@ def test_smoke_is_smaller_than_paper():
 def test_smoke_shows_a_shorter_maze_video():
     assert BUDGETS["paper"].maze_video_primitives is None  # the whole plan
     assert BUDGETS["smoke"].maze_video_primitives == 2
+
+
+def test_the_ablation_compares_the_recommendation_with_bo_between_the_training_inclines():
+    from hexlib.budget import ABLATION
+    from hexlib.experiments.incline_cbo import TRAIN_ANGLES_DEG
+
+    both = set(ABLATION.incline_angles_deg) & set(ABLATION.incline_bo_angles_deg)
+    assert any(min(TRAIN_ANGLES_DEG) <= a <= max(TRAIN_ANGLES_DEG) for a in both)
+    assert any(not min(TRAIN_ANGLES_DEG) <= a <= max(TRAIN_ANGLES_DEG) for a in both)

@@ -68,7 +68,13 @@ def test_the_fingerprint_follows_the_code_that_computes_results(tmp_path):
     for presentation in ("report.py", "cli.py", "bench/sim.py"):
         (package / presentation).write_text((package / presentation).read_text() + "\n# a comment\n")
         assert code_fingerprint(package) == base, presentation
-    for computing in ("sim.py", "robot/mazes/paper.json", "robot/assets/hexapod.xml", "../environment.lock"):
+    sim = package / "sim.py"
+    documented = sim.read_text().replace('"""', '"""A docstring edit. ', 1) + "\n# a comment\n"
+    sim.write_text(documented)
+    assert code_fingerprint(package) == base  # docstrings and comments compute nothing
+    sim.write_text(documented + "SOMETHING = 1\n")
+    assert code_fingerprint(package) != base
+    for computing in ("robot/mazes/paper.json", "robot/assets/hexapod.xml", "../environment.lock"):
         before = code_fingerprint(package)
         (package / computing).write_text((package / computing).read_text() + "\n ")
         assert code_fingerprint(package) != before, computing

@@ -194,7 +194,7 @@ def claims(result: CurvingResult) -> list[Claim]:
     rnd = np.median(result.best_so_far("random")[:, :, -1], axis=0) / r
     rec = np.median(result.rec_error(), axis=0) / r
     n = result.data["distance_m"].shape[1]
-    words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.0f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
+    words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.1f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
                       for a, e, q, z in zip(TARGET_ANGLES_RAD, best, rec, rnd))
     return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * result.radius_m:g} mm, the reach "
                   f"in every direction), median over repetitions, best of cBO's evaluations within {n} iterations, "

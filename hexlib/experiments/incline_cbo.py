@@ -201,7 +201,9 @@ def claims(result: InclineResult) -> list[Claim]:
         ok_transfer &= c is not None and (s is None or c < s)
         says = {k: f"{v} evaluation{'s' if v > 1 else ''}" if v else "never" for k, v in (("cBO", c), ("BO", s))}
         transfer.append(f"{a:g}° (target {1e3 * target:.2f} mm/s): cBO {says['cBO']}, BO {says['BO']}")
-    holds = (all(r >= INTERPOLATION_RATIO for r in inter.values()) and
+    if not inter:  # no BO-alone run between the training inclines: interpolation is not measured
+        words += f"{'; ' if words else ''}no comparison between {lo:g}° and {hi:g}°"
+    holds = (bool(inter) and all(r >= INTERPOLATION_RATIO for r in inter.values()) and
              all(r >= GENERALISATION_RATIO for r in extra.values()) and ok_transfer)
     return [Claim.of(5, f"speed of recommend(angle), median over training runs, relative to the best of BO alone: {words} "
                   f"[holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% between {lo:g}° and {hi:g}°, ≥ "

@@ -132,13 +132,16 @@ def _values(walk, fronts, free, incline) -> dict[int, str]:
     f, (g, named) = free.fastest(), free.fastest_named()
     gain = f["speed_m_s"] / named["speed_m_s"] - 1 if named["speed_m_s"] > 0 else np.inf
     ratios = incline_cbo._ratios(incline)
-    worst = min(ratios.values()) if ratios else float("nan")
+    lo, hi = min(incline_cbo.TRAIN_ANGLES_DEG), max(incline_cbo.TRAIN_ANGLES_DEG)
+    inside = ", ".join(f"{a:g}° {100 * r:.0f}%" for a, r in sorted(ratios.items()) if lo <= a <= hi) or "not measured"
+    outside = ", ".join(f"{a:g}° {100 * r:.0f}%" for a, r in sorted(ratios.items()) if not lo <= a <= hi) or "not measured"
     reach = {a: incline.evaluations_to_reach(a)[1] for a in incline_cbo.TRANSFER_ANGLES_DEG}
     transfer = "; ".join(f"{a:g}°: cBO {n['cBO (warm start)'] or 'never'} vs BO {n['BO (scratch)'] or 'never'}"
                          for a, n in reach.items())
     return {1: f"{len(learned)}/{len(walk.gaits)} gaits learned", 2: f"{top} mm/s", 3: cross,
             4: f"free {1e3 * f['speed_m_s']:.1f} vs {g} {1e3 * named['speed_m_s']:.1f} mm/s ({100 * gain:+.0f}%)",
-            5: f"worst recommendation {100 * worst:.0f}% of BO alone; evaluations to 90%: {transfer}"}
+            5: f"recommendation vs BO alone: between the training inclines {inside}; outside {outside}; "
+               f"evaluations to 90%: {transfer}"}
 
 
 def summary(result: AblationResult) -> dict:

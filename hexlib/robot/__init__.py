@@ -1,7 +1,7 @@
 """The six-legged silicon micro walker (Contreras & Pister) in MuJoCo.
 
 The model is data: ``assets/hexapod.xml`` (MJCF, SI units). Scenes around it — flat ground, an
-incline of 0–30° climbed along +x, a maze from a layout in ``data/mazes/`` — are composed with
+incline of 0–30° climbed along +x, a maze from a layout in ``robot/mazes/`` (package data) — are composed with
 ``mujoco.MjSpec`` in :mod:`hexlib.robot.scene`. The robot starts at rest at the origin, heading +x,
 in the rest pose of the simulator profile that drives it (:mod:`hexlib.profiles`).
 

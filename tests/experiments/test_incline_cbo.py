@@ -53,3 +53,12 @@ def test_claim_is_computed_from_the_data(run):
     r, _ = run
     claim = ic.claims(r)[0]
     assert f"{100 * r.rec_median(12.0) / r.bo_best(12.0):.0f}%" in claim.measured
+
+
+def test_claim_5_cannot_hold_without_a_comparison_between_the_training_inclines(run):
+    r, _ = run
+    keep = [k for k, a in enumerate(r.angles_deg) if a != 12.0]  # the recommendation never asked at 12°
+    only_outside = dataclasses.replace(r, angles_deg=r.angles_deg[keep], rec_objective=r.rec_objective[:, keep],
+                                       rec_X=r.rec_X[:, keep], bo={12.0: r.bo[12.0], 20.0: r.bo[12.0]})
+    (claim,) = ic.claims(only_outside)
+    assert not claim.holds and "no comparison between 5° and 15°" in claim.measured
