@@ -107,14 +107,21 @@ def _json_default(value):
     raise TypeError(f"{type(value).__name__} is not JSON serialisable")
 
 
-def git_commit() -> str:
-    """The repository's HEAD commit, with ``-dirty`` if the tree has changes; "unknown" outside git."""
-    root = Path(__file__).resolve().parents[1]
+def git_commit(root: "Path | str | None" = None) -> str:
+    """The repository's HEAD commit, with ``-dirty`` if the code differs from it; "unknown" outside git.
+
+    Only the code counts — ``hexlib/`` and ``environment.lock`` — not results, notebooks or docs: a run
+    that rewrites ``data/`` (``reproduce --fresh``) is still computed by the committed code.
+
+    Args:
+        root: the repository (default: the one this hexlib lies in).
+    """
+    root = Path(root) if root is not None else Path(__file__).resolve().parents[1]
     try:
         head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
                               check=True, timeout=10).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
-                               capture_output=True, text=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "hexlib",
+                                "environment.lock"], cwd=root, capture_output=True, text=True, timeout=10).stdout.strip()
         return head + ("-dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import hexlib
-from hexlib.storage import ResultFileError, code_fingerprint, load_json, load_npz, provenance, save_json, save_npz
+from hexlib.storage import ResultFileError, code_fingerprint, git_commit, load_json, load_npz, provenance, save_json, save_npz
 
 
 def test_round_trip_without_pickle(tmp_path):
@@ -78,3 +78,26 @@ def test_the_fingerprint_follows_the_code_that_computes_results(tmp_path):
         before = code_fingerprint(package)
         (package / computing).write_text((package / computing).read_text() + "\n ")
         assert code_fingerprint(package) != before, computing
+
+
+def test_only_changed_code_makes_a_commit_dirty(tmp_path):
+    import subprocess
+
+    def git(*args):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
+
+    for path in ("hexlib/sim.py", "data/results/r.json", "README.md", "environment.lock"):
+        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / path).write_text("x\n")
+    git("init", "-q")
+    git("add", "-A")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "c")
+    clean = git_commit(tmp_path)
+    assert len(clean) == 40
+    (tmp_path / "data/results/r.json").unlink()  # reproduce --fresh deleting a committed result
+    (tmp_path / "README.md").write_text("edited\n")
+    assert git_commit(tmp_path) == clean
+    for code in ("hexlib/sim.py", "environment.lock"):
+        (tmp_path / code).write_text("changed\n")
+        assert git_commit(tmp_path) == clean + "-dirty", code
+        git("checkout", "--", code)
