@@ -133,15 +133,18 @@ table{{border-collapse:collapse}}</style></head><body>
     return index
 
 
+def _bold_verdict(holds: bool | None) -> str:
+    return VERDICT[holds] if holds is None else f"**{VERDICT[holds]}**"
+
+
 def claims_markdown(claims: list[dict]) -> str:
     """The claims as a Markdown table with a column per profile (for the README)."""
     names = list(claims[0]["profiles"]) if claims else []
     titles = {"authors": "the authors' experiment (`authors`)", "robot": "the physical robot (`robot`)"}
     lines = ["| # | the paper | " + " | ".join(titles.get(n, n) for n in names) + " |",
              "|---|---|" + "---|" * len(names)]
-    verdict = {True: "**holds**", False: "**does not hold**", None: "not measured"}
     for c in claims:
-        cells = [f"{verdict[c['profiles'][n]['holds']]}: {c['profiles'][n]['measured']}".replace("|", chr(92) + "|")
+        cells = [f"{_bold_verdict(c['profiles'][n]['holds'])}: {c['profiles'][n]['measured']}".replace("|", chr(92) + "|")
                  for n in names]
         lines.append(f"| {c['number']} | {c['paper']} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

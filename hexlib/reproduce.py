@@ -194,8 +194,9 @@ def breakdown(executed: Path, clock: Path) -> dict[str, float]:
 
     ``kernel and imports`` is the notebook's wall time outside its cells plus its first cell (the
     imports); ``simulation``, ``video`` and ``optimiser`` (an experiment's tasks less their simulation:
-    GP fits and acquisition search) are CPU-seconds summed over the kernel and its worker processes
-    (:mod:`hexlib.timing`), so with two workers they can add up to more than the wall time.
+    GP fits and acquisition search) are wall-clock seconds inside :func:`hexlib.timing.timed` blocks,
+    summed over the kernel and its worker processes, so with two workers they can add up to more than
+    the wall time.
     """
     import nbformat
 

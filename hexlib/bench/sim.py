@@ -8,6 +8,10 @@ one run and side by side:
 * one hexlib trial — :func:`hexlib.evaluate` (CPG, rollout, metrics), and its overhead over raw;
 * :func:`hexlib.evaluate_batch` of a Sobol batch on one thread and on all cores.
 
+``--creep`` prints instead why the timestep does not cure the creep of hexlib 0.1.0's contact: a
+standing tripod (R = 0) on 25° under that contact, at the 1 ms step and at half of it — how far its
+chassis travels in a 1 s trial, and the rollout's wall time.
+
 Each figure is simulated steps per second and the real-time factor (simulated / wall time).
 Timings interleave the contenders and keep the median of the repeats, so a busy machine slows
 all of them alike.
@@ -15,6 +19,7 @@ all of them alike.
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import time
 
@@ -93,12 +98,45 @@ def report(r: dict) -> str:
     return "\n".join(lines)
 
 
+def creep(timesteps_s=(0.001, 0.0005), incline_deg: float = 25.0) -> list[dict]:
+    """Chassis travel (m) of a standing tripod under hexlib 0.1.0's contact, and rollout time (s), per timestep."""
+    from hexlib.profiles import LEGACY_CONTACT
+    from hexlib.robot.scene import Scene
+
+    prof = resolve_profile("robot").replace(contact=LEGACY_CONTACT)
+    params = check_params("tripod", [30.0, np.pi / 2, 0.0, 0.0])
+    out = []
+    for dt in timesteps_s:
+        model = copy.deepcopy(build_model(Scene("incline", incline_deg), prof.contact))  # the cached one is shared
+        model.opt.timestep = dt
+        controls, n_settle = trial_controls("tripod", params, model, 1.0, prof)
+        state0 = initial_state(model, prof)[None]
+        data = mujoco.MjData(model)
+        rollout.rollout(model, data, state0, controls)  # warm up
+        seconds = _timed(lambda: rollout.rollout(model, data, state0, controls))
+        state, _ = rollout.rollout(model, data, state0, controls)
+        xy = state[0, :, 1:3]  # full-physics state: time, then the free joint's position first
+        out.append({"timestep_s": dt, "travel_m": float(np.linalg.norm(xy[-1] - xy[n_settle])), "rollout_s": seconds})
+    return out
+
+
+def creep_report(rows: list[dict]) -> str:
+    lines = ["standing tripod (R = 0) on 25° with hexlib 0.1.0's contact, 1 s trial"]
+    lines += [f"  timestep {1e3 * r['timestep_s']:.1f} ms: chassis travels {1e3 * r['travel_m']:.2f} mm, "
+              f"rollout {1e3 * r['rollout_s']:.0f} ms" for r in rows]
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m hexlib.bench sim", description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=30, help="timed repeats of each single trial (default 30)")
     p.add_argument("--batch", type=int, default=64, help="trials per batch (default 64)")
     p.add_argument("--profile", default="all", choices=("all", *PROFILES), help="profile(s) to measure (default all)")
+    p.add_argument("--creep", action="store_true", help="the old contact's creep at 1 ms and 0.5 ms instead")
     args = p.parse_args(argv)
+    if args.creep:
+        print(creep_report(creep()))
+        return 0
     names = tuple(PROFILES) if args.profile == "all" else (args.profile,)
     print("\n\n".join(report(run(repeats=args.repeats, batch=args.batch, profile=name)) for name in names))
     return 0
