@@ -3,11 +3,14 @@
 :func:`bar` is a ``tqdm.auto`` bar: a widget in JupyterLab (ipywidgets), text on a terminal. When
 ``$HEXLIB_PROGRESS`` names a file, as ``hexlib reproduce`` sets it for every notebook's kernel, the bar
 also writes its state there (at most twice a second), and :class:`Follower` shows it as one terminal
-line per notebook. :func:`compact_bars` turns the widget bars saved in an executed notebook into one
-line of text each, as the HTML report shows them.
+line per notebook. :func:`grouped` shows a run of many experiments on one bar. :func:`compact_bars`
+turns the widget bars saved in an executed notebook into one line of text each, as the HTML report
+shows them.
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import html
 import json
 import os
@@ -25,9 +28,124 @@ _BAR_WIDTH = 10
 
 
 def bar(iterable=None, **kwargs) -> tqdm:
-    """A ``tqdm.auto`` bar (same arguments); it also reports to ``$HEXLIB_PROGRESS`` when that is set."""
+    """A ``tqdm.auto`` bar (same arguments); it also reports to ``$HEXLIB_PROGRESS`` when that is set.
+
+    Inside :func:`grouped`, the bar is a stage of the group's one bar instead (same use: ``update``,
+    ``set_postfix_str``, ``close``, iteration, ``with``).
+    """
+    group = _GROUP.get()
+    if group is not None and group.stage is None:
+        return _Stage(group, iterable, **kwargs)
     path = os.environ.get(ENV)
     return _Reporting(iterable, report_to=path, **kwargs) if path else tqdm(iterable, **kwargs)
+
+
+@contextlib.contextmanager
+def grouped(desc: str):
+    """Show every bar opened in the block as a stage of one bar, and each finished stage as a line of text.
+
+    A cell that runs many experiments one after another (notebook 08 runs 40) would otherwise open a
+    widget bar per experiment: eleven widget models each, plus their updates. That floods the kernel's
+    output channel, and a client that reads it only after the cell, as nbval does, loses messages past
+    ZeroMQ's high-water mark, the cell's final "idle" among them (nbval then fails the cell with "Timeout
+    of 5 seconds exceeded waiting for output"). Inside the block, :func:`bar` resets the one bar to the
+    stage's total and label; a stage closed with ``leave`` (the default) prints its final line, as tqdm
+    shows it. A bar opened while a stage is open is a bar of its own. The shared bar is cleared when
+    the block ends.
+
+    Args:
+        desc: the label shown before each stage's own.
+    """
+    group = _Group(bar(total=None, desc=desc, leave=False), desc)
+    token = _GROUP.set(group)
+    try:
+        yield group.bar
+    finally:
+        _GROUP.reset(token)
+        group.bar.close()
+
+
+class _Group:
+    #: Seconds between two displays of the shared bar: each display of a widget bar is a message per
+    #: changed part of it, so the messages a cell sends grow with its time, not its number of stages.
+    INTERVAL = 0.5
+
+    def __init__(self, shared: tqdm, desc: str):
+        self.bar, self.desc, self.stage = shared, desc, None
+        shared.mininterval = self.INTERVAL  # for its update()s, which share last_print_t with show()
+
+    def show(self) -> None:
+        """Display the shared bar unless it was displayed less than :attr:`INTERVAL` seconds ago."""
+        now = self.bar._time()
+        if now - self.bar.last_print_t >= self.INTERVAL:
+            self.bar.refresh()
+            self.bar.last_print_t = now
+
+
+_GROUP: contextvars.ContextVar["_Group | None"] = contextvars.ContextVar("hexlib_progress_group", default=None)
+
+
+class _Stage:
+    """One bar's worth of work shown on a :class:`_Group`'s shared bar."""
+
+    def __init__(self, group: _Group, iterable=None, *, total=None, initial=0, desc=None, unit="it",
+                 leave=True, **_display):
+        if total is None and iterable is not None and hasattr(iterable, "__len__"):
+            total = len(iterable)
+        self._group, self.iterable, self.leave = group, iterable, leave
+        self.desc = f"{group.desc} · {desc}" if desc else group.desc
+        shared = group.bar
+        shared.set_description_str(self.desc, refresh=False)
+        shared.set_postfix_str("", refresh=False)
+        shared.unit = unit
+        shared.reset(total=total)  # displays the bar once
+        shared.initial = shared.n = shared.last_print_n = initial
+        if initial:
+            group.show()
+        if isinstance(shared, _Reporting) and not shared.disable:
+            shared._report(force=True)
+        group.stage = self
+
+    @property
+    def n(self):
+        return self._group.bar.n
+
+    @property
+    def total(self):
+        return self._group.bar.total
+
+    def update(self, n=1):
+        return self._group.bar.update(n)
+
+    def set_postfix_str(self, s="", refresh=True):
+        self._group.bar.set_postfix_str(s, refresh=False)
+        if refresh:
+            self._group.show()
+
+    def close(self):
+        if self._group.stage is not self:
+            return
+        self._group.stage = None
+        shared = self._group.bar
+        if self.leave and not shared.disable:
+            if hasattr(shared, "container"):  # a widget bar: tqdm.write would redisplay it, messages for nothing
+                print(shared)
+            else:
+                shared.write(str(shared))
+
+    def __iter__(self):
+        try:
+            for item in self.iterable:
+                yield item
+                self.update(1)
+        finally:
+            self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 class _Reporting(tqdm):

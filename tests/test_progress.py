@@ -55,3 +55,46 @@ def test_a_hidden_bar_is_dropped():
     nb = _widget_notebook(visibility="hidden")
     progress.compact_bars(nb)
     assert [o["output_type"] for o in nb.cells[0].outputs] == ["stream"]
+
+
+class _Counting(progress.tqdm):
+    """tqdm that counts the bars made, as a kernel would count widget bars."""
+    made = 0
+
+    def __init__(self, *args, **kwargs):
+        type(self).made += 1
+        super().__init__(*args, **kwargs)
+
+
+def test_grouped_bars_are_stages_of_one_bar_each_closing_with_its_line(monkeypatch, capsys):
+    monkeypatch.delenv(progress.ENV, raising=False)
+    monkeypatch.setattr(progress, "tqdm", _Counting)
+    _Counting.made = 0
+    with progress.grouped("08") as shared:
+        for k in range(40):
+            b = progress.bar(total=4, initial=1, desc=f"experiment {k}", unit="task", file=None)
+            b.set_postfix_str("1/4 tasks")
+            b.update(3)
+            assert (shared.n, shared.total, shared.unit) == (4, 4, "task") and shared.desc.startswith(f"08 · experiment {k}")
+            b.close()
+        assert list(progress.bar(range(3), desc="loop")) == [0, 1, 2] and shared.n == 3
+        with progress.bar(total=2, desc="hidden", leave=False) as b:
+            b.update(2)
+    assert _Counting.made == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 41 and lines[0].startswith("08 · experiment 0: 100%") and "4/4" in lines[0]
+    assert lines[-1].startswith("08 · loop: 100%") and not any("hidden" in line for line in lines)
+    assert progress.bar(total=1, disable=True).__class__ is _Counting  # outside the block: bars of their own
+
+
+def test_a_bar_opened_during_a_stage_is_its_own_and_the_group_reports_each_stage(tmp_path, monkeypatch):
+    report_to = tmp_path / "progress.json"
+    monkeypatch.setenv(progress.ENV, str(report_to))
+    with progress.grouped("08") as shared:
+        with progress.bar(total=5, desc="walk") as stage:
+            assert json.loads(report_to.read_text()) == {"desc": "08 · walk", "n": 0, "total": 5, "unit": "it"}
+            with progress.bar(total=2, desc="video", leave=False) as inner:
+                assert inner is not shared and isinstance(inner, progress.tqdm)
+                inner.update(2)
+            stage.update(5)
+        assert shared.n == 5
