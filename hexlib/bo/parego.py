@@ -1,13 +1,29 @@
 """ParEGO multi-objective Bayesian optimisation (Knowles 2006).
 
-Each iteration draws a weight vector from the simplex lattice
-``{lambda : lambda_j in {0, 1/s, ..., 1}, sum lambda = 1}``, normalises every
-objective to [0, 1] by its observed range, scalarises with the augmented
+Each iteration takes a weight vector on the simplex, normalises every
+objective by the ideal point (the smallest observed value) and the nadir
+point of the observed Pareto front, scalarises with the augmented
 Chebyshev function
 
     f_lambda(x) = max_j(lambda_j f_j(x)) + rho * sum_j(lambda_j f_j(x)),
 
-and maximises expected improvement of f_lambda. Two models:
+and maximises expected improvement of f_lambda.
+
+Weights (``weights=``): ``"sobol"`` (default) takes the successive points
+of a scrambled Sobol sequence mapped to the simplex, so every ask aims at a
+new part of the front and the targets fill it evenly; ``"lattice"`` draws at
+random from Knowles's simplex lattice
+``{lambda : lambda_j in {0, 1/s, ..., 1}, sum lambda = 1}``, whose few
+directions cap the hypervolume an interior front can reach (on DTLZ2 with 11
+directions, 0.384 of the front's 0.425 at reference [1.1, 1.1], even with
+every point on the front).
+
+Normalisation: by the front's nadir, not the range of every observation,
+so dominated points far away (ZDT's objective 2 reaches 10 where the front
+spans [0, 1]) do not squeeze the front into a corner of the normalised
+space, where most weights would aim at one end of it.
+
+Two models:
 
 * ``model="objectives"`` (default): one GP per normalised objective, and
   the EI of the scalarisation of their joint posterior, by quasi-Monte
@@ -21,9 +37,11 @@ and maximises expected improvement of f_lambda. Two models:
 from __future__ import annotations
 
 import itertools
+import warnings
 
 import numpy as np
 from scipy.special import logsumexp, ndtri
+from scipy.stats import qmc
 
 from ._utils import check_float, check_point, check_points, check_positive_int, single_threaded_blas
 from .gp import GPSurrogate
@@ -31,12 +49,16 @@ from .optimize import sobol
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
 
-__all__ = ["MODELS", "ParEGO", "simplex_lattice"]
+__all__ = ["MODELS", "WEIGHTS", "ParEGO", "simplex_lattice", "simplex_sobol"]
 
 #: Names accepted by ``ParEGO(model=...)``.
 MODELS = ("objectives", "scalarized")
+#: Names accepted by ``ParEGO(weights=...)``.
+WEIGHTS = ("sobol", "lattice")
 #: Quasi-Monte-Carlo samples of the objectives' posterior per proposal.
 N_SAMPLES = 64
+#: Sobol weights within this of a face of the simplex are moved onto it (see :func:`simplex_sobol`).
+EDGE = 0.02
 #: Smoothing of the improvement max(0, .) (normalised objective units).
 TAU = 1e-3
 
@@ -56,6 +78,41 @@ def simplex_lattice(k: int, s: int) -> np.ndarray:
     return W
 
 
+def simplex_sobol(k: int, i: int, seed: int, edge: float | None = None) -> np.ndarray:
+    """Point number ``i`` of a scrambled Sobol sequence on the (k - 1)-simplex.
+
+    The i-th point u of the (k - 1)-dimensional sequence scrambled by
+    ``seed`` is mapped to the simplex by the gaps of its sorted coordinates
+    (uniform on the simplex for uniform u), so successive points spread
+    evenly over the weights. Then ``edge`` is subtracted from every entry
+    (negative ones set to 0) and the vector renormalised: a weight within
+    ``edge`` of a face lies on it, so the vertices (one objective alone, up
+    to the augmentation), which extend the front beyond its current ends,
+    are drawn as often as interior directions near them (for k = 2, a
+    fraction ``edge`` of the draws at each end). Without it the search can
+    stall at one end of the front: once a corner point dominates the rest,
+    the front's nadir collapses onto it and no interior weight aims beyond
+    it (ZDT1-3 after 60 evaluations, 10 seeds: hypervolume median 0.66,
+    lower quartile 0.39 without the edge; 0.83 and 0.73 with it).
+
+    Returns:
+        Weight vector (k,), entries >= 0 summing to 1.
+    """
+    try:
+        engine = qmc.Sobol(k - 1, scramble=True, rng=seed)
+    except TypeError:  # scipy < 1.15
+        engine = qmc.Sobol(k - 1, scramble=True, seed=seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # balance warnings: one point at a time by design
+        if i:
+            engine.fast_forward(i)
+        u = np.sort(engine.random(1)[0])
+    w = np.maximum(np.diff(np.concatenate([[0.0], u, [1.0]])) - (EDGE if edge is None else edge), 0.0)
+    if not w.sum() > 0:
+        w[int(np.argmax(np.diff(np.concatenate([[0.0], u, [1.0]]))))] = 1.0
+    return w / w.sum()
+
+
 def _default_divisions(k: int) -> int:
     # Knowles (2006): s = 10 for two objectives (11 vectors), s = 4 for three (15).
     return {1: 1, 2: 10, 3: 4}.get(k, 3)
@@ -67,20 +124,25 @@ class ParEGO(BaseOptimizer):
     Args:
         bounds: Box of shape (d, 2).
         n_objectives: Number of objectives k >= 2.
-        n_divisions: Lattice divisions s of the weight simplex (default 10
-            for k = 2, 4 for k = 3, 3 beyond).
+        n_divisions: Lattice divisions s of the weight simplex for
+            ``weights="lattice"`` (default 10 for k = 2, 4 for k = 3, 3
+            beyond).
         rho: Augmentation coefficient of the Chebyshev scalarisation.
         acquisition: ``"ei"`` (as in ParEGO) or ``"ucb"``; with
             ``model="objectives"`` the acquisition is always the
             scalarisation's EI.
         model: ``"objectives"`` (one GP per objective) or ``"scalarized"``
             (one GP on the scalarised values, Knowles 2006).
+        weights: ``"sobol"`` (successive scrambled-Sobol points on the
+            simplex) or ``"lattice"`` (random lattice vectors, Knowles 2006).
         n_initial, kappa, n_candidates, n_polish, gp_restarts, seed: As in
             :class:`~hexlib.bo.optimizer.BayesOpt`.
 
     Attributes:
-        weights_: Lattice of weight vectors (n_weights x k).
+        weights_: Lattice of weight vectors (n_weights x k) (used with
+            ``weights="lattice"``).
         weight_: Weight vector of the last model-based ask (k,), or None.
+        n_weights_: Number of weight vectors drawn so far.
     """
 
     def __init__(
@@ -97,10 +159,14 @@ class ParEGO(BaseOptimizer):
         gp_restarts: int = 3,
         seed=None,
         model: str = "objectives",
+        weights: str = "sobol",
     ) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}; got {model!r}")
+        if weights not in WEIGHTS:
+            raise ValueError(f"weights must be one of {WEIGHTS}; got {weights!r}")
         self.model = model
+        self.weights = weights
         self.n_objectives = check_positive_int(n_objectives, "n_objectives", 2)
         self.n_divisions = None if n_divisions is None else check_positive_int(n_divisions, "n_divisions", 1)
         self.rho = check_float(rho, "rho", 0.0)
@@ -113,6 +179,9 @@ class ParEGO(BaseOptimizer):
         s = self.n_divisions or _default_divisions(self.n_objectives)
         self.weights_ = simplex_lattice(self.n_objectives, s)
         self.weight_: np.ndarray | None = None
+        self.n_weights_ = 0
+        # scrambling of the weight sequence (drawn only when used, so the lattice keeps its stream)
+        self._weight_seed = int(self.rng_.integers(2**63 - 1)) if self.weights == "sobol" else 0
         self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts) for _ in range(self.n_objectives)]
         self._gps_fit_n: int | None = None  # number of observations the objective GPs are fitted on
 
@@ -168,16 +237,30 @@ class ParEGO(BaseOptimizer):
 
     # -------------------------------------------------------------- modelling
     def _before_fit(self) -> None:
-        self.weight_ = self.weights_[int(self.rng_.integers(len(self.weights_)))].copy()
+        if self.weights == "sobol":
+            self.weight_ = simplex_sobol(self.n_objectives, self.n_weights_, self._weight_seed)
+        else:
+            self.weight_ = self.weights_[int(self.rng_.integers(len(self.weights_)))].copy()
+        self.n_weights_ += 1
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Normalisation (lo, hi) (k,) each: the ideal point and the nadir of the observed front.
+
+        An objective on which the front has no spread yet (a single
+        non-dominated point) keeps the range of all observations.
+        """
+        ok = ~self.failed_
+        ref = self.Y_[ok] if ok.any() else np.zeros((1, self.n_objectives))
+        lo, hi = ref.min(axis=0), ref.max(axis=0)
+        nadir = ref[pareto_front(ref)].max(axis=0)
+        return lo, np.where(nadir - lo > 0, nadir, hi)
 
     def _target_key(self):
         return None if self.weight_ is None else self.weight_.tolist()
 
     def scalarize(self, Y: np.ndarray, weight: np.ndarray) -> np.ndarray:
-        """Augmented Chebyshev values (n,) of Y (n x k), normalised by the observed ranges."""
-        ok = ~self.failed_
-        ref = self.Y_[ok] if ok.any() else np.zeros((1, self.n_objectives))
-        lo, hi = ref.min(axis=0), ref.max(axis=0)
+        """Augmented Chebyshev values (n,) of Y (n x k), normalised by the ideal and the front's nadir."""
+        lo, hi = self._bounds()
         span = np.where(hi - lo > 0, hi - lo, 1.0)
         Z = (np.asarray(Y, dtype=float) - lo) / span
         wz = Z * weight
@@ -193,11 +276,11 @@ class ParEGO(BaseOptimizer):
         return out
 
     def _normalised(self) -> np.ndarray:
-        """Objectives scaled to [0, 1] by their observed ranges (n x k); failures at the worst."""
+        """Objectives normalised by the ideal point and the front's nadir (n x k); failures at the worst."""
         ok = ~self.failed_
-        ref = self.Y_[ok] if ok.any() else np.zeros((1, self.n_objectives))
-        lo, hi = ref.min(axis=0), ref.max(axis=0)
-        Z = (np.where(ok[:, None], self.Y_, hi) - lo) / np.where(hi - lo > 0, hi - lo, 1.0)
+        lo, hi = self._bounds()
+        worst = self.Y_[ok].max(axis=0) if ok.any() else hi
+        Z = (np.where(ok[:, None], self.Y_, worst) - lo) / np.where(hi - lo > 0, hi - lo, 1.0)
         return np.nan_to_num(Z, nan=1.0, posinf=1.0, neginf=0.0)
 
     @single_threaded_blas
@@ -232,10 +315,16 @@ class ParEGO(BaseOptimizer):
                 arrays[f"gp{j}_theta"] = gp.theta_
             gps.append(gp.state())
         fitted = self._gps_fit_n == self.n_observations and all(gp.fitted for gp in self.gps_)
-        return {"gps": gps, "gps_fitted": bool(fitted and self.n_observations)}, arrays
+        meta = {"gps": gps, "gps_fitted": bool(fitted and self.n_observations),
+                "n_weights": self.n_weights_, "weight_seed": self._weight_seed}
+        return meta, arrays
 
     def _set_extra_state(self, meta, arrays) -> None:
         self.weight_ = arrays["weight"].copy() if "weight" in arrays else None
+        if "n_weights" in meta:
+            self.n_weights_, self._weight_seed = int(meta["n_weights"]), int(meta["weight_seed"])
+        else:  # a save from before the weight sequence: its run drew lattice weights
+            self.weights, self.n_weights_, self._weight_seed = "lattice", 0, 0
         for j, (gp, gm) in enumerate(zip(self.gps_, meta.get("gps", []))):
             gp.n_fits_, gp.jitter_, gp.kernel_ = int(gm["n_fits"]), float(gm["jitter"]), str(gm["kernel"])
             gp.theta_ = arrays[f"gp{j}_theta"].copy() if f"gp{j}_theta" in arrays else None

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hexlib.bo import ParEGO, hypervolume, pareto_front
-from hexlib.bo.parego import simplex_lattice
+from hexlib.bo.parego import simplex_lattice, simplex_sobol
 from hexlib.bo.testfunctions import ZDT1
 
 REF = np.array([1.1, 1.1])
@@ -43,15 +43,21 @@ def test_augmented_chebyshev_scalarisation_by_hand():
     np.testing.assert_allclose(mo.scalarize(mo.Y_, w), expected)
 
 
-def test_weights_come_from_the_lattice_and_pareto_is_observed_front():
-    f = ZDT1(3)
-    mo = ParEGO(f.bounds, n_objectives=2, seed=1, n_initial=5)
+def _weights_seen(mo, f, n):
+    """Run n asks and tells; the weight vectors of the model-based asks."""
     seen = []
-    for _ in range(12):
+    for _ in range(n):
         x = mo.ask()
         if mo.weight_ is not None:
             seen.append(mo.weight_.copy())
         mo.tell(x, f(x))
+    return seen
+
+
+def test_weights_come_from_the_lattice_and_pareto_is_observed_front():
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=1, n_initial=5, weights="lattice")
+    seen = _weights_seen(mo, f, 12)
     assert len(seen) == 7
     for w in seen:
         assert any(np.allclose(w, row) for row in mo.weights_)
@@ -167,3 +173,52 @@ def test_scalarised_ei_gradient_matches_finite_differences():
 def test_bad_model():
     with pytest.raises(ValueError, match=r"model must be one of \('objectives', 'scalarized'\); got 'x'"):
         ParEGO([[0, 1]], model="x")
+
+
+def test_sobol_weights_spread_evenly_over_the_simplex():
+    """Successive weights stratify the simplex (16 draws: one in each of 16 bins of w_1)."""
+    W = np.array([simplex_sobol(2, i, seed=3, edge=0.0) for i in range(16)])
+    np.testing.assert_allclose(W.sum(axis=1), 1.0)
+    assert sorted(np.floor(W[:, 0] * 16).astype(int).tolist()) == list(range(16))
+    W3 = np.array([simplex_sobol(3, i, seed=3) for i in range(8)])
+    assert np.all(W3 >= 0) and np.allclose(W3.sum(axis=1), 1.0) and len(np.unique(W3, axis=0)) == 8
+    np.testing.assert_array_equal(simplex_sobol(2, 5, seed=3, edge=0.0), W[5])  # a pure function of (i, seed)
+    # with an edge, the draws near a vertex land on it (so both ends of the front keep being pushed out)
+    E = np.array([simplex_sobol(2, i, seed=3, edge=0.1) for i in range(64)])
+    assert 8 <= np.sum(np.isin(E[:, 0], (0.0, 1.0))) <= 18
+
+
+def test_default_weights_are_the_sobol_sequence_not_the_lattice():
+    """The 11 lattice directions cap an interior front's hypervolume; the default aims at a new one each ask."""
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=2, n_initial=4, n_polish=1, n_candidates=64)
+    seen = _weights_seen(mo, f, 8)
+    assert len(seen) == 4 and mo.n_weights_ == 4
+    np.testing.assert_array_equal(seen, [simplex_sobol(2, i, mo._weight_seed) for i in range(4)])
+    assert not all(any(np.allclose(w, row) for row in mo.weights_) for w in seen)
+
+
+def test_normalisation_by_the_front_not_by_dominated_outliers():
+    """A far dominated point must not squeeze the front: a symmetric front stays symmetric."""
+    mo = ParEGO([[0, 1]], n_objectives=2)
+    mo.tell_many([[0.1], [0.5], [0.9]], [[0.0, 1.0], [1.0, 0.0], [0.5, 10.0]])
+    s = mo.scalarize(mo.Y_, np.array([0.5, 0.5]))
+    assert s[0] == pytest.approx(s[1])
+    Z = mo._normalised()
+    np.testing.assert_allclose(Z[:2], [[0.0, 1.0], [1.0, 0.0]])
+    assert Z[2, 1] == pytest.approx(10.0)
+
+
+def test_resume_keeps_the_weight_sequence(tmp_path):
+    f = ZDT1(3)
+    ref = ParEGO(f.bounds, n_objectives=2, seed=6, n_initial=4, n_polish=1, n_candidates=64)
+    opt = ParEGO(f.bounds, n_objectives=2, seed=6, n_initial=4, n_polish=1, n_candidates=64)
+    for o in (ref, opt):
+        o.minimize(f, 6)
+    opt.save(tmp_path / "w.npz")
+    loaded = ParEGO.load(tmp_path / "w.npz")
+    assert loaded.weights == "sobol" and loaded.n_weights_ == ref.n_weights_ == 2
+    ref.minimize(f, 2)
+    loaded.minimize(f, 2)
+    np.testing.assert_array_equal(loaded.X_, ref.X_)
+    np.testing.assert_array_equal(loaded.weight_, ref.weight_)
