@@ -18,10 +18,15 @@ directions cap the hypervolume an interior front can reach (on DTLZ2 with 11
 directions, 0.384 of the front's 0.425 at reference [1.1, 1.1], even with
 every point on the front).
 
-Normalisation: by the front's nadir, not the range of every observation,
-so dominated points far away (ZDT's objective 2 reaches 10 where the front
-spans [0, 1]) do not squeeze the front into a corner of the normalised
-space, where most weights would aim at one end of it.
+Normalisation (``normalize=``): ``"front"`` (default) by the front's nadir,
+not the range of every observation, so dominated points far away (ZDT's
+objective 2 reaches 10 where the front spans [0, 1]) do not squeeze the
+front into a corner of the normalised space, where most weights would aim
+at one end of it; ``"range"`` by the observed range of each objective, as
+Knowles (2006). ``weights="lattice", normalize="range"`` is Knowles's
+ParEGO (the lattice alone, or uniform weights with the range, do worse than
+either pair: see the measurements under :func:`simplex_sobol` and in the
+README's benchmark).
 
 Two models:
 
@@ -49,12 +54,14 @@ from .optimize import sobol
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
 
-__all__ = ["MODELS", "WEIGHTS", "ParEGO", "simplex_lattice", "simplex_sobol"]
+__all__ = ["MODELS", "NORMALIZATIONS", "WEIGHTS", "ParEGO", "simplex_lattice", "simplex_sobol"]
 
 #: Names accepted by ``ParEGO(model=...)``.
 MODELS = ("objectives", "scalarized")
 #: Names accepted by ``ParEGO(weights=...)``.
 WEIGHTS = ("sobol", "lattice")
+#: Names accepted by ``ParEGO(normalize=...)``.
+NORMALIZATIONS = ("front", "range")
 #: Quasi-Monte-Carlo samples of the objectives' posterior per proposal.
 N_SAMPLES = 64
 #: Sobol weights within this of a face of the simplex are moved onto it (see :func:`simplex_sobol`).
@@ -135,6 +142,8 @@ class ParEGO(BaseOptimizer):
             (one GP on the scalarised values, Knowles 2006).
         weights: ``"sobol"`` (successive scrambled-Sobol points on the
             simplex) or ``"lattice"`` (random lattice vectors, Knowles 2006).
+        normalize: ``"front"`` (ideal point to the observed front's nadir)
+            or ``"range"`` (each objective's observed range, Knowles 2006).
         n_initial, kappa, n_candidates, n_polish, gp_restarts, seed: As in
             :class:`~hexlib.bo.optimizer.BayesOpt`.
 
@@ -144,6 +153,8 @@ class ParEGO(BaseOptimizer):
         weight_: Weight vector of the last model-based ask (k,), or None.
         n_weights_: Number of weight vectors drawn so far.
     """
+
+    _legacy_params = {"weights": "lattice", "normalize": "range"}  # saves from before the options ran Knowles's
 
     def __init__(
         self,
@@ -160,13 +171,17 @@ class ParEGO(BaseOptimizer):
         seed=None,
         model: str = "objectives",
         weights: str = "sobol",
+        normalize: str = "front",
     ) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}; got {model!r}")
         if weights not in WEIGHTS:
             raise ValueError(f"weights must be one of {WEIGHTS}; got {weights!r}")
+        if normalize not in NORMALIZATIONS:
+            raise ValueError(f"normalize must be one of {NORMALIZATIONS}; got {normalize!r}")
         self.model = model
         self.weights = weights
+        self.normalize = normalize
         self.n_objectives = check_positive_int(n_objectives, "n_objectives", 2)
         self.n_divisions = None if n_divisions is None else check_positive_int(n_divisions, "n_divisions", 1)
         self.rho = check_float(rho, "rho", 0.0)
@@ -246,12 +261,15 @@ class ParEGO(BaseOptimizer):
     def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Normalisation (lo, hi) (k,) each: the ideal point and the nadir of the observed front.
 
-        An objective on which the front has no spread yet (a single
-        non-dominated point) keeps the range of all observations.
+        With ``normalize="front"``; an objective on which the front has no
+        spread yet (a single non-dominated point) keeps the range of all
+        observations, which ``normalize="range"`` uses throughout.
         """
         ok = ~self.failed_
         ref = self.Y_[ok] if ok.any() else np.zeros((1, self.n_objectives))
         lo, hi = ref.min(axis=0), ref.max(axis=0)
+        if self.normalize == "range":
+            return lo, hi
         nadir = ref[pareto_front(ref)].max(axis=0)
         return lo, np.where(nadir - lo > 0, nadir, hi)
 
@@ -259,7 +277,7 @@ class ParEGO(BaseOptimizer):
         return None if self.weight_ is None else self.weight_.tolist()
 
     def scalarize(self, Y: np.ndarray, weight: np.ndarray) -> np.ndarray:
-        """Augmented Chebyshev values (n,) of Y (n x k), normalised by the ideal and the front's nadir."""
+        """Augmented Chebyshev values (n,) of Y (n x k), normalised as ``normalize`` says."""
         lo, hi = self._bounds()
         span = np.where(hi - lo > 0, hi - lo, 1.0)
         Z = (np.asarray(Y, dtype=float) - lo) / span
@@ -276,7 +294,7 @@ class ParEGO(BaseOptimizer):
         return out
 
     def _normalised(self) -> np.ndarray:
-        """Objectives normalised by the ideal point and the front's nadir (n x k); failures at the worst."""
+        """Objectives normalised as ``normalize`` says (n x k); failures at the worst observed."""
         ok = ~self.failed_
         lo, hi = self._bounds()
         worst = self.Y_[ok].max(axis=0) if ok.any() else hi
@@ -321,10 +339,8 @@ class ParEGO(BaseOptimizer):
 
     def _set_extra_state(self, meta, arrays) -> None:
         self.weight_ = arrays["weight"].copy() if "weight" in arrays else None
-        if "n_weights" in meta:
+        if "n_weights" in meta:  # else a save from before the sequence: lattice weights (_legacy_params)
             self.n_weights_, self._weight_seed = int(meta["n_weights"]), int(meta["weight_seed"])
-        else:  # a save from before the weight sequence: its run drew lattice weights
-            self.weights, self.n_weights_, self._weight_seed = "lattice", 0, 0
         for j, (gp, gm) in enumerate(zip(self.gps_, meta.get("gps", []))):
             gp.n_fits_, gp.jitter_, gp.kernel_ = int(gm["n_fits"]), float(gm["jitter"]), str(gm["kernel"])
             gp.theta_ = arrays[f"gp{j}_theta"].copy() if f"gp{j}_theta" in arrays else None

@@ -30,9 +30,11 @@ def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
         return {"X": x, **row}
 
     # The authors' optimiser (moo.py, discovery.py): opto.PAREGO, Knowles's ParEGO with EI on one GP of the
-    # scalarised objective — also ~8x cheaper per iteration than the per-objective model.
+    # scalarised objective (also ~8x cheaper per iteration than the per-objective model), his lattice of
+    # weights and his normalisation by the observed ranges — not hexlib's defaults (Sobol weights, the
+    # front's nadir), which do better on interior fronts (see hexlib.bo.parego).
     make = lambda: ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"],  # noqa: E731
-                          seed=seed, model=PAREGO_MODEL)
+                          seed=seed, model=PAREGO_MODEL, weights="lattice", normalize="range")
     return resumable_loop(make, step, config["iters"], checkpoint)[0]
 
 

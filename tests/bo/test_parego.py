@@ -222,3 +222,31 @@ def test_resume_keeps_the_weight_sequence(tmp_path):
     loaded.minimize(f, 2)
     np.testing.assert_array_equal(loaded.X_, ref.X_)
     np.testing.assert_array_equal(loaded.weight_, ref.weight_)
+
+
+def test_range_normalisation_is_knowles_and_a_bad_choice_names_the_options():
+    mo = ParEGO([[0, 1]], n_objectives=2, weights="lattice", normalize="range")
+    mo.tell_many([[0.1], [0.5], [0.9]], [[0.0, 1.0], [1.0, 0.0], [0.5, 10.0]])
+    np.testing.assert_allclose(mo._normalised(), [[0.0, 0.1], [1.0, 0.0], [0.5, 1.0]])
+    with pytest.raises(ValueError, match=r"normalize must be one of \('front', 'range'\); got 'x'"):
+        ParEGO([[0, 1]], normalize="x")
+    with pytest.raises(ValueError, match=r"weights must be one of \('sobol', 'lattice'\); got 'x'"):
+        ParEGO([[0, 1]], weights="x")
+
+
+def test_saves_from_before_the_options_resume_as_knowles_parego(tmp_path):
+    import json
+
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=1, n_initial=4, n_polish=1, n_candidates=64)
+    mo.minimize(f, 5)
+    mo.save(tmp_path / "new.npz")
+    data = dict(np.load(tmp_path / "new.npz"))
+    meta = json.loads(str(data["meta"]))
+    for name in ("weights", "normalize"):
+        del meta["params"][name]
+    data["meta"] = np.array(json.dumps(meta))
+    np.savez(tmp_path / "old.npz", **data)
+    old = ParEGO.load(tmp_path / "old.npz")
+    assert (old.weights, old.normalize) == ("lattice", "range")
+    assert (ParEGO.load(tmp_path / "new.npz").weights, ParEGO.load(tmp_path / "new.npz").normalize) == ("sobol", "front")
