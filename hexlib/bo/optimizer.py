@@ -114,6 +114,8 @@ class BaseOptimizer:
 
     _n_objectives = 1  # length of one observation
     _context_bounds: np.ndarray | None = None
+    #: Constructor arguments a save made before they existed implies (so it resumes as it ran).
+    _legacy_params: dict[str, Any] = {}
 
     # --------------------------------------------------------------- config
     def _init_common(self, bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
@@ -151,7 +153,7 @@ class BaseOptimizer:
     # ---------------------------------------------------------------- state
     def _reset(self) -> None:
         self.rng_ = as_generator(self.seed)
-        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts)
+        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts, kernel=getattr(self, "kernel", "matern52"))
         self.design_ = sobol(self.n_initial, self.dim, self.rng_)
         self.n_design_asked_ = 0
         self.n_asks_ = 0
@@ -533,7 +535,7 @@ class BaseOptimizer:
             raise ValueError(f"{name}: unsupported format {meta.get('format')!r} v{meta.get('version')!r}")
         if meta["class"] != cls.__name__:
             raise ValueError(f"{name} holds a {meta['class']}, not a {cls.__name__}")
-        params = dict(meta["params"])
+        params = {**cls._legacy_params, **meta["params"]}
         params["bounds"] = arrays["bounds"]
         if "context_bounds" in cls._param_names():
             params["context_bounds"] = arrays["context_bounds"]

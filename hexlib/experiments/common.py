@@ -43,7 +43,8 @@ from hexlib import progress, timing
 from hexlib.budget import Budget
 from hexlib.profiles import Profile, notebook_profile
 from hexlib.robot.scene import DATA_DIR
-from hexlib.storage import ResultFileError, code_fingerprint, load_json, load_npz, provenance, save_json, save_npz
+from hexlib.storage import (ResultFileError, code_fingerprint, json_default, load_json, load_npz, provenance, save_bytes,
+                            save_json, save_npz)
 
 REPO_DIR = DATA_DIR.parent
 BUILD_DIR = REPO_DIR / "build"
@@ -131,6 +132,11 @@ def _die_with_parent(poll_s: float = 0.5) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="hexlib-die-with-parent", daemon=True).start()
+
+
+#: The contextual experiments' GP kernel (04, 05, 06): the authors' GPy Matern-5/2 ARD GP (REPRODUCTION.md,
+#: "The original setup"), not ContextualBO's default, which chooses the kernel by evidence.
+CBO_KERNEL = "matern52"
 
 
 def output_root(budget: Budget, root: "str | Path | None" = None) -> Path:
@@ -425,13 +431,9 @@ def write_summary(name: str, doc: dict, budget: Budget, seed: int, tasks: list[T
 def save_json_if_changed(path: Path, doc: dict) -> Path:
     """Write ``doc`` to ``path`` unless the file already holds exactly that document."""
     with contextlib.suppress(ResultFileError):
-        if load_json(path) == json.loads(json.dumps(doc, default=_plain)):
+        if load_json(path) == json.loads(json.dumps(doc, default=json_default)):
             return Path(path)
     return save_json(path, doc)
-
-
-def _plain(value):
-    return value.item() if isinstance(value, np.generic) else value.tolist()
 
 
 def save_figure(fig, name: str, what: str, budget: "Budget | str | None" = None,
@@ -451,7 +453,7 @@ def save_figure(fig, name: str, what: str, budget: "Budget | str | None" = None,
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
     if not (path.exists() and path.read_bytes() == buf.getvalue()):
-        path.write_bytes(buf.getvalue())
+        save_bytes(path, buf.getvalue())
     return path
 
 

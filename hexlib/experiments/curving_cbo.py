@@ -27,7 +27,7 @@ from scipy.stats import qmc
 
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, resumable_loop, run_tasks, task_profile, write_summary
+from hexlib.experiments.common import CBO_KERNEL, Claim, resumable_loop, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES
 from hexlib.profiles import Profile, notebook_profile
@@ -96,7 +96,7 @@ def _curve_task(config: dict, seed: int, checkpoint=None) -> dict:
         return {"X": x, "C": c, **{f: getattr(t, f) for f in FIELDS}, "distance_m": d}
 
     make = lambda: ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), n_initial=config["n_initial"],  # noqa: E731
-                                seed=seed)
+                                seed=seed, kernel=CBO_KERNEL)
     out, cbo = resumable_loop(make, step, config["iters"], checkpoint)
     rec_X = np.array([cbo.recommend(c) for c in tg])
     rec = [evaluate(GAIT, x, duration=DURATION_S, profile=prof) for x in rec_X]

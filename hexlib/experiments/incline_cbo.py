@@ -22,7 +22,7 @@ import numpy as np
 
 from hexlib.bo import BayesOpt, ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, resumable_loop, run_tasks, task_profile, write_summary
+from hexlib.experiments.common import CBO_KERNEL, Claim, resumable_loop, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S, walking_speed
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.profiles import Profile, notebook_profile
@@ -66,7 +66,8 @@ def _contextual_step(angle_of, profile: Profile):
 
 
 def _train_task(config: dict, seed: int, checkpoint=None) -> dict:
-    make = lambda: ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)  # noqa: E731
+    make = lambda: ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed,  # noqa: E731
+                                kernel=CBO_KERNEL)
     prof = task_profile(config)
     rows, cbo = resumable_loop(make, _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)], prof),
                                config["iters"], checkpoint)
@@ -77,7 +78,7 @@ def _train_task(config: dict, seed: int, checkpoint=None) -> dict:
 
 def _transfer_task(config: dict, seed: int, checkpoint=None) -> dict:
     def make():
-        cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed)
+        cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed, kernel=CBO_KERNEL)
         cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
         return cbo
     rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"], task_profile(config)), config["iters"],

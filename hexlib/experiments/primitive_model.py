@@ -21,7 +21,7 @@ import numpy as np
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import curving_cbo
-from hexlib.experiments.common import Claim, count, run_tasks, task_profile, write_summary
+from hexlib.experiments.common import CBO_KERNEL, Claim, count, run_tasks, task_profile, write_summary
 from hexlib.experiments.objectives import DURATION_S
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.primitives import OUTPUTS, LocomotionPrimitives
@@ -60,7 +60,7 @@ def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
 def _compare_task(config: dict, seed: int, checkpoint=None) -> dict:
     X, C, d, Y = (np.array(config[k]) for k in ("X", "C", "distance", "Y"))
     targets = np.array(config["targets"])
-    cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed)
+    cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed, kernel=CBO_KERNEL)
     cbo.tell_many(X, C, d)
     theta_cbo = np.array([cbo.recommend(t) for t in targets])
     model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed).fit(X, Y)

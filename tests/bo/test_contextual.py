@@ -1,5 +1,7 @@
 """Contextual BO: moving optimum, incumbent at the context, warm start, resume, bad input."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -9,8 +11,8 @@ from hexlib.bo.testfunctions import MovingOptimum
 F = MovingOptimum()
 
 
-def _train(seed, n=40):
-    cbo = ContextualBO(F.bounds, F.context_bounds, seed=seed)
+def _train(seed, n=40, **kw):
+    cbo = ContextualBO(F.bounds, F.context_bounds, seed=seed, **kw)
     rng = np.random.default_rng(100 + seed)
     for _ in range(n):
         c = rng.random(1)
@@ -112,3 +114,29 @@ def test_bad_input():
         cbo.recommend([1.2])
     with pytest.raises(ValueError, match="same length"):
         cbo.tell_many([[0.5, 0.5]], [[0.0], [0.1]], [1.0])
+
+
+def test_kernel_chosen_by_evidence_interpolates_a_smooth_response_across_contexts():
+    """Matern-5/2 misplaces the optimum at unseen contexts of a smooth response; the evidence picks RBF."""
+    width = np.ptp(F.bounds, axis=1)
+    errs = {}
+    for kernel in ("auto", "matern52"):
+        errs[kernel] = []
+        for seed in (0, 1):
+            cbo = _train(seed, kernel=kernel)
+            assert cbo.gp_.kernel_ == ("rbf" if kernel == "auto" else "matern52")
+            errs[kernel] += [np.linalg.norm((cbo.recommend([c]) - F.optimum(c)) / width) for c in (0.25, 0.5, 0.75)]
+    assert ContextualBO(F.bounds, F.context_bounds).kernel == "auto"
+    assert np.mean(errs["auto"]) < 0.85 * np.mean(errs["matern52"]), errs
+
+
+def test_saves_from_before_the_kernel_option_resume_with_matern(tmp_path):
+    cbo = _train(1, n=12)
+    cbo.save(tmp_path / "c.npz")
+    data = dict(np.load(tmp_path / "c.npz"))
+    meta = json.loads(str(data["meta"]))
+    del meta["params"]["kernel"]
+    data["meta"] = np.array(json.dumps(meta))
+    np.savez(tmp_path / "old.npz", **data)
+    assert ContextualBO.load(tmp_path / "old.npz").kernel == "matern52"
+    assert ContextualBO.load(tmp_path / "c.npz").kernel == "auto"
