@@ -18,7 +18,7 @@ class Budget:
     """Sizes of every experiment under one name.
 
     Attributes:
-        name: "paper" or "smoke".
+        name: "paper" or "smoke" (or notebook 08's "ablation" and "ablation-smoke").
         video_seconds: length of rendered gait videos (s).
         video_fps: frame rate of rendered videos.
         landscape_points: 00 — trials per sweep of the speed landscapes (over ω, then over X).
@@ -97,9 +97,10 @@ ABLATION = dataclasses.replace(
     incline_angles_deg=(0.0, 5.0, 10.0, 12.0, 15.0, 20.0, 25.0), incline_bo_angles_deg=(0.0, 12.0, 20.0, 25.0))
 
 
-#: ... and at the smoke budget, the smallest numbers that run every code path.
+#: ... and at the smoke budget, the smallest numbers that run every code path, under a name of their own so
+#: that their results (``build/ablation-smoke/``) never replace the smoke curriculum's (``build/smoke/``).
 ABLATION_SMOKE = dataclasses.replace(
-    BUDGETS["smoke"], walk_reps=1, walk_iters=6, parego_iters=6, free_iters=8, incline_reps=1, incline_train_iters=8,
+    BUDGETS["smoke"], name="ablation-smoke", walk_reps=1, walk_iters=6, parego_iters=6, free_iters=8, incline_reps=1, incline_train_iters=8,
     incline_transfer_iters=4, incline_angles_deg=(0.0, 12.0, 20.0), incline_bo_angles_deg=(12.0,), landscape_points=4)
 
 

@@ -1,6 +1,6 @@
 import pytest
 
-from hexlib.budget import BUDGETS, resolve_budget
+from hexlib.budget import BUDGETS, ablation_budget, resolve_budget
 
 
 def test_parameter_wins_over_environment(monkeypatch):
@@ -35,3 +35,11 @@ def test_the_ablation_compares_the_recommendation_with_bo_between_the_training_i
     both = set(ABLATION.incline_angles_deg) & set(ABLATION.incline_bo_angles_deg)
     assert any(min(TRAIN_ANGLES_DEG) <= a <= max(TRAIN_ANGLES_DEG) for a in both)
     assert any(not min(TRAIN_ANGLES_DEG) <= a <= max(TRAIN_ANGLES_DEG) for a in both)
+
+
+def test_the_ablation_budgets_keep_their_results_apart_from_the_curriculum():
+    from hexlib.experiments.common import output_root
+
+    for name in ("paper", "smoke"):
+        assert ablation_budget(name).name != name
+        assert output_root(ablation_budget(name)) != output_root(resolve_budget(name))
