@@ -53,9 +53,19 @@ def grouped(desc: str):
     shows it. A bar opened while a stage is open is a bar of its own. The shared bar is cleared when
     the block ends.
 
+    A block inside another adds its label to the outer one's, on the same bar.
+
     Args:
         desc: the label shown before each stage's own.
     """
+    outer = _GROUP.get()
+    if outer is not None:
+        prefix, outer.desc = outer.desc, f"{outer.desc} · {desc}"
+        try:
+            yield outer.bar
+        finally:
+            outer.desc = prefix
+        return
     group = _Group(bar(total=None, desc=desc, leave=False), desc)
     token = _GROUP.set(group)
     try:

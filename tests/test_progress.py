@@ -98,3 +98,15 @@ def test_a_bar_opened_during_a_stage_is_its_own_and_the_group_reports_each_stage
                 inner.update(2)
             stage.update(5)
         assert shared.n == 5
+
+
+def test_a_group_inside_a_group_labels_the_same_bar(monkeypatch, capsys):
+    monkeypatch.delenv(progress.ENV, raising=False)
+    with progress.grouped("08") as shared:
+        with progress.grouped("robot") as inner:
+            assert inner is shared
+            with progress.bar(total=1, desc="walk") as b:
+                b.update(1)
+        with progress.bar(total=1, desc="fronts") as b:
+            b.update(1)
+    assert [line.split(":")[0] for line in capsys.readouterr().out.splitlines()] == ["08 · robot · walk", "08 · fronts"]

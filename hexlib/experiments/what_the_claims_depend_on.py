@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import matplotlib.pyplot as plt
 import numpy as np
 
+from hexlib import progress
 from hexlib.budget import Budget, ablation_budget
 from hexlib.experiments import bo_walk, free_gait, incline_cbo, parego_fronts, robot_and_cpg
 from hexlib.experiments.common import Claim, output_root, save_json_if_changed
@@ -105,15 +106,17 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     b = ablation_budget(budget)
     start = time.perf_counter()
     out = {}
-    for name, prof in (variants or VARIANTS).items():
-        walk = bo_walk.run(b, seed, n_jobs, root, profile=prof)
-        fronts = parego_fronts.run(b, seed, n_jobs, root, profile=prof)
-        free = free_gait.run(b, seed, n_jobs, root, profile=prof)
-        incline = incline_cbo.run(b, seed, n_jobs, root, profile=prof)
-        claims = {c.number: c for c in bo_walk.claims(walk) + parego_fronts.claims(fronts) + free_gait.claims(free)
-                  + incline_cbo.claims(incline)}
-        out[name] = VariantResult(name, robot_and_cpg.landscapes(b, profiles=(prof,), root=root, n_jobs=n_jobs),
-                                  claims, _values(walk, fronts, free, incline))
+    with progress.grouped(NAME[:2]):  # 8 variants x 11 experiment runs: one bar (see progress.grouped)
+        for name, prof in (variants or VARIANTS).items():
+            with progress.grouped(name):
+                walk = bo_walk.run(b, seed, n_jobs, root, profile=prof)
+                fronts = parego_fronts.run(b, seed, n_jobs, root, profile=prof)
+                free = free_gait.run(b, seed, n_jobs, root, profile=prof)
+                incline = incline_cbo.run(b, seed, n_jobs, root, profile=prof)
+                landscapes = robot_and_cpg.landscapes(b, profiles=(prof,), root=root, n_jobs=n_jobs)
+            claims = {c.number: c for c in bo_walk.claims(walk) + parego_fronts.claims(fronts)
+                      + free_gait.claims(free) + incline_cbo.claims(incline)}
+            out[name] = VariantResult(name, landscapes, claims, _values(walk, fronts, free, incline))
     result = AblationResult(out, b.name, seed, time.perf_counter() - start)
     save_json_if_changed(output_root(b, root) / "results" / NAME / "summary.json", summary(result))
     return result
