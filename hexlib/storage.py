@@ -47,6 +47,11 @@ def _atomic_write(path: Path, write, durable: bool = True) -> Path:
     return path
 
 
+def save_bytes(path: "str | Path", data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (see ``_atomic_write``), e.g. a rendered figure."""
+    return _atomic_write(path, lambda f: f.write(data))
+
+
 def save_npz(path: "str | Path", meta: dict, durable: bool = True, **arrays) -> Path:
     """Write ``arrays`` and the JSON-able ``meta`` to ``path`` atomically (see ``_atomic_write``)."""
     for key, value in arrays.items():
@@ -84,7 +89,7 @@ def load_npz(path: "str | Path") -> tuple[dict, dict[str, np.ndarray]]:
 
 def save_json(path: "str | Path", doc: dict) -> Path:
     """Write ``doc`` as indented JSON, atomically."""
-    text = json.dumps(doc, indent=2, sort_keys=False, default=_json_default) + "\n"
+    text = json.dumps(doc, indent=2, sort_keys=False, default=json_default) + "\n"
     return _atomic_write(path, lambda f: f.write(text.encode()))
 
 
@@ -99,7 +104,8 @@ def load_json(path: "str | Path") -> dict:
         raise ResultFileError(f"file {path} is not valid JSON ({err})") from None
 
 
-def _json_default(value):
+def json_default(value):
+    """``json.dumps``'s ``default`` for numpy scalars and arrays (as Python numbers and lists)."""
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, np.ndarray):

@@ -101,3 +101,11 @@ def test_only_changed_code_makes_a_commit_dirty(tmp_path):
         (tmp_path / code).write_text("changed\n")
         assert git_commit(tmp_path) == clean + "-dirty", code
         git("checkout", "--", code)
+
+
+def test_save_bytes_replaces_a_file_whole_and_leaves_no_temporary(tmp_path):
+    from hexlib.storage import save_bytes
+
+    path = save_bytes(tmp_path / "fig.png", b"old")
+    save_bytes(path, b"new image")
+    assert path.read_bytes() == b"new image" and [p.name for p in tmp_path.iterdir()] == ["fig.png"]
