@@ -17,6 +17,8 @@ paper-like layout of ``hexlib/robot/mazes/paper.json`` and on seeded generated m
 from __future__ import annotations
 
 import functools
+import hashlib
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,7 +39,7 @@ from hexlib.profiles import Profile, notebook_profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import DEFAULT_MAZE, Scene, build_model, load_maze
 from hexlib.sim import initial_state, trial_controls
-from hexlib.storage import save_json
+from hexlib.storage import ResultFileError, json_default, load_json, save_json
 
 NAME = "07_maze"
 GAIT = "tripod"
@@ -238,6 +240,28 @@ class MazeResult:
         return np.array([float(self.mazes[m][f"{mode}_final_distance_m"]) for m in self.mazes if m != "paper"])
 
 
+def generated_layouts(maze_dir: Path, n: int, seed: int) -> dict[str, Path]:
+    """``gen00`` ... → the files of the ``n`` layouts generated for ``seed``, (re)written unless they hold them whole."""
+    layouts = {}
+    for k in range(n):
+        path, layout = Path(maze_dir) / f"gen{k:02d}.json", generate_layout(seed * 1000 + k)
+        try:
+            current = load_json(path) == json.loads(json.dumps(layout, default=json_default))
+        except ResultFileError:  # missing or corrupt
+            current = False
+        if not current:
+            save_json(path, layout)
+        layouts[f"gen{k:02d}"] = path
+    return layouts
+
+
+def maze_task_config(path: "str | Path", candidates: int) -> dict:
+    """A maze task's config: its layout's path (relative to the repository) and digest, so an edited layout
+    (``paper.json``, or a generated one) is a new task, and the planner's candidates per step."""
+    return {"layout": portable(path), "layout_sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest(),
+            "candidates": candidates}
+
+
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
         profile: "Profile | str | None" = None) -> MazeResult:
     """Run (or resume) experiment 7 — fitting the primitive model on notebook 05's data — and write its summary.
@@ -250,14 +274,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     start = time.perf_counter()
     model = primitive_model.pooled_model(b, seed, root, profile=prof)
     lib = library(model, b.n_shooting, seed)
-    layouts = {"paper": DEFAULT_MAZE}
-    maze_dir = results_dir(NAME, b, root, prof) / "mazes"
-    for k in range(b.n_mazes):
-        path = maze_dir / f"gen{k:02d}.json"
-        if not path.exists() or load_maze(path)["description"] != generate_layout(seed * 1000 + k)["description"]:
-            save_json(path, generate_layout(seed * 1000 + k))
-        layouts[f"gen{k:02d}"] = path
-    tasks = {name: {"layout": portable(path), "candidates": b.plan_candidates} for name, path in layouts.items()}
+    layouts = {"paper": DEFAULT_MAZE, **generated_layouts(results_dir(NAME, b, root, prof) / "mazes", b.n_mazes, seed)}
+    tasks = {name: maze_task_config(path, b.plan_candidates) for name, path in layouts.items()}
     out = run_tasks(NAME, tasks, functools.partial(_maze_task, lib=lib), b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root,
                     profile=prof)
     result = MazeResult({k: {**v, "layout": str(layouts[k])} for k, v in out.items()}, len(lib.params), b.name, seed,

@@ -46,3 +46,15 @@ def test_a_replay_can_stop_after_the_first_primitives():
 def test_an_empty_plan_walks_nothing_and_still_shows_the_robot():
     w = maze.walk(Scene("maze"), lambda k, pose: None, render_fps=10, size=(60, 80))
     assert len(w.params) == 0 and w.poses.shape == (1, 3) and w.frames.shape == (1, 60, 80, 3)
+
+
+def test_a_generated_layout_edited_on_disk_is_rewritten_and_its_digest_keys_the_task(tmp_path):
+    first = maze.generated_layouts(tmp_path, 2, seed=0)
+    before = maze.maze_task_config(first["gen01"], 100)
+    text = first["gen01"].read_text()
+    first["gen01"].write_text(text.replace("0.", "0.0", 1))  # another layout under the same name
+    assert maze.maze_task_config(first["gen01"], 100) != before
+    again = maze.generated_layouts(tmp_path, 2, seed=0)
+    assert again["gen01"].read_text() == text and maze.maze_task_config(again["gen01"], 100) == before
+    first["gen00"].write_text("{")  # corrupt
+    assert maze.generated_layouts(tmp_path, 2, seed=0)["gen00"].read_text().startswith("{\n")
