@@ -34,7 +34,7 @@ def bar(iterable=None, **kwargs) -> tqdm:
     ``set_postfix_str``, ``close``, iteration, ``with``).
     """
     group = _GROUP.get()
-    if group is not None and group.stage is None:
+    if group is not None and group.stage is None and not kwargs.get("disable"):
         return _Stage(group, iterable, **kwargs)
     path = os.environ.get(ENV)
     return _Reporting(iterable, report_to=path, **kwargs) if path else tqdm(iterable, **kwargs)
@@ -44,8 +44,8 @@ def bar(iterable=None, **kwargs) -> tqdm:
 def grouped(desc: str):
     """Show every bar opened in the block as a stage of one bar, and each finished stage as a line of text.
 
-    A cell that runs many experiments one after another (notebook 08 runs 40) would otherwise open a
-    widget bar per experiment: eleven widget models each, plus their updates. That floods the kernel's
+    A cell that runs many experiments one after another (notebook 08 runs 40, which open 88 bars) would
+    otherwise open a widget bar per bar: eleven widget models each, plus their updates. That floods the kernel's
     output channel, and a client that reads it only after the cell, as nbval does, loses messages past
     ZeroMQ's high-water mark, the cell's final "idle" among them (nbval then fails the cell with "Timeout
     of 5 seconds exceeded waiting for output"). Inside the block, :func:`bar` resets the one bar to the
@@ -86,6 +86,8 @@ class _Group:
 
     def show(self) -> None:
         """Display the shared bar unless it was displayed less than :attr:`INTERVAL` seconds ago."""
+        if self.bar.disable:  # a disabled tqdm has no clock
+            return
         now = self.bar._time()
         if now - self.bar.last_print_t >= self.INTERVAL:
             self.bar.refresh()
@@ -102,16 +104,17 @@ class _Stage:
                  leave=True, **_display):
         if total is None and iterable is not None and hasattr(iterable, "__len__"):
             total = len(iterable)
-        self._group, self.iterable, self.leave = group, iterable, leave
+        self._group, self.iterable, self.leave = group, iterable, leave is not False  # None: tqdm's "leave if first"
         self.desc = f"{group.desc} · {desc}" if desc else group.desc
         shared = group.bar
         shared.set_description_str(self.desc, refresh=False)
         shared.set_postfix_str("", refresh=False)
         shared.unit = unit
         shared.reset(total=total)  # displays the bar once
+        shared.total = total  # reset() keeps the last total when given None
         shared.initial = shared.n = shared.last_print_n = initial
-        if initial:
-            group.show()
+        if initial and not shared.disable:  # results already on disk: show them at once
+            shared.refresh()
         if isinstance(shared, _Reporting) and not shared.disable:
             shared._report(force=True)
         group.stage = self

@@ -110,3 +110,29 @@ def test_a_group_inside_a_group_labels_the_same_bar(monkeypatch, capsys):
         with progress.bar(total=1, desc="fronts") as b:
             b.update(1)
     assert [line.split(":")[0] for line in capsys.readouterr().out.splitlines()] == ["08 · robot · walk", "08 · fronts"]
+
+
+class _Disabled(progress.tqdm):
+    """tqdm as $TQDM_DISABLE=1 makes it (read when tqdm is imported)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **{**kwargs, "disable": True})
+
+
+def test_grouped_bars_work_disabled_and_without_a_total(monkeypatch, capsys):
+    monkeypatch.delenv(progress.ENV, raising=False)
+    with monkeypatch.context() as m:
+        m.setattr(progress, "tqdm", _Disabled)
+        with progress.grouped("08"):
+            with progress.bar(total=3, initial=1, desc="walk") as b:
+                b.set_postfix_str("1/3 tasks")
+                b.update(2)
+    assert capsys.readouterr().out == ""
+    with progress.grouped("08") as shared:
+        with progress.bar(total=10, desc="first") as b:
+            b.update(10)
+        assert list(progress.bar(iter(range(3)), desc="unsized")) == [0, 1, 2]
+        assert shared.total is None and shared.n == 3
+        with progress.bar(total=2, disable=True) as b:
+            assert b is not shared and b.disable
+    assert "3/10" not in capsys.readouterr().out
