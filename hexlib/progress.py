@@ -113,8 +113,8 @@ class _Stage:
         shared.reset(total=total)  # displays the bar once
         shared.total = total  # reset() keeps the last total when given None
         shared.initial = shared.n = shared.last_print_n = initial
-        if initial and not shared.disable:  # results already on disk: show them at once
-            shared.refresh()
+        if initial:  # results already on disk: shown with the next display (a cached stage just closes)
+            group.show()
         if isinstance(shared, _Reporting) and not shared.disable:
             shared._report(force=True)
         group.stage = self
