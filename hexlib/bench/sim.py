@@ -112,16 +112,16 @@ def creep(timesteps_s=(0.001, 0.0005), incline_deg: float = 25.0) -> list[dict]:
         controls, n_settle = trial_controls("tripod", params, model, 1.0, prof)
         state0 = initial_state(model, prof)[None]
         data = mujoco.MjData(model)
-        rollout.rollout(model, data, state0, controls)  # warm up
+        state, _ = rollout.rollout(model, data, state0, controls)  # also the warm-up of the timing
         seconds = _timed(lambda: rollout.rollout(model, data, state0, controls))
-        state, _ = rollout.rollout(model, data, state0, controls)
         xy = state[0, :, 1:3]  # full-physics state: time, then the free joint's position first
-        out.append({"timestep_s": dt, "travel_m": float(np.linalg.norm(xy[-1] - xy[n_settle])), "rollout_s": seconds})
+        out.append({"timestep_s": dt, "incline_deg": incline_deg, "rollout_s": seconds,
+                    "travel_m": float(np.linalg.norm(xy[-1] - xy[n_settle]))})
     return out
 
 
 def creep_report(rows: list[dict]) -> str:
-    lines = ["standing tripod (R = 0) on 25° with hexlib 0.1.0's contact, 1 s trial"]
+    lines = [f"standing tripod (R = 0) on {rows[0]['incline_deg']:g}° with hexlib 0.1.0's contact, 1 s trial"]
     lines += [f"  timestep {1e3 * r['timestep_s']:.1f} ms: chassis travels {1e3 * r['travel_m']:.2f} mm, "
               f"rollout {1e3 * r['rollout_s']:.0f} ms" for r in rows]
     return "\n".join(lines)

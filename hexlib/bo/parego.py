@@ -24,9 +24,10 @@ objective 2 reaches 10 where the front spans [0, 1]) do not squeeze the
 front into a corner of the normalised space, where most weights would aim
 at one end of it; ``"range"`` by the observed range of each objective, as
 Knowles (2006). ``weights="lattice", normalize="range"`` is Knowles's
-ParEGO (the lattice alone, or uniform weights with the range, do worse than
-either pair: see the measurements under :func:`simplex_sobol` and in the
-README's benchmark).
+ParEGO. The two defaults belong together: Sobol weights with the range
+reach hypervolume 0.717 on ZDT1 and 0.420 on ZDT2 (median of 10 seeds, 60
+evaluations, the benchmark's problems), against 0.828 and 0.522 with the
+front's nadir.
 
 Two models:
 

@@ -1,7 +1,5 @@
 """Contextual BO: moving optimum, incumbent at the context, warm start, resume, bad input."""
 
-import json
-
 import numpy as np
 import pytest
 
@@ -130,13 +128,7 @@ def test_kernel_chosen_by_evidence_interpolates_a_smooth_response_across_context
     assert np.mean(errs["auto"]) < 0.85 * np.mean(errs["matern52"]), errs
 
 
-def test_saves_from_before_the_kernel_option_resume_with_matern(tmp_path):
+def test_saves_from_before_the_kernel_option_resume_with_matern(tmp_path, save_from_before):
     cbo = _train(1, n=12)
-    cbo.save(tmp_path / "c.npz")
-    data = dict(np.load(tmp_path / "c.npz"))
-    meta = json.loads(str(data["meta"]))
-    del meta["params"]["kernel"]
-    data["meta"] = np.array(json.dumps(meta))
-    np.savez(tmp_path / "old.npz", **data)
-    assert ContextualBO.load(tmp_path / "old.npz").kernel == "matern52"
-    assert ContextualBO.load(tmp_path / "c.npz").kernel == "auto"
+    assert ContextualBO.load(save_from_before(cbo, "kernel")).kernel == "matern52"
+    assert ContextualBO.load(tmp_path / "new.npz").kernel == "auto"

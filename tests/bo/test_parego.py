@@ -234,19 +234,11 @@ def test_range_normalisation_is_knowles_and_a_bad_choice_names_the_options():
         ParEGO([[0, 1]], weights="x")
 
 
-def test_saves_from_before_the_options_resume_as_knowles_parego(tmp_path):
-    import json
-
+def test_saves_from_before_the_options_resume_as_knowles_parego(tmp_path, save_from_before):
     f = ZDT1(3)
     mo = ParEGO(f.bounds, n_objectives=2, seed=1, n_initial=4, n_polish=1, n_candidates=64)
     mo.minimize(f, 5)
-    mo.save(tmp_path / "new.npz")
-    data = dict(np.load(tmp_path / "new.npz"))
-    meta = json.loads(str(data["meta"]))
-    for name in ("weights", "normalize"):
-        del meta["params"][name]
-    data["meta"] = np.array(json.dumps(meta))
-    np.savez(tmp_path / "old.npz", **data)
-    old = ParEGO.load(tmp_path / "old.npz")
+    old = ParEGO.load(save_from_before(mo, "weights", "normalize"))
+    new = ParEGO.load(tmp_path / "new.npz")
     assert (old.weights, old.normalize) == ("lattice", "range")
-    assert (ParEGO.load(tmp_path / "new.npz").weights, ParEGO.load(tmp_path / "new.npz").normalize) == ("sobol", "front")
+    assert (new.weights, new.normalize) == ("sobol", "front")
