@@ -1,6 +1,8 @@
 """Optimiser benchmark: ``python -m hexlib.bench bo [--suite full|quick|ablation|batch|hexapod]``.
 
-``full`` (the default) and ``quick`` compare, on the same problems and seeds,
+``full`` (the default) and ``quick`` compare, on the same problems and seeds
+(10 per problem in ``full``, 30 on the noisy ones: see
+:data:`~hexlib.bench.bo_suite.NOISY_SEEDS`; 3 in ``quick``),
 
 * hexlib: :class:`hexlib.bo.BayesOpt` / :class:`~hexlib.bo.ParEGO` /
   :class:`~hexlib.bo.ContextualBO` with their defaults (on the noisy
@@ -216,6 +218,24 @@ def _wl(h, p) -> str:
     return f"{w}-{l_}" + (f" ({t} tied)" if t else "")
 
 
+def _seeds_for(p: Problem, suite: str, n_seeds: int, requested: int | None) -> list[int]:
+    """Seeds of problem p: ``--seeds`` if given, else its own number in the full suite, else the suite's."""
+    if requested is not None:
+        return list(range(requested))
+    return list(range(p.seeds if suite == "full" and p.seeds else n_seeds))
+
+
+def _seed_summary(problems: list[Problem], seeds: dict[str, list[int]]) -> str:
+    """'seeds 0-9', or 'seeds 0-9 (Branin+noise 0.5, ...: 0-29)' where problems differ."""
+    counts = [len(seeds[p.name]) for p in problems]
+    base = max(set(counts), key=counts.count)
+    other = [p.name for p in problems if len(seeds[p.name]) != base]
+    text = f"seeds 0-{base - 1}"
+    for n in sorted({len(seeds[name]) for name in other}):
+        text += f" ({', '.join(x for x in other if len(seeds[x]) == n)}: 0-{n - 1})"
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m hexlib.bench bo", description=__doc__.split("\n")[0])
     parser.add_argument("--suite", choices=("full", "quick", "ablation", "batch", "hexapod"), default="full")
@@ -240,16 +260,16 @@ def main(argv: list[str] | None = None) -> int:
     problems, n_seeds = SUITES[suite]
     if args.problems:
         problems = [problem(name.strip()) for name in args.problems.split(",")]
-    seeds = list(range(args.seeds if args.seeds is not None else n_seeds))
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
     bad = [m for m in methods if m not in TITLES]
-    if bad or not seeds:
+    if bad or (args.seeds is not None and args.seeds < 1):
         parser.error(f"--methods must be a subset of {','.join(TITLES)} (got {bad}); --seeds must be >= 1")
+    seeds = {p.name: _seeds_for(p, suite, n_seeds, args.seeds) for p in problems}
     t_start = time.perf_counter()
     status = _peer_status()
     active = [m for m in methods if status.get(m) is None]
     versions = _versions()
-    print(f"hexlib.bo benchmark, suite {suite}: {len(problems)} problems, seeds 0-{seeds[-1]}")
+    print(f"hexlib.bo benchmark, suite {suite}: {len(problems)} problems, {_seed_summary(problems, seeds)}")
     print(", ".join(f"{k} {v}" for k, v in versions.items()))
     for m in methods:
         if status.get(m) is not None:
@@ -260,7 +280,7 @@ def main(argv: list[str] | None = None) -> int:
     jobs, replayed, skipped = [], 0, 0
     for p in problems:
         for m in _methods_for(p, active):
-            for s in seeds:
+            for s in seeds[p.name]:
                 key = PeerRecord.key(m, p, s)
                 if m in PEERS and args.peers == "recorded" and key in record.scores:
                     scores.setdefault((p.name, m), {})[s] = record.scores[key]
@@ -290,18 +310,20 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _report(problems, seeds, methods, scores, secs, suite) -> bool:
+    """Print the tables and the requirement lines; ``seeds``: problem name -> its seeds."""
     def runs(name, m):
-        return {s: _score(v) for s, v in scores.get((name, m), {}).items() if s in seeds}
+        return {s: _score(v) for s, v in scores.get((name, m), {}).items() if s in seeds[name]}
 
     peers = [m for m in ("botorch", "skopt", "random") if m in methods]
     hexes = [m for m in ("hexlib", "hexlib-nei") if m in methods]
     cols = hexes + peers
     print()
-    print(f"Median [IQR] over {len(seeds)} seeds (n=k: only k runs recorded), lower is better; "
+    print(f"Median [IQR] over {_seed_summary(problems, seeds)} (n=k: only k runs recorded), lower is better; "
           f"W-L: seeds on which hexlib wins-loses against the peer")
     sections = (
         ("single", "Single objective, noise-free: best value after N evaluations"),
-        ("noisy", "Single objective, noisy: true value at the recommendation after N evaluations"),
+        ("noisy", "Single objective, noisy: true value at the recommendation after N evaluations; "
+                  "W-L of hexlib nei, the documented choice under noise"),
         ("mo", f"Multi-objective (ParEGO vs qLogNParEGO): minus hypervolume (ref [1.1, 1.1]); "
                f"median distance term of the evaluated front"),
         ("contextual", f"Contextual: mean regret of the recommendation at {8} unseen contexts"),
@@ -318,16 +340,22 @@ def _report(problems, seeds, methods, scores, secs, suite) -> bool:
         print(head)
         for p in rows:
             line = f"{p.name:<22}{p.n:>4}  "
+            ours = "hexlib-nei" if kind == "noisy" and "hexlib-nei" in cols else "hexlib"
             for m in cols:
-                line += f"{_cell(list(runs(p.name, m).values()), len(seeds)):<32}"
+                line += f"{_cell(list(runs(p.name, m).values()), len(seeds[p.name])):<32}"
             for m in peers:
-                line += f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>18}" if m != "random" else \
-                    f"{_wl(runs(p.name, 'hexlib'), runs(p.name, m)):>16}"
+                line += f"{_wl(runs(p.name, ours), runs(p.name, m)):>18}" if m != "random" else \
+                    f"{_wl(runs(p.name, ours), runs(p.name, m)):>16}"
             print(line)
+            first = [s for s in seeds[p.name] if s < SUITES[suite][1]]
+            if p.noise_sd and len(first) < len(seeds[p.name]):
+                alone = [f"{TITLES[m]} {_fmt(float(np.median(v)))}" for m in cols
+                         if (v := [x for s, x in runs(p.name, m).items() if s in first])]
+                print(f"{'':<26}median of seeds 0-{first[-1]} alone: " + ", ".join(alone))
             if p.kind == "mo":
                 dist = []
                 for m in cols:
-                    d = [v[1] for s, v in scores.get((p.name, m), {}).items() if s in seeds]
+                    d = [v[1] for s, v in scores.get((p.name, m), {}).items() if s in seeds[p.name]]
                     dist.append(f"{TITLES[m]} {np.nanmedian(d):.3g}" if d and np.any(np.isfinite(d)) else None)
                 if any(dist):
                     print(f"{'':<26}distance term: " + ", ".join(x for x in dist if x))
@@ -404,8 +432,13 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
             line(f"{p.name}: recommend() at least as good as BoTorch's posterior-mean recommendation", None)
             continue
         hm, bm = np.median(list(h.values())), np.median(list(b.values()))
+        first = [s for s in seeds[p.name] if s < SUITES[suite][1]]
+        also = ""
+        if len(first) < len(seeds[p.name]) and all(s in h and s in b for s in first):
+            also = (f" (seeds 0-{first[-1]} alone: {_fmt(float(np.median([h[s] for s in first])))} "
+                    f"against {_fmt(float(np.median([b[s] for s in first])))})")
         line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
-             f"{_fmt(bm)}", bool(hm <= bm))
+             f"{_fmt(bm)} over {len(h)} seeds{also}", bool(hm <= bm))
     n = TIMING_N[-1]
     h, b = secs.get((n, "hexlib")), secs.get((n, "botorch"))
     if h and b:

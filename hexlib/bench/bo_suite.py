@@ -44,10 +44,15 @@ from hexlib.bo.testfunctions import (
     StyblinskiTang,
 )
 
-__all__ = ["PEER_RESULTS", "Problem", "SUITES", "PeerRecord"]
+__all__ = ["NOISY_SEEDS", "PEER_RESULTS", "Problem", "SUITES", "PeerRecord"]
 
 PEER_RESULTS = Path(__file__).with_name("bo_peer_results.json")
 N_TEST_CONTEXTS = 8
+#: Seeds of the noisy problems in the full suite. Over 30 seeds of hexlib's noisy EI on
+#: Branin + N(0, 0.5^2), the medians of the three blocks of 10 seeds were 0.4517, 0.4171
+#: and 0.4188: a spread of 0.035, more than the 0.005-0.03 between hexlib and BoTorch
+#: that the noise requirement is about.
+NOISY_SEEDS = 30
 
 
 @dataclass(frozen=True)
@@ -61,6 +66,10 @@ class Problem:
         n: Evaluations per run, the initial design included.
         noise_sd: Standard deviation of the observation noise (0: none).
         headline: Part of the issue's table (a row whose result is required).
+        seeds: Seeds the ``full`` suite runs it with (0: the suite's number).
+            The noisy problems take :data:`NOISY_SEEDS`: under noise the
+            median of 10 seeds moves by more than the differences the
+            requirements test (see there).
     """
 
     name: str
@@ -69,6 +78,7 @@ class Problem:
     n: int
     noise_sd: float = 0.0
     headline: bool = True
+    seeds: int = 0
 
     def function(self, seed: int):
         """The function a run with ``seed`` sees (noisy ones draw their noise from the seed)."""
@@ -119,8 +129,8 @@ _FULL = [
     Problem("Branin", "single", Branin, 40),
     Problem("Hartmann-6", "single", Hartmann6, 80),
     Problem("Shekel-10", "single", lambda: Shekel(10), 50),
-    Problem("Branin+noise 0.5", "single", Branin, 40, noise_sd=0.5),
-    Problem("Hartmann-6+noise 0.1", "single", Hartmann6, 60, noise_sd=0.1),
+    Problem("Branin+noise 0.5", "single", Branin, 40, noise_sd=0.5, seeds=NOISY_SEEDS),
+    Problem("Hartmann-6+noise 0.1", "single", Hartmann6, 60, noise_sd=0.1, seeds=NOISY_SEEDS),
     Problem("ZDT1-3", "mo", lambda: ZDT1(3), 60),
     Problem("ZDT2-3", "mo", lambda: ZDT2(3), 60),
     Problem("DTLZ2-4", "mo", lambda: DTLZ2(4), 60),

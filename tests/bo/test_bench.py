@@ -17,3 +17,15 @@ def test_bench_runs_and_reports_missing_peers(monkeypatch, capsys):
     assert set(rows) == {"Levy-4", "ZDT1-3", "MovingOptimum"}
     assert "1-0" in rows["Levy-4"]  # hexlib beats random search on Levy-4 with seed 0
     assert "within the IQR of the better peer: MISSING" in out  # no peer ran: said, not hidden
+
+
+def test_noisy_problems_run_more_seeds_in_the_full_suite_only():
+    from hexlib.bench.bo_suite import NOISY_SEEDS, SUITES, problem
+
+    noisy, plain = problem("Branin+noise 0.5"), problem("Levy-4")
+    assert bench._seeds_for(noisy, "full", SUITES["full"][1], None) == list(range(NOISY_SEEDS))
+    assert bench._seeds_for(plain, "full", SUITES["full"][1], None) == list(range(10))
+    assert bench._seeds_for(noisy, "quick", SUITES["quick"][1], None) == list(range(3))
+    assert bench._seeds_for(noisy, "full", 10, 2) == [0, 1]  # --seeds overrides
+    seeds = {p.name: bench._seeds_for(p, "full", 10, None) for p in (plain, noisy)}
+    assert bench._seed_summary([plain, noisy], seeds) == f"seeds 0-9 (Branin+noise 0.5: 0-{NOISY_SEEDS - 1})"
