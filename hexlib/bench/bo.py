@@ -225,15 +225,25 @@ def _seeds_for(p: Problem, suite: str, n_seeds: int, requested: int | None) -> l
     return list(range(p.seeds if suite == "full" and p.seeds else n_seeds))
 
 
-def _seed_summary(problems: list[Problem], seeds: dict[str, list[int]]) -> str:
-    """'seeds 0-9', or 'seeds 0-9 (Branin+noise 0.5, ...: 0-29)' where problems differ."""
-    counts = [len(seeds[p.name]) for p in problems]
-    base = max(set(counts), key=counts.count)
+def _seed_summary(problems: list[Problem], seeds: dict[str, list[int]], base: int) -> str:
+    """'seeds 0-9', or 'seeds 0-9 (Branin+noise 0.5, ...: 0-29)' for the problems with other than ``base`` seeds."""
+    if all(len(seeds[p.name]) != base for p in problems):
+        base = len(seeds[problems[0].name])
     other = [p.name for p in problems if len(seeds[p.name]) != base]
     text = f"seeds 0-{base - 1}"
     for n in sorted({len(seeds[name]) for name in other}):
         text += f" ({', '.join(x for x in other if len(seeds[x]) == n)}: 0-{n - 1})"
     return text
+
+
+def _block_medians(v: dict[int, float], seeds: list[int], size: int) -> str:
+    """Medians of v over consecutive blocks of ``size`` seeds, 'a / b / c' (n=k for a block with runs missing)."""
+    out = []
+    for i in range(0, len(seeds), size):
+        block = seeds[i:i + size]
+        got = [v[s] for s in block if s in v]
+        out.append("-" if not got else _fmt(float(np.median(got))) + (f" n={len(got)}" if len(got) < len(block) else ""))
+    return " / ".join(out)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -265,11 +275,12 @@ def main(argv: list[str] | None = None) -> int:
     if bad or (args.seeds is not None and args.seeds < 1):
         parser.error(f"--methods must be a subset of {','.join(TITLES)} (got {bad}); --seeds must be >= 1")
     seeds = {p.name: _seeds_for(p, suite, n_seeds, args.seeds) for p in problems}
+    base = args.seeds if args.seeds is not None else n_seeds
     t_start = time.perf_counter()
     status = _peer_status()
     active = [m for m in methods if status.get(m) is None]
     versions = _versions()
-    print(f"hexlib.bo benchmark, suite {suite}: {len(problems)} problems, {_seed_summary(problems, seeds)}")
+    print(f"hexlib.bo benchmark, suite {suite}: {len(problems)} problems, {_seed_summary(problems, seeds, base)}")
     print(", ".join(f"{k} {v}" for k, v in versions.items()))
     for m in methods:
         if status.get(m) is not None:
@@ -304,13 +315,13 @@ def main(argv: list[str] | None = None) -> int:
         record.save(versions)
     secs = _timing(active, TIMING_SEEDS if suite == "full" else 1)
 
-    ok = _report(problems, seeds, methods, scores, secs, suite)
+    ok = _report(problems, seeds, methods, scores, secs, suite, base)
     print(f"total wall time {time.perf_counter() - t_start:.0f} s")
     return 0 if (ok or suite != "full") else 1
 
 
-def _report(problems, seeds, methods, scores, secs, suite) -> bool:
-    """Print the tables and the requirement lines; ``seeds``: problem name -> its seeds."""
+def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
+    """Print the tables and the requirement lines; ``seeds``: problem name -> its seeds; ``base``: the usual number."""
     def runs(name, m):
         return {s: _score(v) for s, v in scores.get((name, m), {}).items() if s in seeds[name]}
 
@@ -318,12 +329,12 @@ def _report(problems, seeds, methods, scores, secs, suite) -> bool:
     hexes = [m for m in ("hexlib", "hexlib-nei") if m in methods]
     cols = hexes + peers
     print()
-    print(f"Median [IQR] over {_seed_summary(problems, seeds)} (n=k: only k runs recorded), lower is better; "
+    print(f"Median [IQR] over {_seed_summary(problems, seeds, base)} (n=k: only k runs recorded), lower is better; "
           f"W-L: seeds on which hexlib wins-loses against the peer")
     sections = (
         ("single", "Single objective, noise-free: best value after N evaluations"),
-        ("noisy", "Single objective, noisy: true value at the recommendation after N evaluations; "
-                  "W-L of hexlib nei, the documented choice under noise"),
+        ("noisy", "Single objective, noisy: true value at the recommendation after N evaluations"
+                  + ("; W-L of hexlib nei, the documented choice under noise" if "hexlib-nei" in hexes else "")),
         ("mo", f"Multi-objective (ParEGO vs qLogNParEGO): minus hypervolume (ref [1.1, 1.1]); "
                f"median distance term of the evaluated front"),
         ("contextual", f"Contextual: mean regret of the recommendation at {8} unseen contexts"),
@@ -347,11 +358,11 @@ def _report(problems, seeds, methods, scores, secs, suite) -> bool:
                 line += f"{_wl(runs(p.name, ours), runs(p.name, m)):>18}" if m != "random" else \
                     f"{_wl(runs(p.name, ours), runs(p.name, m)):>16}"
             print(line)
-            first = [s for s in seeds[p.name] if s < SUITES[suite][1]]
-            if p.noise_sd and len(first) < len(seeds[p.name]):
-                alone = [f"{TITLES[m]} {_fmt(float(np.median(v)))}" for m in cols
-                         if (v := [x for s, x in runs(p.name, m).items() if s in first])]
-                print(f"{'':<26}median of seeds 0-{first[-1]} alone: " + ", ".join(alone))
+            size = SUITES[suite][1]
+            if p.noise_sd and len(seeds[p.name]) > size:
+                blocks = ", ".join(f"{s}-{min(s + size, len(seeds[p.name])) - 1}" for s in seeds[p.name][::size])
+                print(f"{'':<26}medians by blocks of {size} seeds ({blocks}): "
+                      + "; ".join(f"{TITLES[m]} {_block_medians(runs(p.name, m), seeds[p.name], size)}" for m in cols))
             if p.kind == "mo":
                 dist = []
                 for m in cols:
@@ -407,7 +418,7 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         hx = "hexlib-nei" if p.noise_sd else "hexlib"
         h, b = runs(p.name, hx), runs(p.name, "botorch")
         if not h or not b:
-            line(f"{p.name}: loses to BoTorch on at most {MAX_LOSSES} of 10 seeds", None)
+            line(f"{p.name}: loses to BoTorch on at most {MAX_LOSSES} per 10 seeds", None)
             continue
         w, l_, t = _win_loss(h, b)
         n = len(set(h) & set(b))
@@ -434,9 +445,10 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         hm, bm = np.median(list(h.values())), np.median(list(b.values()))
         first = [s for s in seeds[p.name] if s < SUITES[suite][1]]
         also = ""
-        if len(first) < len(seeds[p.name]) and all(s in h and s in b for s in first):
+        if len(first) < len(seeds[p.name]):
             also = (f" (seeds 0-{first[-1]} alone: {_fmt(float(np.median([h[s] for s in first])))} "
-                    f"against {_fmt(float(np.median([b[s] for s in first])))})")
+                    f"against {_fmt(float(np.median([b[s] for s in first])))})"
+                    if all(s in h and s in b for s in first) else f" (seeds 0-{first[-1]} alone: runs missing)")
         line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
              f"{_fmt(bm)} over {len(h)} seeds{also}", bool(hm <= bm))
     n = TIMING_N[-1]

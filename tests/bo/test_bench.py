@@ -28,4 +28,10 @@ def test_noisy_problems_run_more_seeds_in_the_full_suite_only():
     assert bench._seeds_for(noisy, "quick", SUITES["quick"][1], None) == list(range(3))
     assert bench._seeds_for(noisy, "full", 10, 2) == [0, 1]  # --seeds overrides
     seeds = {p.name: bench._seeds_for(p, "full", 10, None) for p in (plain, noisy)}
-    assert bench._seed_summary([plain, noisy], seeds) == f"seeds 0-9 (Branin+noise 0.5: 0-{NOISY_SEEDS - 1})"
+    assert bench._seed_summary([plain, noisy], seeds, 10) == f"seeds 0-9 (Branin+noise 0.5: 0-{NOISY_SEEDS - 1})"
+    assert bench._seed_summary([noisy], {noisy.name: list(range(30))}, 10) == "seeds 0-29"
+
+
+def test_block_medians_say_when_runs_are_missing():
+    v = {s: float(s) for s in range(10)} | {10: 10.0, 11: 12.0}
+    assert bench._block_medians(v, list(range(20)), 10) == "4.5 / 11 n=2"
