@@ -29,6 +29,12 @@ reach hypervolume 0.717 on ZDT1 and 0.420 on ZDT2 (median of 10 seeds, 60
 evaluations, the benchmark's problems), against 0.828 and 0.522 with the
 front's nadir.
 
+Not every run covers the whole front: on ZDT1 (d = 3) with 80 evaluations,
+2 of 10 seeds end below 90% of the front's hypervolume (0.37 and 0.82 of
+it, the median run 0.98), missing the end where objective 2 is smallest;
+with ``normalize="range"`` such runs occur too. Judge ParEGO by the median
+of several seeds, as ``python -m hexlib.bench bo`` does.
+
 Two models:
 
 * ``model="objectives"`` (default): one GP per normalised objective, and
