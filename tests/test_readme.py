@@ -57,3 +57,28 @@ def test_each_profile_has_its_committed_results_computed_by_this_code(profile):
         summary = load_json(folder / "summary.json")
         assert (summary["profile"], summary["budget"]) == (profile, "paper"), nb
         assert summary["provenance"]["code"] == code_fingerprint(), f"{nb}: computed by other code; recompute it"
+
+
+def test_the_recompute_table_says_what_the_two_realisations_found():
+    """README's "how firm" table: each cell's verdicts and figures are the committed claims' and the recomputed ones'."""
+    committed = {c["number"]: c["profiles"] for c in load_json(REPO / "data" / "claims.json")["claims"]}
+    again = {c["number"]: c["profiles"] for c in load_json(REPO / "data" / "recompute" / "claims.json")["claims"]}
+    word = {"holds": True, "no": False, "does not hold": False}
+    rows = [r for r in _block("recompute").splitlines() if re.match(r"\| \d ", r)]
+    assert [int(r.split("|")[1]) for r in rows] == sorted(committed)
+    for row in rows:
+        cells = [c.strip() for c in row.strip().strip("|").split("|")]
+        n = int(cells[0])
+        for profile, cell in zip(("authors", "robot"), cells[2:]):
+            figures, verdicts = cell.replace("−", "-").rsplit(": ", 1)
+            before, after = (w.strip(" *") for w in verdicts.split("→"))
+            holds = committed[n][profile]["holds"], again[n][profile]["holds"]
+            assert (word[before], word[after]) == holds, (n, profile)
+            assert verdicts.startswith("**") == (holds[0] != holds[1]), (n, profile)  # bold: the verdict changed
+            parts = figures.split("→")  # "old → new", or one text for both
+            old_figs, new_figs = parts[0], parts[-1]
+            for text, measured in ((old_figs, committed[n][profile]["measured"]),
+                                   (new_figs, again[n][profile]["measured"])):
+                for number in re.findall(r"[+-]?\d+(?:\.\d+)?", text):
+                    assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", measured.replace("−", "-")), \
+                        (n, profile, number)
