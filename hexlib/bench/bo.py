@@ -236,14 +236,23 @@ def _seed_summary(problems: list[Problem], seeds: dict[str, list[int]], base: in
     return text
 
 
-def _block_medians(v: dict[int, float], seeds: list[int], size: int) -> str:
-    """Medians of v over consecutive blocks of ``size`` seeds, 'a / b / c' (n=k for a block with runs missing)."""
+def _blocks(seeds: list[int], size: int) -> list[list[int]]:
+    """The seeds in consecutive blocks of ``size`` (the last one may be shorter)."""
+    return [seeds[i:i + size] for i in range(0, len(seeds), size)]
+
+
+def _block_medians(v: dict[int, float], blocks: list[list[int]]) -> str:
+    """Medians of v over each block of seeds, 'a / b / c' (n=k for a block with runs missing)."""
     out = []
-    for i in range(0, len(seeds), size):
-        block = seeds[i:i + size]
+    for block in blocks:
         got = [v[s] for s in block if s in v]
         out.append("-" if not got else _fmt(float(np.median(got))) + (f" n={len(got)}" if len(got) < len(block) else ""))
     return " / ".join(out)
+
+
+def _hexlib_method(p: Problem) -> str:
+    """The hexlib method a problem's requirements judge: noisy EI under noise, the defaults otherwise."""
+    return "hexlib-nei" if p.noise_sd else "hexlib"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -351,18 +360,18 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
         print(head)
         for p in rows:
             line = f"{p.name:<22}{p.n:>4}  "
-            ours = "hexlib-nei" if kind == "noisy" and "hexlib-nei" in cols else "hexlib"
+            ours = _hexlib_method(p) if _hexlib_method(p) in cols else "hexlib"
             for m in cols:
                 line += f"{_cell(list(runs(p.name, m).values()), len(seeds[p.name])):<32}"
             for m in peers:
                 line += f"{_wl(runs(p.name, ours), runs(p.name, m)):>18}" if m != "random" else \
                     f"{_wl(runs(p.name, ours), runs(p.name, m)):>16}"
             print(line)
-            size = SUITES[suite][1]
-            if p.noise_sd and len(seeds[p.name]) > size:
-                blocks = ", ".join(f"{s}-{min(s + size, len(seeds[p.name])) - 1}" for s in seeds[p.name][::size])
-                print(f"{'':<26}medians by blocks of {size} seeds ({blocks}): "
-                      + "; ".join(f"{TITLES[m]} {_block_medians(runs(p.name, m), seeds[p.name], size)}" for m in cols))
+            blocks = _blocks(seeds[p.name], SUITES[suite][1])
+            if p.noise_sd and len(blocks) > 1:
+                print(f"{'':<26}medians by blocks of {SUITES[suite][1]} seeds "
+                      f"({', '.join(f'{b[0]}-{b[-1]}' for b in blocks)}): "
+                      + "; ".join(f"{TITLES[m]} {_block_medians(runs(p.name, m), blocks)}" for m in cols))
             if p.kind == "mo":
                 dist = []
                 for m in cols:
@@ -404,7 +413,7 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         print(f"{tag}  {text}: {verdict}")
 
     for p in problems:
-        hx = "hexlib-nei" if p.noise_sd else "hexlib"
+        hx = _hexlib_method(p)
         h = runs(p.name, hx)
         meds = {m: _stats(list(runs(p.name, m).values())) for m in ("botorch", "skopt") if runs(p.name, m)}
         if not h or not meds:
@@ -415,7 +424,7 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         line(f"{p.name}: {TITLES[hx]} median {_fmt(hm)} <= q75 {_fmt(meds[better][2])} of the better peer "
              f"({TITLES[better]}, median {_fmt(meds[better][0])})", hm <= meds[better][2])
     for p in problems:
-        hx = "hexlib-nei" if p.noise_sd else "hexlib"
+        hx = _hexlib_method(p)
         h, b = runs(p.name, hx), runs(p.name, "botorch")
         if not h or not b:
             line(f"{p.name}: loses to BoTorch on at most {MAX_LOSSES} per 10 seeds", None)
@@ -443,12 +452,13 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
             line(f"{p.name}: recommend() at least as good as BoTorch's posterior-mean recommendation", None)
             continue
         hm, bm = np.median(list(h.values())), np.median(list(b.values()))
-        first = [s for s in seeds[p.name] if s < SUITES[suite][1]]
+        blocks = _blocks(seeds[p.name], SUITES[suite][1])
         also = ""
-        if len(first) < len(seeds[p.name]):
-            also = (f" (seeds 0-{first[-1]} alone: {_fmt(float(np.median([h[s] for s in first])))} "
-                    f"against {_fmt(float(np.median([b[s] for s in first])))})"
-                    if all(s in h and s in b for s in first) else f" (seeds 0-{first[-1]} alone: runs missing)")
+        if len(blocks) > 1:
+            first = blocks[0]
+            also = (f" (seeds {first[0]}-{first[-1]} alone: {_block_medians(h, [first])} against "
+                    f"{_block_medians(b, [first])})" if all(s in h and s in b for s in first)
+                    else f" (seeds {first[0]}-{first[-1]} alone: runs missing)")
         line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
              f"{_fmt(bm)} over {len(h)} seeds{also}", bool(hm <= bm))
     n = TIMING_N[-1]

@@ -34,4 +34,4 @@ def test_noisy_problems_run_more_seeds_in_the_full_suite_only():
 
 def test_block_medians_say_when_runs_are_missing():
     v = {s: float(s) for s in range(10)} | {10: 10.0, 11: 12.0}
-    assert bench._block_medians(v, list(range(20)), 10) == "4.5 / 11 n=2"
+    assert bench._block_medians(v, bench._blocks(list(range(20)), 10)) == "4.5 / 11 n=2"
