@@ -89,6 +89,32 @@ def test_the_citation_names_the_paper_and_the_software_and_the_changelog_the_ver
     assert (ROOT / "LICENSE").read_text().startswith("MIT License")
 
 
+def _editable_checkout() -> Path | None:
+    """The checkout this environment's hexlib is an editable install of (None: not an editable install)."""
+    import importlib.metadata
+    import json
+    import sysconfig
+    from urllib.parse import unquote, urlparse
+
+    # Read from site-packages: the clone's own hexlib.egg-info (a build's leftover) has no direct_url.json.
+    installed = importlib.metadata.distributions(name="hexlib", path=[sysconfig.get_paths()["purelib"]])
+    text = next((d.read_text("direct_url.json") for d in installed), None)
+    info = json.loads(text) if text else {}
+    if not info.get("dir_info", {}).get("editable"):
+        return None
+    return Path(unquote(urlparse(info["url"]).path)).resolve()
+
+
+@pytest.mark.skipif(_editable_checkout() != ROOT, reason="needs an editable install of this checkout (make .venv/.installed)")
+def test_python_m_hexlib_works_from_the_folder_above_a_clone(tmp_path):
+    # git clone names the clone hexlib; from its parent the clone itself looks like a namespace package hexlib.
+    (tmp_path / "hexlib").symlink_to(ROOT, target_is_directory=True)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    proc = subprocess.run([sys.executable, "-m", "hexlib", "--version"], capture_output=True, text=True, cwd=tmp_path,
+                          env=env)
+    assert proc.returncode == 0 and proc.stdout.strip() == f"hexlib {hexlib.__version__}", proc.stderr[-2000:]
+
+
 @pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="Jupyter refuses only root")
 def test_make_lab_starts_as_root():
     with socket.socket() as s:
