@@ -9,7 +9,10 @@
     python -m hexlib reproduce --fresh --only 04      # recompute 04 from scratch
     python -m hexlib reproduce --cluster tcp://scheduler:8786
 
-Bad arguments print a one-line error and exit with status 2; ``hexlib --version`` prints the version.
+``evaluate`` prints the θ it ran and the trial in mm/s, mm, degrees and µJ; ``--json`` gives the same in
+SI units at full precision, with the parameters by name. Bad arguments print one line, ``hexlib
+<command>: error: ...`` (``hexlib: error: ...`` when no command was named), and exit with status 2;
+``hexlib --version`` prints the version.
 """
 from __future__ import annotations
 
@@ -44,14 +47,14 @@ def _parser() -> argparse.ArgumentParser:
     top.add_argument("--version", action="version", version=f"hexlib {__version__}")
     sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    ev = sub.add_parser("evaluate", help="run one trial and print its metrics")
+    ev = sub.add_parser("evaluate", help="run one trial and print its metrics", **_defaults_epilog())
     _trial_args(ev)
     ev.add_argument("--json", action="store_true", help="print the metrics as JSON")
 
     info = sub.add_parser("model-info", help="print the model's facts")
     info.add_argument("--json", action="store_true", help="print as JSON")
 
-    vid = sub.add_parser("video", help="render a trial to an mp4")
+    vid = sub.add_parser("video", help="render a trial to an mp4", **_defaults_epilog())
     _trial_args(vid, duration=2.0)
     vid.add_argument("-o", "--output", required=True, help="output .mp4 path (its folder must exist)")
     vid.add_argument("--fps", type=int, default=30, help="frames per second (default 30)")
@@ -66,13 +69,23 @@ def _parser() -> argparse.ArgumentParser:
                      help=f"simulator profile(s) to reproduce (default {DEFAULT_PROFILE}); all: both, and notebook 08")
     rep.add_argument("--fresh", action="store_true",
                      help="delete the selected notebooks' results first and recompute everything")
+    for name, command in sub.choices.items():
+        command.set_defaults(prog_=command.prog)  # the prefix of errors raised inside the command
     return top
+
+
+def _defaults_epilog() -> dict:
+    from hexlib.readout import defaults_table
+
+    return {"epilog": "default parameters (--params left out), per gait:\n" + defaults_table(),
+            "formatter_class": argparse.RawDescriptionHelpFormatter}
 
 
 def _trial_args(p: argparse.ArgumentParser, duration: float = 1.0) -> None:
     p.add_argument("--gait", required=True, choices=ALL_GAITS, help="gait name")
     p.add_argument("--params", type=float, nargs="+", default=None,
-                   help="parameter vector (ω X R_l R_r; free gait: ω X and six leg phases)")
+                   help="parameter vector: ω (rad/s) X (rad) R_l R_r; free gait: ω X and the six leg phases "
+                        "g_FL g_ML g_BL g_BR g_MR g_FR (rad); default: the gait's own (below)")
     p.add_argument("--incline", type=float, default=None, metavar="DEG", help="incline (deg, 0–30)")
     p.add_argument("--duration", type=float, default=duration, metavar="S", help=f"walking time (s, default {duration:g})")
     p.add_argument("--profile", default=DEFAULT_PROFILE, choices=tuple(PROFILES),
@@ -83,8 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return _COMMANDS[args.command](args)
-    except ValueError as err:
-        print(f"hexlib: error: {_one_line(err)}", file=sys.stderr)
+    except ValueError as err:  # hexlib's checks of what the command was given: argparse's style of error
+        print(f"{args.prog_}: error: {_one_line(err)}", file=sys.stderr)
         return 2
 
 
@@ -93,16 +106,21 @@ def _one_line(err: Exception) -> str:
 
 
 def _evaluate(args) -> int:
+    from hexlib.readout import params_dict, theta_text, trial_lines
     from hexlib.sim import evaluate
 
     trial = evaluate(args.gait, args.params, scene="incline" if args.incline is not None else "flat",
                      duration=args.duration, incline_deg=args.incline, profile=args.profile)
-    metrics = {**trial.metrics(), "divergence": trial.divergence, "profile": trial.profile}
     if args.json:
-        print(json.dumps(metrics))
-    else:
-        for key, value in metrics.items():
-            print(f"{key:>20s}  {value}")
+        print(json.dumps({"gait": args.gait, "params": params_dict(args.gait, args.params),
+                          "duration_s": args.duration, "incline_deg": args.incline, **trial.metrics(),
+                          "divergence": trial.divergence, "profile": trial.profile}))
+        return 0
+    ground = "flat ground" if args.incline is None else f"a {args.incline:g}° incline"
+    print(f"{args.gait}, {trial.profile} profile, {args.duration:g} s on {ground}")
+    print(theta_text(args.gait, args.params))
+    for label, value in trial_lines(trial):
+        print(f"{label:>15s}  {value}")
     return 0
 
 

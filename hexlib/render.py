@@ -6,7 +6,6 @@ Headless by default: :mod:`hexlib` sets ``MUJOCO_GL=egl`` unless the user chose 
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import mediapy
@@ -121,8 +120,12 @@ def check_fps(fps) -> int:
 
 
 def check_video_path(path: "str | Path") -> Path:
-    """``path`` if an mp4 can be written there: it ends in .mp4, is not a folder, and its folder exists
-    and is writable (nothing is created); else ValueError naming the problem."""
+    """``path`` if an mp4 can be written there, else ValueError naming the problem.
+
+    It must end in .mp4 and not be a folder, and its folder must exist and take a new file: the file is
+    opened for appending (created if missing, then removed), so a folder that refuses files even to
+    root, such as /proc or /sys, is found out before a frame is rendered. Nothing is left behind.
+    """
     path = Path(path)
     folder = path.parent
     if path.is_dir():
@@ -131,8 +134,14 @@ def check_video_path(path: "str | Path") -> Path:
         raise ValueError(f"output must be an .mp4 file; got {str(path)!r}")
     if not folder.is_dir():
         raise ValueError(f"output folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise ValueError(f"output folder {str(folder)!r} is not writable")
+    existed = path.exists()
+    try:
+        with open(path, "ab"):  # never truncates a file that is there
+            pass
+    except OSError as err:
+        raise ValueError(f"output {str(path)!r} cannot be written ({err.strerror or err})") from None
+    if not existed:
+        path.unlink(missing_ok=True)
     return path
 
 
