@@ -105,6 +105,14 @@ class ContextualBO(BaseOptimizer):
     def tell(self, x, context, y) -> None:
         """Record ``f(x, context) = y`` (NaN/inf: failed evaluation).
 
+        The order is parameters, context, value: ``theta = cbo.ask(context=c)`` is followed by
+        ``cbo.tell(theta, c, y)``. The value is minimised (tell ``-speed`` to find the fastest gait).
+
+        Args:
+            x: Parameters theta evaluated, shape (d,) inside ``bounds``.
+            context: Context c they were evaluated in, shape (d_c,) inside ``context_bounds``.
+            y: The objective's value there (a float; minimised).
+
         Raises:
             ValueError: On out-of-bounds or wrong-length x or context, or a
                 non-numeric y.
