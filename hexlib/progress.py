@@ -5,7 +5,9 @@
 also writes its state there (at most twice a second), and :class:`Follower` shows it as one terminal
 line per notebook. :func:`grouped` shows a run of many experiments on one bar. :func:`compact_bars`
 turns the widget bars saved in an executed notebook into one line of text each, as the HTML report
-shows them.
+shows them. A bar's final state written into a notebook (those lines, and a grouped stage's closing
+line) has no bar drawn with block characters: in a browser's fonts tqdm's ``██████████`` is a black
+block, and the percentage says the same.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ import contextvars
 import html
 import json
 import os
+import re
 import threading
 import time
 from pathlib import Path
@@ -24,7 +27,8 @@ from tqdm.std import tqdm as text_tqdm
 #: File where the bars of this process report their state (set by ``hexlib reproduce``).
 ENV = "HEXLIB_PROGRESS"
 _WIDGET = "application/vnd.jupyter.widget-view+json"
-_BAR_WIDTH = 10
+#: tqdm's drawn bar between its percentage and its count: ``|█████▍    |`` (``|####2     |`` in ASCII).
+_DRAWN_BAR = re.compile(r"\|[ #0-9\u2588-\u258f]*\|")
 
 
 def bar(iterable=None, **kwargs) -> tqdm:
@@ -142,7 +146,7 @@ class _Stage:
         shared = self._group.bar
         if self.leave and not shared.disable:
             if hasattr(shared, "container"):  # a widget bar: tqdm.write would redisplay it, messages for nothing
-                print(shared)
+                print(final_line(str(shared)))
             else:
                 shared.write(str(shared))
 
@@ -246,9 +250,9 @@ def compact_bars(nb) -> None:
     """Replace every widget bar of an executed notebook by one line of text, in place.
 
     nbclient saves the widgets' last state in the notebook's metadata; the output itself holds only
-    the bar as it was when first shown. Each bar becomes its final state, as tqdm prints it on a
-    terminal (``desc: 100%|██████████| 20/20 [00:01<00:00, 19.6it/s]``); a bar closed with
-    ``leave=False``, or whose state was not saved, is dropped.
+    the bar as it was when first shown. Each bar becomes its final state as tqdm prints it, without the
+    drawn bar (``desc: 100% 20/20 [00:01<00:00, 19.6it/s]``); a bar closed with ``leave=False``, or
+    whose state was not saved, is dropped.
     """
     state = nb.metadata.get("widgets", {}).get("application/vnd.jupyter.widget-state+json", {}).get("state", {})
     for cell in nb.cells:
@@ -266,14 +270,17 @@ def compact_bars(nb) -> None:
         cell.outputs = kept
 
 
+def final_line(text: str) -> str:
+    """A tqdm line without its drawn bar: ``fit: 100%|███| 3/3 [...]`` → ``fit: 100% 3/3 [...]``."""
+    return _DRAWN_BAR.sub(" ", text, count=1).replace("  ", " ")
+
+
 def _bar_text(state: dict, model_id: str | None) -> str | None:
     box = state.get(model_id, {}).get("state", {})
     children = [state.get(c.removeprefix("IPY_MODEL_"), {}).get("state", {}) for c in box.get("children", [])]
     layout = state.get(str(box.get("layout", "")).removeprefix("IPY_MODEL_"), {}).get("state", {})
     if len(children) != 3 or layout.get("visibility") == "hidden":
         return None
-    left, progress, right = children
-    done = min(1.0, progress.get("value", 0) / progress["max"]) if progress.get("max") else 0.0
-    filled = int(round(done * _BAR_WIDTH))
-    bar_text = "█" * filled + " " * (_BAR_WIDTH - filled)
-    return html.unescape(f"{left.get('value', '')}|{bar_text}|{right.get('value', '')}").replace("\u2007", " ")
+    left, _, right = children
+    text = " ".join(part for part in (left.get("value", "").strip(), right.get("value", "").strip()) if part)
+    return html.unescape(text).replace("\u2007", " ").strip()

@@ -47,7 +47,8 @@ def test_a_saved_widget_bar_becomes_one_line_of_its_final_state():
     nb = _widget_notebook()
     progress.compact_bars(nb)
     outputs = nb.cells[0].outputs
-    assert outputs[0]["data"] == {"text/plain": "fit: 100%|██████████| 20/20 [00:01<00:00, 19.6it/s]"}
+    # No bar drawn in block characters: a browser shows tqdm's ██████████ as a black block.
+    assert outputs[0]["data"] == {"text/plain": "fit: 100% 20/20 [00:01<00:00, 19.6it/s]"}
     assert outputs[1]["text"] == "done\n"
 
 
@@ -110,6 +111,31 @@ def test_a_group_inside_a_group_labels_the_same_bar(monkeypatch, capsys):
         with progress.bar(total=1, desc="fronts") as b:
             b.update(1)
     assert [line.split(":")[0] for line in capsys.readouterr().out.splitlines()] == ["08 · robot · walk", "08 · fronts"]
+
+
+class _Widget(progress.tqdm):
+    """tqdm that passes for a notebook's widget bar (it has a container) and draws its bar in blocks."""
+    container = None
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **{**kwargs, "ascii": False})
+
+
+def test_in_a_notebook_a_stage_closes_with_its_final_line_and_no_drawn_bar(monkeypatch, capsys):
+    monkeypatch.delenv(progress.ENV, raising=False)
+    monkeypatch.setattr(progress, "tqdm", _Widget)
+    with progress.grouped("08"):
+        with progress.bar(total=4, desc="walk") as b:
+            b.update(4)
+            assert "|██████████|" in str(b._group.bar)  # the drawn bar the closing line leaves out
+    (line,) = capsys.readouterr().out.splitlines()
+    assert line.startswith("08 · walk: 100% 4/4 [") and not set(line) & set("█▉▊▋▌▍▎▏|")
+
+
+def test_a_final_line_loses_only_the_drawn_bar():
+    assert progress.final_line("fit:  43%|████▎     | 3/7 [00:01<00:02, 2.1it/s]") == "fit: 43% 3/7 [00:01<00:02, 2.1it/s]"
+    assert progress.final_line("x: 100%|##########| 9/9 [00:00<00:00]") == "x: 100% 9/9 [00:00<00:00]"
+    assert progress.final_line("a|b: 3it [00:00, 9.1it/s]") == "a|b: 3it [00:00, 9.1it/s]"  # no bar without a total
 
 
 class _Disabled(progress.tqdm):
