@@ -59,7 +59,8 @@ def _parser() -> argparse.ArgumentParser:
     vid.add_argument("-o", "--output", required=True, help="output .mp4 path (its folder must exist)")
     vid.add_argument("--fps", type=int, default=30, help="frames per second (default 30)")
 
-    rep = sub.add_parser("reproduce", help="execute the notebooks headless into build/")
+    rep = sub.add_parser("reproduce", help="execute the notebooks headless into build/ (build/<budget>/ for a "
+                                             "budget other than paper) and write the report there")
     rep.add_argument("--budget", default=None, choices=BUDGETS,
                      help="paper or smoke (default: $HEXLIB_BUDGET, else paper)")
     rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")

@@ -1,23 +1,20 @@
-"""The reproduction's report: ``claims.json`` and a static HTML site of the executed notebooks.
+"""The reproduction's claims: ``claims.json``, and the README's claims table.
 
 * ``<root>/claims.json`` (``data/claims.json`` for the paper budget): one entry per claim of the
   paper — its statement and notebook, and for each simulator profile our measured figure and whether
   it holds — gathered from every experiment's ``summary.json`` under ``results/<profile>/``. A claim
   whose notebook did not produce it is listed as not measured.
-* ``build/report/``: one HTML page per executed notebook (nbconvert, figures and videos inline, each
-  progress bar as one line of text) and ``index.html`` with the budget, the claims table and every
-  notebook's status and wall time (a notebook left out of this invocation says so).
+
+The HTML report of the executed notebooks, which shows these claims, is :mod:`hexlib.site`.
 """
 from __future__ import annotations
 
-import html
 import warnings
 from pathlib import Path
 
 from hexlib.experiments.common import PAPER_CLAIMS
 from hexlib.profiles import PROFILES
-from hexlib.progress import compact_bars
-from hexlib.storage import ResultFileError, load_json, save_json
+from hexlib.storage import ResultFileError, load_json
 
 
 NOT_MEASURED = {"measured": "not measured (no results)", "holds": None}
@@ -65,72 +62,6 @@ def write_claims(root: Path) -> Path:
 
 
 VERDICT = {True: "holds", False: "does not hold", None: "not measured"}
-
-
-def write_report(report_dir: Path, notebooks: list[dict], claims: list[dict], budget: str,
-                 profile: str | None = None) -> Path:
-    """One HTML page per executed notebook and an index.
-
-    Args:
-        report_dir: output folder.
-        notebooks: every notebook, in order: {"name", "profile" (None for a cross-profile notebook),
-            "path" (executed .ipynb or None), "status" ("ok", "failed" or anything else, e.g. "not run
-            in this invocation"), "seconds" (None if not run), "error"}.
-        claims: as :func:`collect_claims`.
-        budget: the budget the notebooks ran at (shown on the index).
-        profile: the profile(s) asked for ("authors", "robot" or "all"), shown when given.
-
-    Returns:
-        The index page.
-    """
-    import nbformat
-    from nbconvert import HTMLExporter
-
-    report_dir = Path(report_dir)
-    report_dir.mkdir(parents=True, exist_ok=True)
-    exporter = HTMLExporter()
-    rows = []
-    for nb in notebooks:
-        prof = nb.get("profile")
-        link = html.escape(nb["name"])
-        page = report_dir / (prof or "") / f"{nb['name']}.html"
-        page.unlink(missing_ok=True)  # a page from an earlier invocation would pass for this one's
-        if nb.get("path") and Path(nb["path"]).exists():
-            executed = nbformat.read(nb["path"], as_version=4)
-            compact_bars(executed)
-            body, _ = exporter.from_notebook_node(executed)
-            page.parent.mkdir(parents=True, exist_ok=True)
-            page.write_text(body)
-            link = f'<a href="{page.relative_to(report_dir).as_posix()}">{html.escape(nb["name"])}</a>'
-        status = {"ok": "ok", "failed": f'<b>failed</b>: {html.escape(nb.get("error") or "")}'}.get(
-            nb["status"], f"<i>{html.escape(nb['status'])}</i>")
-        seconds = "" if nb.get("seconds") is None else f"{nb['seconds']:.0f} s"
-        rows.append(f"<tr><td>{link}</td><td>{html.escape(prof or 'both (compares them)')}</td><td>{status}</td>"
-                    f"<td>{seconds}</td></tr>")
-    names = list(claims[0]["profiles"]) if claims else []
-    head = "".join(f"<th>{html.escape(n)}: verdict</th><th>{html.escape(n)}: measured</th>" for n in names)
-    claim_rows = []
-    for c in claims:
-        cells = "".join(f"<td>{VERDICT[c['profiles'][n]['holds']]}</td><td>{html.escape(c['profiles'][n]['measured'])}</td>"
-                        for n in names)
-        claim_rows.append(f"<tr><td>{c['number']}</td><td>{html.escape(c['paper'])}</td>{cells}"
-                          f"<td>{html.escape(c['notebook'])}</td></tr>")
-    total = sum(nb["seconds"] or 0.0 for nb in notebooks)
-    settings = f"budget <b>{html.escape(budget)}</b>" + (f", profile <b>{html.escape(profile)}</b>" if profile else "")
-    index = report_dir / "index.html"
-    index.write_text(f"""<!doctype html><html><head><meta charset="utf-8"><title>hexlib reproduction</title>
-<style>body{{font-family:sans-serif;max-width:90em;margin:2em auto}}td,th{{border:1px solid #ccc;padding:4px;vertical-align:top}}
-table{{border-collapse:collapse}}</style></head><body>
-<h1>Reproduction of Yang et al. 2017 with hexlib</h1>
-<p>Run at {settings}.</p>
-<h2>Notebooks</h2><table><tr><th>notebook</th><th>profile</th><th>status</th><th>wall time</th></tr>{''.join(rows)}
-<tr><td><b>total</b></td><td></td><td></td><td>{total:.0f} s</td></tr></table>
-<h2>The paper's claims</h2><table><tr><th>#</th><th>paper</th>{head}<th>notebook</th></tr>
-{''.join(claim_rows)}</table></body></html>
-""")
-    save_json(report_dir / "timings.json", {"budget": budget, "profile": profile, "notebooks": notebooks,
-                                            "total_s": total})
-    return index
 
 
 def _bold_verdict(holds: bool | None) -> str:

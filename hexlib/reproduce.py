@@ -3,10 +3,12 @@
 Every notebook in ``notebooks/`` of the repository runs in order with its ``budget`` and ``profile``
 parameters, once per simulator profile asked for (``authors`` by default, ``robot``, or ``all`` for
 both); a notebook that compares the profiles itself (notebook metadata ``hexlib.cross_profile``, such
-as 08) runs once, with ``all`` or when named in ``only``. Executed copies go to
-``build/notebooks/<profile>/``, the HTML report to ``build/report/`` and the claims of both profiles
-to ``claims.json`` beside the results (``data/`` for the paper budget, ``build/smoke/`` for smoke). A
-notebook that fails does not stop the others; the report marks it failed with its error and the
+as 08) runs once, with ``all`` or when named in ``only``. At the paper budget executed copies go to
+``build/notebooks/<profile>/`` and the report (:mod:`hexlib.site`) to ``build/report/``; at any other
+budget both go under ``build/<budget>/`` (``build/smoke/notebooks/``, ``build/smoke/report/``), beside
+that budget's results, so a smoke run never touches the paper's report. The claims of both profiles
+go to ``claims.json`` beside the results (``data/`` for the paper budget, ``build/smoke/`` for smoke).
+A notebook that fails does not stop the others; the report marks it failed with its error and the
 command exits non-zero. It needs a clone of the repository (the notebooks are not installed with the
 package); anywhere else it stops with an error before writing anything.
 
@@ -41,6 +43,8 @@ PROFILE_CHOICES = (*PROFILES, "all")
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK_DIR = ROOT / "notebooks"
 BUILD_DIR = ROOT / "build"
+#: Notebook 08's summary, read by the report's index (under its budget's results).
+ABLATION_SUMMARY = Path("results") / "08_what_the_claims_depend_on" / "summary.json"
 #: What a notebook not selected by ``only`` says in the report.
 NOT_RUN = "not run in this invocation"
 #: matplotlib's backend for the kernels: figures go into the notebook.
@@ -99,6 +103,12 @@ def check_profile(profile: str | None) -> str:
     return profile
 
 
+def build_root(budget, build_dir: Path = BUILD_DIR) -> Path:
+    """Where a budget's executed notebooks and report go: ``build_dir`` for paper, ``build_dir/<budget>/`` else."""
+    name = resolve_budget(budget).name
+    return Path(build_dir) if name == "paper" else Path(build_dir) / name
+
+
 def plan(selected: list[Path], every: list[Path], profile: str, only: list[str] | None) -> list[tuple[Path, str | None]]:
     """(notebook, profile) pairs to run, in order: each profile's notebooks, then the cross-profile ones.
 
@@ -121,7 +131,8 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
         budget: "paper" (default) or "smoke".
         only: notebook prefixes (see :func:`notebooks`); None: all.
         cluster: a Dask scheduler for the experiments' repetitions.
-        notebook_dir, build_dir: where the notebooks are and where executed copies and the report go.
+        notebook_dir, build_dir: where the notebooks are, and the build folder (executed copies and the
+            report go to ``build_dir`` at the paper budget, to ``build_dir/<budget>/`` at another).
         profile: "authors" (default), "robot" or "all".
         fresh: delete the selected notebooks' results first (recompute everything).
 
@@ -142,21 +153,23 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     import papermill
 
     from hexlib.experiments.common import output_root
-    from hexlib.report import collect_claims, write_claims, write_report
+    from hexlib.report import write_claims
+    from hexlib.site import write_site
 
     todo = plan(selected, every, profile, only)
     if fresh:
         _remove_results(todo, b)
     everything = [(nb, p) for p in PROFILES for nb in every if not is_cross_profile(nb)]
     everything += [(nb, None) for nb in every if is_cross_profile(nb)]
-    runs = {key: {"name": key[0].stem, "profile": key[1], "path": None, "status": NOT_RUN, "seconds": None,
-                  "error": None} for key in everything}
+    out_root = build_root(b, build_dir)
+    runs = {key: {"name": key[0].stem, "profile": key[1], "path": _earlier_copy(out_root, *key), "status": NOT_RUN,
+                  "seconds": None, "error": None} for key in everything}
     with tempfile.TemporaryDirectory(prefix="hexlib-progress-") as tmp, \
             _environment(MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"), MPLBACKEND=INLINE_BACKEND,
                          **({DASK_ENV: cluster} if cluster else {})):
         for k, (nb, prof) in enumerate(todo):
             label = f"{nb.stem}" + (f" ({prof})" if prof else "")
-            out_dir = Path(build_dir) / "notebooks" / (prof or "")
+            out_dir = out_root / "notebooks" / (prof or "")
             out_dir.mkdir(parents=True, exist_ok=True)
             report_to = Path(tmp) / f"{nb.stem}-{prof}.json"
             clock = Path(tmp) / "timing" / f"{nb.stem}-{prof}"
@@ -179,14 +192,41 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
             print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
     root = output_root(b)
     claims_path = write_claims(root)
-    index = write_report(Path(build_dir) / "report", list(runs.values()), collect_claims(root / "results"),
-                         budget=b.name, profile=profile)
+    index = write_site(out_root / "report", list(runs.values()), _load(claims_path) or {}, budget=b.name,
+                       profile=profile, **_site_sources(b, claims_path))
     print(f"report: {index}\nclaims: {claims_path}")
     failed = [r["name"] for r in runs.values() if r["status"] == "failed"]
     if failed:
         print(f"failed notebooks: {', '.join(failed)}", file=sys.stderr)
         return 1
     return 0
+
+
+def _earlier_copy(out_root: Path, notebook: Path, prof: str | None) -> str | None:
+    """An earlier invocation's executed copy of the notebook, if there is one (its page stays in the report)."""
+    path = out_root / "notebooks" / (prof or "") / notebook.name
+    return str(path) if path.exists() else None
+
+
+def _site_sources(budget, claims_path: Path) -> dict:
+    """What the report's index compares this budget's claims with, read where each lives: a second
+    realisation beside the claims (``recompute/claims.json``), the ``decisive`` budget's claims (for the paper
+    budget, ``decisive/claims.json``), and notebook 08's summary (under its own budget's results)."""
+    from hexlib.budget import ablation_budget
+    from hexlib.experiments.common import output_root, portable
+
+    root = Path(claims_path).parent
+    files = {"claims": Path(claims_path), "compare": root / "recompute" / "claims.json",
+             "decisive": root / "decisive" / "claims.json" if budget.name == "paper" else None,
+             "ablation": output_root(ablation_budget(budget)) / ABLATION_SUMMARY}
+    docs = {key: _load(path) for key, path in files.items() if key != "claims" and path is not None}
+    return {**docs, "sources": {key: portable(path) for key, path in files.items() if path is not None}}
+
+
+def _load(path: Path) -> dict | None:
+    from hexlib.site import load_optional
+
+    return load_optional(path)
 
 
 def breakdown(executed: Path, clock: Path) -> dict[str, float]:

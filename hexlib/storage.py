@@ -133,10 +133,11 @@ def git_commit(root: "Path | str | None" = None) -> str:
         return "unknown"
 
 
-#: Parts of hexlib that never change a result's numbers: benchmarks, the command line, the pipeline that
-#: runs the notebooks, the report, progress bars, timing, plots and video. Editing them keeps results current.
-NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "reproduce.py", "report.py", "progress.py",
-                                "timing.py", "plots.py", "render.py"})
+#: Parts of hexlib that never change a result's numbers: benchmarks, the command line and its readable
+#: units, the pipeline that runs the notebooks, the report and its site, progress bars, timing, plots, video
+#: and the notebook's explorer. Editing them keeps results current.
+NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "readout.py", "reproduce.py", "report.py", "site.py",
+                                "progress.py", "timing.py", "plots.py", "render.py", "explorer.py"})
 
 
 def code_fingerprint(package: "Path | str | None" = None) -> str:

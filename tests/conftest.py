@@ -13,7 +13,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 def smoke_reproduce(tmp_path_factory):
     """One ``reproduce`` of every notebook at the smoke budget, as the command line runs it.
 
-    Executed notebooks and the report go to a temporary build folder; results go to build/smoke/ as
+    Executed notebooks and the report go to ``smoke/`` of a temporary build folder; results go to build/smoke/ as
     for any smoke run. It runs in a child process that inherits this session's ``MPLBACKEND=Agg``
     (set above), the setting that once emptied the report of its figures. Returns the build folder,
     the exit code and what the command printed.

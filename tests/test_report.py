@@ -1,6 +1,6 @@
 import pytest
 
-from hexlib.report import PAPER_CLAIMS, claims_markdown, collect_claims, write_report
+from hexlib.report import PAPER_CLAIMS, claims_markdown, collect_claims
 from hexlib.storage import save_json
 
 
@@ -28,16 +28,3 @@ def test_a_corrupt_summary_is_reported_not_silently_unmeasured(tmp_path):
     with pytest.warns(UserWarning, match="01_bo_walk/summary.json is not valid JSON.*listed as not measured"):
         claims = collect_claims(tmp_path)
     assert claims[0]["profiles"]["authors"]["holds"] is None
-
-
-def test_the_index_shows_the_budget_the_profile_and_notebooks_not_run(tmp_path):
-    notebooks = [{"name": "00_a", "profile": "authors", "path": None, "status": "not run in this invocation",
-                  "seconds": None, "error": None},
-                 {"name": "01_b", "profile": "robot", "path": None, "status": "failed", "seconds": 3.2,
-                  "error": "RuntimeError: x"}]
-    index = write_report(tmp_path, notebooks, collect_claims(tmp_path), budget="smoke", profile="all")
-    text = index.read_text()
-    assert "budget <b>smoke</b>, profile <b>all</b>" in text
-    assert "<th>authors: verdict</th>" in text and "<th>robot: measured</th>" in text
-    assert "<i>not run in this invocation</i>" in text and "<b>failed</b>: RuntimeError: x" in text
-    assert "profile <b>" not in write_report(tmp_path, notebooks, [], budget="paper").read_text()

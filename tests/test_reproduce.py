@@ -29,14 +29,14 @@ def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path):
     _notebook(nbs / "01_broken.ipynb", "raise RuntimeError('on purpose')")
     _notebook(nbs / "02_after.ipynb", "print('still ran')")
     assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build") == 1
-    report = tmp_path / "build" / "report"
+    report = tmp_path / "build" / "smoke" / "report"
     timings = json.loads((report / "timings.json").read_text())
     authors = [n for n in timings["notebooks"] if n["profile"] == "authors"]
     assert [n["status"] for n in authors] == ["ok", "failed", "ok"]
     assert "on purpose" in authors[1]["error"]
     index = (report / "index.html").read_text()
     assert "failed" in index and "authors/00_fine.html" in index and (report / "authors" / "02_after.html").exists()
-    executed = nbformat.read(tmp_path / "build" / "notebooks" / "authors" / "00_fine.ipynb", as_version=4)
+    executed = nbformat.read(tmp_path / "build" / "smoke" / "notebooks" / "authors" / "00_fine.ipynb", as_version=4)
     assert "budget is smoke" in executed.cells[-1].outputs[0]["text"]
 
 
@@ -59,8 +59,8 @@ def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path)
         reproduce("smoke", profile="vrep", notebook_dir=nbs, build_dir=tmp_path / "build")
     assert reproduce("smoke", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build") == 0
     for path in ("authors/00_first.ipynb", "robot/01_second.ipynb", "08_compare.ipynb"):
-        assert (tmp_path / "build" / "notebooks" / path).exists(), path
-    executed = nbformat.read(tmp_path / "build" / "notebooks" / "robot" / "00_first.ipynb", as_version=4)
+        assert (tmp_path / "build" / "smoke" / "notebooks" / path).exists(), path
+    executed = nbformat.read(tmp_path / "build" / "smoke" / "notebooks" / "robot" / "00_first.ipynb", as_version=4)
     assert any("profile = \"robot\"" in c.source for c in executed.cells)  # papermill set the parameter
 
 
@@ -110,22 +110,53 @@ def test_the_index_names_the_budget_and_every_notebook_even_those_not_run(tmp_pa
         _notebook(nbs / f"{name}.ipynb", "print('ran')")
     build = tmp_path / "build"
     assert reproduce("smoke", only=["00", "02"], notebook_dir=nbs, build_dir=build) == 0
-    (build / "report" / "authors" / "01_second.html").write_text("a page from an earlier invocation")
+    report = build / "smoke" / "report"
+    (report / "authors" / "01_second.html").write_text("a page from an earlier invocation")
     assert reproduce("smoke", only=["01"], notebook_dir=nbs, build_dir=build) == 0
-    index = (build / "report" / "index.html").read_text()
+    index = (report / "index.html").read_text()
     assert "budget <b>smoke</b>, profile <b>authors</b>" in index
-    notebook_rows = index.split("<h2>The paper's claims")[0].split("<tr>")
+    notebook_rows = index.split('id="notebooks"')[1].split("<tr>")
     rows = [row for row in notebook_rows if "<td>" in row and "total" not in row]
     assert len(rows) == 6  # every notebook under both profiles
     authors = {name: row for row in rows for name in ("00_first", "01_second", "02_third") if name in row and "authors" in row}
     assert "01_second.html" in authors["01_second"] and "ok" in authors["01_second"]
-    for name in ("00_first", "02_third"):
-        assert NOT_RUN in authors[name] and ".html" not in authors[name]
-        assert not (build / "report" / "authors" / f"{name}.html").exists()  # no page of another invocation passes
-    timings = json.loads((build / "report" / "timings.json").read_text())
+    assert "a page from an earlier invocation" not in (report / "authors" / "01_second.html").read_text()
+    for name in ("00_first", "02_third"):  # run by the first invocation: kept, and labelled as such
+        assert NOT_RUN in authors[name] and "page from an earlier invocation" in authors[name]
+        assert "Executed by an earlier invocation" in (report / "authors" / f"{name}.html").read_text()
+    assert not (report / "robot").exists()  # never executed: no page
+    timings = json.loads((report / "timings.json").read_text())
     assert timings["budget"] == "smoke"
     assert [n["status"] for n in timings["notebooks"] if n["profile"] == "authors"] == [NOT_RUN, "ok", NOT_RUN]
     assert {n["status"] for n in timings["notebooks"] if n["profile"] == "robot"} == {NOT_RUN}
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_a_smoke_run_leaves_the_paper_report_as_it_was(tmp_path, monkeypatch):
+    import shutil
+
+    import papermill
+
+    from hexlib.budget import resolve_budget
+    from hexlib.experiments import common
+
+    monkeypatch.setattr(common, "output_root", lambda budget, root=None: tmp_path / "results" / resolve_budget(budget).name)
+    monkeypatch.setattr(papermill, "execute_notebook", lambda src, dst, **_: shutil.copy(src, dst))  # no kernel
+    nbs, build = tmp_path / "notebooks", tmp_path / "build"
+    nbs.mkdir()
+    for name in ("00_first", "01_second"):
+        _notebook(nbs / f"{name}.ipynb", "print('ran')")
+    assert reproduce("paper", notebook_dir=nbs, build_dir=build) == 0
+    paper = _files(build / "report")
+    assert "index.html" in paper and "authors/01_second.html" in paper
+    assert reproduce("smoke", only=["00"], notebook_dir=nbs, build_dir=build) == 0
+    assert _files(build / "report") == paper  # byte for byte, pages and index
+    assert sorted(_files(build / "notebooks")) == ["authors/00_first.ipynb", "authors/01_second.ipynb"]
+    assert (build / "smoke" / "notebooks" / "authors" / "00_first.ipynb").exists()
+    assert "budget <b>smoke</b>" in (build / "smoke" / "report" / "index.html").read_text()
 
 
 def _alive(pid: int) -> bool:
@@ -186,7 +217,7 @@ def _html_outputs(cell):
 
 def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
     assert smoke_reproduce.returncode == 0, smoke_reproduce.stderr[-3000:]
-    executed = sorted((smoke_reproduce.build / "notebooks" / "authors").glob("*.ipynb"))
+    executed = sorted((smoke_reproduce.build / "smoke" / "notebooks" / "authors").glob("*.ipynb"))
     assert [p.name for p in executed] == [p.name for p in notebooks() if not p.name.startswith("08")]
     for path in executed:
         cells = _code_cells(path)
@@ -198,7 +229,7 @@ def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
                 assert "<img" in _html_outputs(cell), (path.name, cell.source)
             elif "render.show_" in cell.source:  # videos
                 assert "<video" in _html_outputs(cell), (path.name, cell.source)
-        page = (smoke_reproduce.build / "report" / "authors" / f"{path.stem}.html").read_text()
+        page = (smoke_reproduce.build / "smoke" / "report" / "authors" / f"{path.stem}.html").read_text()
         assert "data:image/png;base64," in page, f"the report page of {path.stem} has no figure"
 
 
@@ -209,18 +240,19 @@ def test_progress_is_one_bar_per_notebook_with_no_warnings(smoke_reproduce):
     for k, nb in enumerate(selected):
         assert f"[{k + 1}/{len(selected)}] {nb.stem} (authors)" in err
     assert "it/s" in err or "s/it" in err  # the bars follow the experiments inside the kernels
-    for path in sorted((smoke_reproduce.build / "notebooks" / "authors").glob("*.ipynb")):
+    for path in sorted((smoke_reproduce.build / "smoke" / "notebooks" / "authors").glob("*.ipynb")):
         for cell in _code_cells(path):
             for out in cell.outputs:
                 text = out.get("text", "") + str(out.get("data", {}).get("text/plain", ""))
                 assert "TqdmWarning" not in text and "IProgress" not in text, path.name
                 assert "\r" not in text, f"a text progress bar in {path.name}"
-    page = (smoke_reproduce.build / "report" / "authors" / "01_bo_walk.html").read_text()
-    assert "widget-view+json\">" not in page and "100%|██████████|" in page  # each bar one line of text
+    page = (smoke_reproduce.build / "smoke" / "report" / "authors" / "01_bo_walk.html").read_text()
+    assert "widget-view+json\">" not in page and re.search(r"bo: 100% \d+/\d+ \[", page)  # each bar one line of text
+    assert "█" not in page  # no bar drawn in block characters (a black block in a browser)
 
 
 def test_at_the_smoke_budget_the_notebooks_name_their_own_results_and_count_in_words(smoke_reproduce):
-    for path in sorted((smoke_reproduce.build / "notebooks" / "authors").glob("0[1-7]_*.ipynb")):
+    for path in sorted((smoke_reproduce.build / "smoke" / "notebooks" / "authors").glob("0[1-7]_*.ipynb")):
         printed = "".join(o.get("text", "") for c in _code_cells(path) for o in c.outputs if o["output_type"] == "stream")
         assert f"results in build/smoke/results/authors/{path.stem}/" in printed, path.name
         assert "data/results" not in printed and not re.search(r"(^|\D)0 s\b", printed), path.name
@@ -266,7 +298,7 @@ def test_a_clone_elsewhere_reuses_every_result_and_leaves_git_status_clean(smoke
     proc = subprocess.run([sys.executable, "-m", "hexlib", "reproduce", "--budget", "smoke"], cwd=clone,
                           capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(clone)})
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert (clone / "build" / "notebooks" / "authors" / "07_maze.ipynb").exists()  # it ran in the copy
+    assert (clone / "build" / "smoke" / "notebooks" / "authors" / "07_maze.ipynb").exists()  # it ran in the copy
     assert _snapshot(clone / "build" / "smoke" / "results") == before  # nothing recomputed, nothing rewritten
     assert "recomputing" not in proc.stderr
     status = subprocess.run(["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True).stdout
