@@ -36,8 +36,10 @@ bench: $(VENV)/.installed
 	$(PY) -m pip install --quiet torch==2.13.0 botorch scikit-optimize
 	$(PY) -m hexlib.bench bo --suite full
 
+# Kernels over IPC (Unix sockets), as hexlib reproduce runs them: over TCP every kernel warns that its
+# traffic is unencrypted.
 lab: $(VENV)/.installed
-	$(VENV)/bin/jupyter lab notebooks/ $(LAB_ROOT) $(LAB_ARGS)
+	$(VENV)/bin/jupyter lab notebooks/ $(LAB_ROOT) --KernelManager.transport=ipc $(LAB_ARGS)
 
 # Regenerate the lock after editing pyproject.toml (needs uv: `pip install uv`). The lock holds the
 # runtime, the test tools and the optional `cluster` extra (its test runs in `make test`).

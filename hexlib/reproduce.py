@@ -164,9 +164,10 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     out_root = build_root(b, build_dir)
     runs = {key: {"name": key[0].stem, "profile": key[1], "path": _earlier_copy(out_root, *key), "status": NOT_RUN,
                   "seconds": None, "error": None} for key in everything}
+    # A reproduce started from inside JupyterLab would pass its session on: the kernels have no front end.
     with tempfile.TemporaryDirectory(prefix="hexlib-progress-") as tmp, \
             _environment(MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"), MPLBACKEND=INLINE_BACKEND,
-                         **({DASK_ENV: cluster} if cluster else {})):
+                         JPY_SESSION_NAME=None, **({DASK_ENV: cluster} if cluster else {})):
         for k, (nb, prof) in enumerate(todo):
             label = f"{nb.stem}" + (f" ({prof})" if prof else "")
             out_dir = out_root / "notebooks" / (prof or "")
@@ -220,6 +221,8 @@ def _site_sources(budget, claims_path: Path) -> dict:
              "decisive": root / "decisive" / "claims.json" if budget.name == "paper" else None,
              "ablation": output_root(ablation_budget(budget)) / ABLATION_SUMMARY}
     docs = {key: _load(path) for key, path in files.items() if key != "claims" and path is not None}
+    if docs["compare"] is not None and "machine" not in docs["compare"]:  # an earlier recompute kept it beside
+        docs["compare"]["machine"] = _load(root / "recompute" / "machine.json")
     return {**docs, "sources": {key: portable(path) for key, path in files.items() if path is not None}}
 
 
@@ -275,10 +278,14 @@ def _remove_results(todo: list[tuple[Path, str | None]], budget) -> None:
 
 
 @contextlib.contextmanager
-def _environment(**values: str):
-    """Set environment variables (inherited by the kernels started inside) and restore them after."""
+def _environment(**values: "str | None"):
+    """Set environment variables (None: unset them) for the kernels started inside, and restore them after."""
     saved = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
+    for k, v in values.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
     try:
         yield
     finally:

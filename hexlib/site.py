@@ -298,12 +298,16 @@ def _about(cell: dict) -> str:
 
 
 def _machine(machine) -> str:
+    """A claims file's ``"machine"`` in a few words: its CPU, cores and BLAS entries, whatever their keys."""
     if not machine:
         return ""
     if isinstance(machine, str):
         return machine
-    keys = ("cpu", "cpu_model", "cores", "blas", "blas_kernel")
-    return ", ".join(f"{machine[k]}" + (" cores" if k == "cores" else "") for k in keys if machine.get(k))
+    words = []
+    for key, value in machine.items():
+        if isinstance(value, (str, int, float)) and any(w in key.lower() for w in ("cpu", "core", "blas", "kernel")):
+            words.append(f"{value} cores" if "core" in key.lower() else str(value))
+    return ", ".join(words)
 
 
 def _firmness(claims: dict, compare: dict | None, decisive: dict | None, sources: dict) -> dict:

@@ -7,6 +7,8 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("MPLBACKEND", "Agg")
+# nbval's kernels have no front end, also when the tests run inside JupyterLab (hexlib.explorer asks this).
+os.environ.pop("JPY_SESSION_NAME", None)
 
 
 @pytest.fixture(scope="session")

@@ -115,24 +115,44 @@ def test_python_m_hexlib_works_from_the_folder_above_a_clone(tmp_path):
     assert proc.returncode == 0 and proc.stdout.strip() == f"hexlib {hexlib.__version__}", proc.stderr[-2000:]
 
 
-@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="Jupyter refuses only root")
-def test_make_lab_starts_as_root():
+def test_make_lab_starts_even_as_root_and_its_kernels_give_no_transport_warning():
+    import json
+    import threading
+    import urllib.request
+
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
+    token = "hexlib-test"
     # -o: never rebuild .venv from inside the tests.
-    proc = subprocess.Popen(["make", "-s", "-o", ".venv/.installed", "lab", f"LAB_ARGS=--no-browser --port={port}"],
+    proc = subprocess.Popen(["make", "-s", "-o", ".venv/.installed", "lab",
+                             f"LAB_ARGS=--no-browser --port={port} --ServerApp.token={token}"],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     lines = []
+    reader = threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True)
+    reader.start()
+
+    def said(text: str, seconds: float) -> bool:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline and proc.poll() is None:
+            if text in "".join(lines):
+                return True
+            time.sleep(0.2)
+        return text in "".join(lines)
+
     try:
-        deadline = time.monotonic() + 120
-        for line in proc.stdout:
-            lines.append(line)
-            if f":{port}/lab" in line or time.monotonic() > deadline:
-                break
+        assert said(f":{port}/lab", 120), "".join(lines)
+        request = urllib.request.Request(f"http://127.0.0.1:{port}/api/kernels", data=b"{}", method="POST",
+                                         headers={"Authorization": f"token {token}"})
+        with urllib.request.urlopen(request, timeout=60) as answer:
+            kernel = json.load(answer)["id"]
+        assert said(f"Kernel started: {kernel}", 60), "".join(lines)
+        time.sleep(5)  # the kernel logs its transport as its sockets open
     finally:
         os.killpg(proc.pid, signal.SIGTERM)
         proc.wait(timeout=30)
     output = "".join(lines)
-    assert f":{port}/lab" in output and "Running as root is not recommended" not in output, output
+    assert "without encryption" not in output, output  # IPC, as hexlib reproduce runs its kernels
+    if hasattr(os, "geteuid") and os.geteuid() == 0:  # Jupyter refuses root unless told
+        assert "Running as root is not recommended" not in output, output

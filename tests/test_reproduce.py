@@ -22,10 +22,11 @@ def _notebook(path, source):
     nbformat.write(nb, path)
 
 
-def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path):
+def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path, monkeypatch):
+    monkeypatch.setenv("JPY_SESSION_NAME", "00_fine.ipynb")  # as if run from a JupyterLab kernel
     nbs = tmp_path / "notebooks"
     nbs.mkdir()
-    _notebook(nbs / "00_fine.ipynb", "print('budget is', budget)")
+    _notebook(nbs / "00_fine.ipynb", "import os; print('budget is', budget, '; session', os.environ.get('JPY_SESSION_NAME'))")
     _notebook(nbs / "01_broken.ipynb", "raise RuntimeError('on purpose')")
     _notebook(nbs / "02_after.ipynb", "print('still ran')")
     assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build") == 1
@@ -37,7 +38,7 @@ def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path):
     index = (report / "index.html").read_text()
     assert "failed" in index and "authors/00_fine.html" in index and (report / "authors" / "02_after.html").exists()
     executed = nbformat.read(tmp_path / "build" / "smoke" / "notebooks" / "authors" / "00_fine.ipynb", as_version=4)
-    assert "budget is smoke" in executed.cells[-1].outputs[0]["text"]
+    assert "budget is smoke ; session None" in executed.cells[-1].outputs[0]["text"]  # no front end, no session
 
 
 def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path):
