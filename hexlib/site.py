@@ -24,6 +24,7 @@ not measured) with ``"statistic"``, ``"interval"``, ``"level"`` and the rest (is
 from __future__ import annotations
 
 import datetime
+import math
 import os
 import re
 from dataclasses import dataclass
@@ -124,20 +125,24 @@ def verdict_of(cell: dict) -> str:
 
 
 def statistic_text(cell: dict) -> str:
-    """``0.93 [0.88, 1.02] (90%)``: the deciding statistic and its interval, "" when not measured."""
+    """``0.93 [0.88, 1.02] (90%)``: the deciding statistic and its interval, "" when not measured.
+
+    The three numbers share their decimals, enough for two significant digits of the interval's
+    width (``1.004 [0.970, 1.030]``, ``79 [47, 94]``); a statistic without an interval gets three
+    significant digits.
+    """
     stat, interval, level = cell.get("statistic"), cell.get("interval"), cell.get("level")
     if stat is None:
         return ""
-    text = _number(stat)
-    if interval is not None and len(interval) == 2 and None not in interval:
-        text += f" [{_number(interval[0])}, {_number(interval[1])}]"
-        if level is not None:
-            text += f" ({100 * float(level):.0f}%)"
-    return text
-
-
-def _number(value) -> str:
-    return value if isinstance(value, str) else f"{float(value):.3g}"
+    if isinstance(stat, str):
+        return stat
+    if interval is None or len(interval) != 2 or None in interval:
+        return f"{float(stat):.3g}"
+    lo, hi = (float(v) for v in interval)
+    width = abs(hi - lo)
+    decimals = max(0, 1 - math.floor(math.log10(width))) if width > 0 and math.isfinite(width) else 3
+    text = f"{float(stat):.{decimals}f} [{lo:.{decimals}f}, {hi:.{decimals}f}]"
+    return text + (f" ({100 * float(level):.0f}%)" if level is not None else "")
 
 
 # --- pages -------------------------------------------------------------------------------------------

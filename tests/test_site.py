@@ -134,7 +134,7 @@ def test_the_grid_gives_each_claim_and_profile_its_verdict_mark_statistic_and_li
     assert holds["links"]["measured"] == "#measured-1-authors" and 'id="measured-1-authors"' in index.read_text()
     undecided = grid[1, "robot"]
     assert "verdict-undecided" in undecided["class"] and "?undecided" in undecided["text"]
-    assert "1 [0.97, 1.03] (90%)" in undecided["text"] and "page" not in undecided["links"]  # robot's 01 has no page
+    assert "1.004 [0.970, 1.030] (90%)" in undecided["text"] and "page" not in undecided["links"]  # no page for robot's 01
     assert "verdict-not-measured" in grid[2, "robot"]["class"] and "[" not in grid[2, "robot"]["text"]
     assert "verdict-fails" in grid[6, "authors"]["class"] and "✘fails" in grid[6, "authors"]["text"]
 
@@ -229,13 +229,20 @@ def test_notebook_08s_rows_are_anchored_and_the_grid_links_to_them(tmp_path):
     assert "08" not in grid[6, "authors"]["links"]  # 08 covers claims 1–5 only
     ablation = index.read_text().split('id="ablation"')[1].split('id="notebooks"')[0]
     assert 'href="08_what_the_claims_depend_on.html">Its page</a>' in ablation
-    assert "3/4 gaits learned" in ablation and "0.5 [0.4, 0.6] (90%)" in ablation and "verdict-undecided" in ablation
+    assert "3/4 gaits learned" in ablation and "0.50 [0.40, 0.60] (90%)" in ablation and "verdict-undecided" in ablation
 
 
 def test_a_smoke_index_warns_that_its_verdicts_are_not_the_papers(tmp_path):
     text = write_site(tmp_path, [], CLAIMS, budget="smoke").read_text()
     assert "Budget smoke: these verdicts come from the smoke budget" in text
     assert "class=\"hx-banner\"" not in write_site(tmp_path, [], CLAIMS, budget="paper").read_text()
+
+
+def test_a_statistic_shows_as_many_decimals_as_its_interval_resolves():
+    assert statistic_text({"statistic": 0.93, "interval": [0.88, 1.02], "level": 0.9}) == "0.93 [0.88, 1.02] (90%)"
+    assert statistic_text({"statistic": 78.9, "interval": [47.2, 94.1], "level": 0.9}) == "79 [47, 94] (90%)"
+    assert statistic_text({"statistic": 0.1008, "interval": [0.0912, 0.1105]}) == "0.101 [0.091, 0.111]"
+    assert statistic_text({"statistic": 3.8}) == "3.8" and statistic_text({"statistic": "8/10"}) == "8/10"
 
 
 def test_a_title_is_the_first_heading():
