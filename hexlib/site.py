@@ -91,7 +91,7 @@ def write_site(report_dir: Path, notebooks: list[dict], claims: dict, budget: st
     report_dir.mkdir(parents=True, exist_ok=True)
     repo_dir = Path(repo_dir) if repo_dir is not None else TEMPLATES.parents[1]
     css = (TEMPLATES / "site.css").read_text()
-    pages = _pages(notebooks, report_dir)
+    pages = _pages(notebooks)
     anchors: dict[str, set[int]] = {}
     for nb, page in zip(notebooks, pages):
         anchors[page.url] = _write_page(nb, page, pages, report_dir, css)
@@ -111,7 +111,7 @@ def page_title(nb) -> str | None:
             continue
         for line in cell.source.splitlines():
             if m := re.match(r"^\s{0,3}#{1,6}\s+(.+?)\s*#*\s*$", line):
-                return re.sub(r"[*_`]", "", m.group(1))
+                return re.sub(r"[*`]", "", m.group(1))  # emphasis and code marks; R_l keeps its underscore
     return None
 
 
@@ -147,7 +147,7 @@ def statistic_text(cell: dict) -> str:
 
 # --- pages -------------------------------------------------------------------------------------------
 
-def _pages(notebooks: list[dict], report_dir: Path) -> list[Page]:
+def _pages(notebooks: list[dict]) -> list[Page]:
     import nbformat
 
     pages = []
