@@ -42,6 +42,7 @@ from hexlib.bo.testfunctions import (
     Rosenbrock,
     Shekel,
     StyblinskiTang,
+    Wells,
 )
 
 __all__ = ["NOISY_SEEDS", "PEER_RESULTS", "Problem", "SUITES", "PeerRecord"]
@@ -129,6 +130,13 @@ _FULL = [
     Problem("Branin", "single", Branin, 40),
     Problem("Hartmann-6", "single", Hartmann6, 80),
     Problem("Shekel-10", "single", lambda: Shekel(10), 50),
+    # Wells of similar depth (issue 20): side basins a few per cent above the global one.
+    Problem("Wells-3", "single", lambda: Wells(3, (1.0, 0.93, 0.9, 0.87), 0.12, "gauss", 1, separation=0.3), 40),
+    Problem("Cauchy-wells-4", "single",
+            lambda: Wells(4, (1.0, 0.94, 0.91, 0.88, 0.85), 0.15, "cauchy", 1, separation=0.3), 50),
+    Problem("Wells-5", "single", lambda: Wells(5, (1.0, 0.94, 0.91, 0.88, 0.85), 0.2, "gauss", 2, separation=0.3), 60),
+    Problem("Wells-6", "single",
+            lambda: Wells(6, (1.0, 0.94, 0.91, 0.88, 0.85, 0.82), 0.25, "gauss", 2, separation=0.3), 80),
     Problem("Branin+noise 0.5", "single", Branin, 40, noise_sd=0.5, seeds=NOISY_SEEDS),
     Problem("Hartmann-6+noise 0.1", "single", Hartmann6, 60, noise_sd=0.1, seeds=NOISY_SEEDS),
     Problem("ZDT1-3", "mo", lambda: ZDT1(3), 60),

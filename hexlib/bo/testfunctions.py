@@ -22,6 +22,7 @@ __all__ = [
     "Rosenbrock",
     "Shekel",
     "StyblinskiTang",
+    "Wells",
     "ZDT1",
     "ZDT2",
 ]
@@ -201,6 +202,75 @@ class Shekel:
         C = self._C[:, : self.m].T  # (m, 4)
         d2 = np.sum((x[..., None, :] - C) ** 2, axis=-1)
         return -np.sum(1.0 / (d2 + self._beta[: self.m]), axis=-1)
+
+
+class Wells:
+    """Wells of similar depth on [0, 1]^d: a multimodal landscape with known basins.
+
+    ``f(x) = -sum_k a_k * phi(q_k(x))`` with ``q_k(x) = sum_j ((x_j - c_kj) / w_kj)^2``,
+    ``phi(q) = exp(-q / 2)`` (``shape="gauss"``, Hartmann-type: flat between the wells) or
+    ``phi(q) = 1 / (1 + q)`` (``shape="cauchy"``, Shekel-type: every well's slope reaches
+    across the box). The centres c_k lie in [0.15, 0.85]^d at least ``separation`` apart and
+    the widths w_kj vary by well and by axis (anisotropic, from 0.6 to 1.4 times ``width``),
+    both drawn from ``seed`` (numpy's PCG64 stream, stable across versions). The depths a_k
+    are given, so the basins' minima differ by a few per cent: a run that lands in the
+    wrong one has to leave it to find the global minimum.
+
+    The local minima (one per well) are found at construction by L-BFGS-B from each centre.
+
+    Args:
+        dim: d.
+        depths: a_k, one per well; the first is the deepest.
+        width: Typical well width (unit-cube units).
+        shape: ``"gauss"`` or ``"cauchy"``.
+        seed: Seed of the centres and widths.
+        separation: Minimum distance between centres, in units of ``sqrt(d)``.
+
+    Attributes:
+        minima: The distinct local minimisers (m x d, m <= k), deepest first.
+        minima_values: f at them (m,), ascending.
+        optimizer, optimum_value: The global minimum.
+        side_value: The second-deepest minimum: a run whose best value is no better has not
+            reached the global basin's floor below the side basins' level.
+    """
+
+    def __init__(self, dim: int, depths, width: float, shape: str = "gauss", seed: int = 0,
+                 separation: float = 0.25) -> None:
+        from scipy.optimize import minimize
+
+        if shape not in ("gauss", "cauchy"):
+            raise ValueError(f"shape must be 'gauss' or 'cauchy'; got {shape!r}")
+        self.dim, self.shape = int(dim), shape
+        self.bounds = np.array([[0.0, 1.0]] * self.dim)
+        self.depths = np.asarray(depths, dtype=float)
+        rng = np.random.default_rng(seed)
+        centres: list[np.ndarray] = []
+        while len(centres) < len(self.depths):
+            c = 0.15 + 0.7 * rng.random(self.dim)
+            if all(np.linalg.norm(c - o) >= separation * np.sqrt(self.dim) for o in centres):
+                centres.append(c)
+        self.centres = np.array(centres)
+        self.widths = width * (0.6 + 0.8 * rng.random((len(self.depths), self.dim)))
+        found = []
+        for c in self.centres:
+            res = minimize(lambda x: float(self(x)), c, method="L-BFGS-B", bounds=self.bounds, tol=1e-14)
+            found.append((float(res.fun), res.x))
+        found.sort(key=lambda t: t[0])
+        distinct: list[tuple[float, np.ndarray]] = []
+        for v, x in found:  # wells that merged into one basin count once
+            if all(np.linalg.norm(x - y) > 1e-3 for _, y in distinct):
+                distinct.append((v, x))
+        found = distinct
+        self.minima = np.array([x for _, x in found])
+        self.minima_values = np.array([v for v, _ in found])
+        self.optimizer, self.optimum_value = self.minima[0].copy(), float(self.minima_values[0])
+        self.side_value = float(self.minima_values[1])
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        q = np.sum(((x[..., None, :] - self.centres) / self.widths) ** 2, axis=-1)
+        phi = np.exp(-0.5 * q) if self.shape == "gauss" else 1.0 / (1.0 + q)
+        return -np.sum(self.depths * phi, axis=-1)
 
 
 class Rosenbrock:
