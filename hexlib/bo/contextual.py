@@ -42,6 +42,8 @@ class ContextualBO(BaseOptimizer):
         kernel: The GP's kernel, ``"auto"`` (chosen by evidence),
             ``"matern52"`` or ``"rbf"`` (see
             :class:`~hexlib.bo.gp.GPSurrogate`).
+        periodic: Indices of the optimised inputs (rows of ``bounds``) that
+            are periodic, as in :class:`~hexlib.bo.optimizer.BayesOpt`.
 
     Example:
         >>> cbo = ContextualBO([[0, 1], [0, 1]], [[0, 1]], seed=0)
@@ -51,7 +53,7 @@ class ContextualBO(BaseOptimizer):
         X_, C_, Y_: Observed parameters (n x d), contexts (n x d_c), values (n,).
     """
 
-    _legacy_params = {"kernel": "matern52"}  # saves from before the option ran Matern-5/2
+    _legacy_params = {"kernel": "matern52", "periodic": ()}  # saves from before the options: Matern-5/2, no periodic
 
     def __init__(
         self,
@@ -65,13 +67,14 @@ class ContextualBO(BaseOptimizer):
         gp_restarts: int = 3,
         seed=None,
         kernel: str = "auto",
+        periodic: tuple[int, ...] = (),
     ) -> None:
         if kernel not in ("auto", "matern52", "rbf"):
             raise ValueError(f"kernel must be one of ('auto', 'matern52', 'rbf'); got {kernel!r}")
         self.kernel = kernel
         self.context_bounds = check_bounds(context_bounds, "context_bounds")
         self._context_bounds = self.context_bounds
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed)
+        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
         self._reset()
 
     @property

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import copy
 import warnings
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -50,7 +51,8 @@ from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Matern, WhiteK
 
 from ._utils import single_threaded_blas
 
-__all__ = ["GPSurrogate", "HyperPrior", "MarginalLikelihood", "NumericalWarning"]
+__all__ = ["GPSurrogate", "HyperPrior", "Hyperparameters", "MarginalLikelihood", "NumericalWarning", "check_periodic",
+           "embed"]
 
 _SQRT5 = np.sqrt(5.0)
 #: Diagonal jitter levels tried in turn when the kernel matrix is not
@@ -60,6 +62,39 @@ JITTERS = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
 
 class NumericalWarning(RuntimeWarning):
     """Raised (as a warning) when a numerical fallback was needed."""
+
+
+@dataclass(frozen=True)
+class Hyperparameters:
+    """A fitted GP's hyperparameters, in the units of its inputs and outputs.
+
+    Attributes:
+        length_scales: ARD length scale of each input, shape (d,), in the
+            input's own units (for an optimiser: the units of its ``bounds``
+            rows, contexts after the optimised inputs). For a periodic input
+            it is the length scale of the chord (see :func:`embed`), which
+            equals the distance along the input for distances well below
+            its period.
+        signal_variance: Prior variance of the latent function, in squared
+            output units.
+        noise_variance: Variance of the observation noise, in squared output
+            units (on a deterministic objective, near its lower bound).
+        mean: The constant prior mean, in output units.
+        kernel: ``"matern52"`` or ``"rbf"``.
+        periodic: Indices of the periodic inputs.
+    """
+
+    length_scales: np.ndarray
+    signal_variance: float
+    noise_variance: float
+    mean: float
+    kernel: str
+    periodic: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        arr = np.array(self.length_scales, dtype=float)
+        arr.setflags(write=False)
+        object.__setattr__(self, "length_scales", arr)
 
 
 class HyperPrior:
@@ -153,13 +188,16 @@ class MarginalLikelihood:
         kernel: ``"matern52"`` or ``"rbf"``.
         prior: A :class:`HyperPrior`, or None for plain maximum likelihood.
         fit_mean: Profile a constant mean instead of a zero mean.
+        periodic: Indices of the inputs that are periodic over [0, 1]: their
+            squared difference is the squared chord ``sin(pi du)^2 / pi^2``
+            of the embedding (see :func:`embed`).
     """
 
     def __init__(self, U: np.ndarray, y: np.ndarray, alpha: float, maxiter: int = 200,
-                 kernel: str = "matern52", prior: "HyperPrior | None" = None, fit_mean: bool = False) -> None:
+                 kernel: str = "matern52", prior: "HyperPrior | None" = None, fit_mean: bool = False,
+                 periodic: tuple[int, ...] = ()) -> None:
         n, d = U.shape
-        diff = U[:, None, :] - U[None, :, :]
-        self.D = np.ascontiguousarray((diff * diff).reshape(n * n, d))
+        self.D = np.ascontiguousarray(_squared_differences(U, U, periodic).reshape(n * n, d))
         self.y = np.asarray(y, dtype=float)
         self.alpha = float(alpha)
         self.maxiter = maxiter
@@ -271,6 +309,63 @@ def _shape(kernel: str, r2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (1.0 + s5r + (5.0 / 3.0) * r2) * e, (5.0 / 3.0) * (1.0 + s5r) * e
 
 
+def check_periodic(periodic: Any, d: int, name: str = "periodic") -> tuple[int, ...]:
+    """Validate the indices of periodic inputs: distinct integers in [0, d); returns them sorted."""
+    try:
+        idx = [int(i) for i in periodic]
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be a sequence of input indices in [0, {d}); got {periodic!r}") from exc
+    if any(isinstance(i, bool) or int(i) != i for i in periodic) or any(not 0 <= i < d for i in idx) \
+            or len(set(idx)) != len(idx):
+        raise ValueError(f"{name} must hold distinct input indices in [0, {d}); got {list(periodic)!r}")
+    return tuple(sorted(idx))
+
+
+def embed(U: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
+    """Inputs (m x d) as the kernel sees them, shape (m x (d + len(periodic))).
+
+    A periodic coordinate u in [0, 1] becomes the point
+    ``(cos 2 pi u, sin 2 pi u) / (2 pi)`` of a circle of circumference 1
+    (its two columns: the first in u's place, the second appended), so u = 0
+    and u = 1 are one point and a stationary kernel on the embedding is a
+    valid kernel on the circle. The Euclidean distance there is the chord
+    ``|sin(pi du)| / pi``, equal to du for small du: a periodic input's
+    length scale means what it means for any other input.
+    """
+    if not periodic:
+        return U
+    U = np.atleast_2d(U)
+    a = 2.0 * np.pi * U[:, list(periodic)]
+    E = U.copy()
+    E[:, list(periodic)] = np.cos(a) / (2.0 * np.pi)
+    return np.hstack([E, np.sin(a) / (2.0 * np.pi)])
+
+
+def _embed_columns(d: int, periodic: tuple[int, ...]) -> np.ndarray:
+    """The input each column of :func:`embed` comes from, shape (d + len(periodic),)."""
+    return np.concatenate([np.arange(d), np.asarray(periodic, dtype=int)]).astype(int)
+
+
+def _embed_jacobian(U: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
+    """d embed(U)[:, c] / d U[:, cols[c]] for every embedded column c, shape (m x (d + len(periodic)))."""
+    J = np.ones((len(U), U.shape[1] + len(periodic)))
+    if periodic:
+        a = 2.0 * np.pi * U[:, list(periodic)]
+        J[:, list(periodic)] = -np.sin(a)
+        J[:, U.shape[1]:] = np.cos(a)
+    return J
+
+
+def _squared_differences(A: np.ndarray, B: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
+    """Per-input squared differences (m x n x d) in the kernel's metric (chords for periodic inputs)."""
+    diff = A[:, None, :] - B[None, :, :]
+    D = diff * diff
+    if periodic:
+        p = list(periodic)
+        D[:, :, p] = np.sin(np.pi * diff[:, :, p]) ** 2 / np.pi**2
+    return D
+
+
 class GPSurrogate:
     """GP on the unit cube with standardised outputs.
 
@@ -297,6 +392,9 @@ class GPSurrogate:
             signal variance of the standardised outputs at 1.
         fit_mean: Profile a constant prior mean (True) or use the sample
             mean (False).
+        periodic: Indices of the inputs that are periodic over [0, 1] (0 and
+            1 are one point, as for a phase): the kernel sees them through
+            :func:`embed`, with one length scale each. Default: none.
 
     Attributes:
         theta_: Log-hyperparameters of the last fit, shape (d + 2,), ordered
@@ -326,6 +424,7 @@ class GPSurrogate:
         priors: bool = True,
         signal_scale: float | None = 0.75,
         fit_mean: bool = True,
+        periodic: tuple[int, ...] = (),
     ) -> None:
         self.n_restarts = n_restarts
         self.n_restart_fits = n_restart_fits
@@ -342,6 +441,7 @@ class GPSurrogate:
         self.priors = bool(priors)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
         self.fit_mean = bool(fit_mean)
+        self.periodic = tuple(periodic)
         self.theta_: np.ndarray | None = None
         self.n_fits_ = 0
         self.jitter_ = JITTERS[0]
@@ -357,6 +457,19 @@ class GPSurrogate:
         return self.priors and self.signal_scale == 0.0
 
     def _kernel(self, d: int, theta: np.ndarray | None):
+        """sklearn kernel for d inputs with the full log-hyperparameters theta (d + 2,) or the neutral ones.
+
+        With periodic inputs the kernel acts on the embedded inputs (:func:`embed`), each
+        periodic length scale shared by its two columns.
+        """
+        if theta is None and self.priors:
+            theta = self._neutral(d)
+        if theta is not None and len(theta) == d + 2 and self.periodic:
+            t = self._to_kernel_theta(theta, d, clip_only=True)
+            theta = np.concatenate([t[:1], t[1:-1][_embed_columns(d, self.periodic)], t[-1:]])
+        return self._sk_kernel(d + len(self.periodic), theta)
+
+    def _sk_kernel(self, d: int, theta: np.ndarray | None):
         if self._fixed_signal():
             constant = ConstantKernel(1.0, "fixed")
         else:
@@ -366,8 +479,6 @@ class GPSurrogate:
         else:
             shape = Matern(length_scale=np.full(d, 0.5), length_scale_bounds=self.length_scale_bounds, nu=2.5)
         kernel = constant * shape + WhiteKernel(1e-4, self.noise_bounds)
-        if theta is None and self.priors:
-            theta = self._neutral(d)
         if theta is not None and len(theta) == d + 2:
             kernel.theta = self._to_kernel_theta(theta, d)
         return kernel
@@ -378,11 +489,11 @@ class GPSurrogate:
         ls = np.log(self.length_scale_bounds)
         return np.array([c, *([tuple(ls)] * d), tuple(np.log(self.noise_bounds))], dtype=float)
 
-    def _to_kernel_theta(self, theta: np.ndarray, d: int) -> np.ndarray:
+    def _to_kernel_theta(self, theta: np.ndarray, d: int, clip_only: bool = False) -> np.ndarray:
         """sklearn's kernel.theta from the full vector (a fixed constant is not a free parameter)."""
         b = self._theta_bounds(d)
         full = np.clip(np.asarray(theta, dtype=float), b[:, 0], b[:, 1])
-        return full[1:] if self._fixed_signal() else full
+        return full if clip_only or not self._fixed_signal() else full[1:]
 
     def _neutral(self, d: int) -> np.ndarray:
         """Neutral start: the prior mode, or sklearn's defaults without priors."""
@@ -443,6 +554,7 @@ class GPSurrogate:
         """
         U = np.ascontiguousarray(U, dtype=float)
         d = U.shape[1]
+        self.periodic = check_periodic(self.periodic, d)
         ys = self._standardise(np.asarray(y, dtype=float))
         n_restarts = self.restarts_for_next_fit()
         seed = int(rng.integers(2**31 - 1))
@@ -492,7 +604,7 @@ class GPSurrogate:
 
     def _likelihood(self, U: np.ndarray, ys: np.ndarray, jitter: float) -> MarginalLikelihood:
         return MarginalLikelihood(U, ys, jitter, self.maxiter, kernel=self.kernel_,
-                                  prior=self.prior(U.shape[1]), fit_mean=self.fit_mean)
+                                  prior=self.prior(U.shape[1]), fit_mean=self.fit_mean, periodic=self.periodic)
 
     def _factorise(self, U, ys, theta, jitter):
         """(regressor, mean) for fixed hyperparameters: mean profiled, then sklearn's fit on ys - mean."""
@@ -504,15 +616,13 @@ class GPSurrogate:
             if L is None:
                 raise np.linalg.LinAlgError("kernel matrix not positive definite")
             mean = mll.mean(L)
-        kernel = self._kernel(d, None)
-        kernel.theta = self._to_kernel_theta(theta, d)
-        return self._fit_once(U, ys - mean, kernel, jitter, None, 0), mean
+        kernel = self._kernel(d, np.asarray(theta, dtype=float))
+        return self._fit_once(embed(U, self.periodic), ys - mean, kernel, jitter, None, 0), mean
 
     def _fit_constant(self, U: np.ndarray, ys: np.ndarray) -> None:
         theta = self.theta_
-        kernel = self._kernel(U.shape[1], None)
-        kernel.theta = self._to_kernel_theta(self._neutral(U.shape[1]), U.shape[1])
-        gpr = self._fit_once(U, ys, kernel, JITTERS[-1], None, 0)
+        kernel = self._kernel(U.shape[1], self._neutral(U.shape[1]))
+        gpr = self._fit_once(embed(U, self.periodic), ys, kernel, JITTERS[-1], None, 0)
         self._set(gpr, 0.0, U, JITTERS[-1])
         self.theta_ = theta
 
@@ -524,6 +634,7 @@ class GPSurrogate:
         neutral hyperparameters).
         """
         U = np.ascontiguousarray(U, dtype=float)
+        self.periodic = check_periodic(self.periodic, U.shape[1])
         ys = self._standardise(np.asarray(y, dtype=float))
         if not np.any(ys):
             self._fit_constant(U, ys)
@@ -552,19 +663,33 @@ class GPSurrogate:
         self.jitter_ = float(jitter)
         k = gpr.kernel_
         self.constant_ = float(k.k1.k1.constant_value)
-        self.length_scale_ = np.broadcast_to(np.asarray(k.k1.k2.length_scale, dtype=float), (d,)).copy()
+        ls = np.broadcast_to(np.asarray(k.k1.k2.length_scale, dtype=float), (d + len(self.periodic),))
+        self.length_scale_ = ls[:d].copy()  # the embedding's extra columns repeat the periodic ones
         self.noise_ = float(k.k2.noise_level)
         self.theta_ = np.concatenate([[np.log(self.constant_)], np.log(self.length_scale_), [np.log(self.noise_)]])
+        self._ls = ls.copy()  # per embedded column
         self.X_train_ = U
-        self._Z_train = U / self.length_scale_
+        self._E_train = embed(U, self.periodic)
+        self._Z_train = self._E_train / self._ls
         self._L = np.asarray(gpr.L_, dtype=float)
         self._alpha = np.asarray(gpr.alpha_, dtype=float).ravel()
         self._targets = np.asarray(gpr.y_train_, dtype=float).ravel()  # standardised, minus mean_
 
     def kernel_matrix(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
         """Latent covariance k(A, B) (standardised units) of the fitted kernel, shape (m x n)."""
-        ls = self.length_scale_
-        return self.constant_ * _shape(self.kernel_, cdist(A / ls, B / ls, "sqeuclidean"))[0]
+        return self.constant_ * _shape(self.kernel_, cdist(self._scaled(A), self._scaled(B), "sqeuclidean"))[0]
+
+    def _scaled(self, A: np.ndarray) -> np.ndarray:
+        """Points (m x d) in the kernel's coordinates: embedded, divided by the length scales (m x d')."""
+        return embed(np.atleast_2d(A), self.periodic) / self._ls
+
+    def distance(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """Distances (m x n) between points of A (m x d) and B (n x d) in units of the fitted length scales.
+
+        The kernel's own metric ``sqrt(sum_j (du_j / l_j)^2)``, with the chord
+        of :func:`embed` as du_j on a periodic input.
+        """
+        return cdist(self._scaled(A), self._scaled(B))
 
     def believe(self, U: np.ndarray) -> "GPSurrogate":
         """A copy that has also observed its own posterior mean at U (the Kriging believer).
@@ -617,7 +742,8 @@ class GPSurrogate:
         K[np.arange(n, len(X)), np.arange(n, len(X))] += (self.noise_ if noisy else 0.0) + self.jitter_
         L = _robust_cholesky(K, self.constant_)
         gp = copy.copy(self)
-        gp.X_train_, gp._Z_train, gp._targets = X, X / self.length_scale_, y
+        gp.X_train_, gp._E_train, gp._targets = X, embed(X, self.periodic), y
+        gp._Z_train = gp._E_train / self._ls
         gp._L, gp._alpha = L, cho_solve((L, True), y, check_finite=False)
         return gp
 
@@ -642,9 +768,10 @@ class GPSurrogate:
             ``mu`` of shape (m x S) and ``dmu`` of shape (m x S x d).
         """
         U = np.atleast_2d(np.asarray(U, dtype=float))
-        ls = self.length_scale_
+        E = embed(U, self.periodic)
+        ls = self._ls
         c = self.constant_
-        r2 = cdist(U / ls, self._Z_train, "sqeuclidean")
+        r2 = cdist(E / ls, self._Z_train, "sqeuclidean")
         shape, G = _shape(self.kernel_, r2)
         k = c * shape  # (m, n)
         mu = self.mean_ + k @ self._alpha
@@ -656,18 +783,48 @@ class GPSurrogate:
             return mu, var
         w = solve_triangular(self._L, v, lower=True, trans="T", check_finite=False)  # K^-1 k, (n, m)
         g = -c * G  # dk/dr * 1/r, (m, n)
-        X = self.X_train_
+        X = self._E_train
         inv_ls2 = 1.0 / ls**2
         if self._alpha.ndim == 1:
             ga = g * self._alpha
-            dmu = (U * ga.sum(axis=1)[:, None] - ga @ X) * inv_ls2
+            dmu = (E * ga.sum(axis=1)[:, None] - ga @ X) * inv_ls2
         else:  # one mean per column of alpha: (m, S, d)
             ga = g @ self._alpha
-            dmu = (U[:, None, :] * ga[:, :, None] - np.einsum("mn,ns,nd->msd", g, self._alpha, X)) * inv_ls2
+            dmu = (E[:, None, :] * ga[:, :, None] - np.einsum("mn,ns,nd->msd", g, self._alpha, X)) * inv_ls2
         gw = g * w.T
-        dvar = -2.0 * (U * gw.sum(axis=1)[:, None] - gw @ X) * inv_ls2
+        dvar = -2.0 * (E * gw.sum(axis=1)[:, None] - gw @ X) * inv_ls2
         dvar[var_raw <= floor] = 0.0
+        if self.periodic:
+            dmu, dvar = self._chain(U, dmu), self._chain(U, dvar)
         return mu, var, dmu, dvar
+
+    def _chain(self, U: np.ndarray, dE: np.ndarray) -> np.ndarray:
+        """Gradients with respect to the embedded inputs (m [x S] x d') as gradients with respect to U (m [x S] x d)."""
+        d = U.shape[1]
+        J = _embed_jacobian(U, self.periodic)
+        if dE.ndim == 3:
+            J = J[:, None, :]
+        g = dE * J
+        out = g[..., :d].copy()
+        out[..., list(self.periodic)] += g[..., d:]
+        return out
+
+    def hyperparameters(self, input_scale: np.ndarray | None = None) -> Hyperparameters:
+        """The fitted hyperparameters in output units (see :class:`Hyperparameters`).
+
+        Args:
+            input_scale: Width of each input's range, shape (d,): the unit-cube
+                length scales are multiplied by it (None: unit-cube units).
+
+        Raises:
+            RuntimeError: Before the first fit.
+        """
+        if not self.fitted:
+            raise RuntimeError("the GP is not fitted yet")
+        scale = 1.0 if input_scale is None else np.asarray(input_scale, dtype=float)
+        v = self.y_std_**2
+        return Hyperparameters(self.length_scale_ * scale, self.constant_ * v, self.noise_ * v,
+                               self.mean_ * self.y_std_ + self.y_mean_, self.kernel_, self.periodic)
 
     def predict(self, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Posterior mean and standard deviation in the original output units.

@@ -14,7 +14,29 @@ from scipy.optimize import minimize
 from scipy.spatial.distance import cdist
 from scipy.stats import qmc
 
-__all__ = ["local_candidates", "maximize", "sobol"]
+__all__ = ["local_candidates", "maximize", "sobol", "unit_distance", "wrap"]
+
+
+def wrap(U: np.ndarray, periodic: tuple[int, ...] = ()) -> np.ndarray:
+    """Points (m x d) onto the unit cube: periodic coordinates modulo 1, the others clipped."""
+    U = np.clip(np.array(U, dtype=float), 0.0, 1.0) if not periodic else np.array(U, dtype=float)
+    if periodic:
+        p = list(periodic)
+        rest = [j for j in range(U.shape[-1]) if j not in periodic]
+        U[..., rest] = np.clip(U[..., rest], 0.0, 1.0)
+        U[..., p] = np.mod(U[..., p], 1.0)
+    return U
+
+
+def unit_distance(A: np.ndarray, B: np.ndarray, periodic: tuple[int, ...] = ()) -> np.ndarray:
+    """Euclidean distances (m x n) on the unit cube, the short way round on periodic coordinates."""
+    A, B = np.atleast_2d(A), np.atleast_2d(B)
+    if not periodic:
+        return cdist(A, B)
+    diff = np.abs(A[:, None, :] - B[None, :, :])
+    p = list(periodic)
+    diff[:, :, p] = np.minimum(diff[:, :, p], 1.0 - diff[:, :, p])
+    return np.sqrt(np.sum(diff * diff, axis=-1))
 
 
 def sobol(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
@@ -42,8 +64,8 @@ def sobol(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def local_candidates(centers: np.ndarray, n_per_center: int, rng: np.random.Generator,
-                     scales: tuple[float, ...] = (1e-3, 1e-2, 1e-1)) -> np.ndarray:
-    """Gaussian perturbations of ``centers`` (k x d) clipped to the unit cube.
+                     scales: tuple[float, ...] = (1e-3, 1e-2, 1e-1), periodic: tuple[int, ...] = ()) -> np.ndarray:
+    """Gaussian perturbations of ``centers`` (k x d) clipped to the unit cube (wrapped on periodic inputs).
 
     Scales cycle through ``scales`` (standard deviations in unit-cube units).
 
@@ -56,7 +78,7 @@ def local_candidates(centers: np.ndarray, n_per_center: int, rng: np.random.Gene
     k, d = centers.shape
     s = np.resize(np.asarray(scales, dtype=float), n_per_center)
     noise = rng.standard_normal((k, n_per_center, d)) * s[None, :, None]
-    return np.clip(centers[:, None, :] + noise, 0.0, 1.0).reshape(-1, d)
+    return wrap((centers[:, None, :] + noise).reshape(-1, d), periodic)
 
 
 def maximize(
@@ -70,6 +92,8 @@ def maximize(
     maxiter: int = 200,
     exclude: np.ndarray | None = None,
     radius: float = 0.0,
+    periodic: tuple[int, ...] = (),
+    metric: Callable | None = None,
 ) -> tuple[np.ndarray, float]:
     """Maximise ``fun`` over [0, 1]^d, away from the points in ``exclude``.
 
@@ -84,24 +108,30 @@ def maximize(
         maxiter: L-BFGS-B iteration limit per start.
         exclude: Points (k x d) the result must keep away from (points
             already evaluated or pending).
-        radius: Minimum Euclidean distance of the result from every
-            excluded point; candidates and polished points closer are
-            discarded (if every candidate is, the one farthest from them
-            is returned).
+        radius: Minimum distance of the result from every excluded point;
+            candidates and polished points closer are discarded (if every
+            candidate is, the one farthest from them is returned).
+        periodic: Inputs periodic over [0, 1]: the polish may cross the
+            seam, and results are wrapped back onto [0, 1).
+        metric: ``metric(A, B)`` -> distances (m x n) for the exclusion;
+            default :func:`unit_distance`.
 
     Returns:
         ``(u, value)``: the best point found, shape (d,), and its value.
     """
     cands = sobol(n_candidates, d, rng)
     if extra is not None and len(extra):
-        cands = np.vstack([cands, np.clip(extra, 0.0, 1.0)])
+        cands = np.vstack([cands, wrap(extra, periodic)])
     vals = np.asarray(fun(cands), dtype=float)
     vals = np.where(np.isfinite(vals), vals, -np.inf)
-    too_close = _near(exclude, radius)
+    if metric is None:
+        def metric(A, B):
+            return unit_distance(A, B, periodic)
+    too_close = _near(exclude, radius, metric)
     if too_close is not None:
         near = too_close(cands)
         if np.all(near):
-            gap = np.min(cdist(cands, np.atleast_2d(exclude)), axis=1)
+            gap = np.min(metric(cands, np.atleast_2d(exclude)), axis=1)
             i = int(np.argmax(gap))
             return cands[i].copy(), float(vals[i])
         vals = np.where(near, -np.inf, vals)
@@ -123,10 +153,10 @@ def maximize(
             return 1e300, np.zeros(d)
         return -v0, -g0
 
-    box = [(0.0, 1.0)] * d
+    box = [(-0.5, 1.5) if j in periodic else (0.0, 1.0) for j in range(d)]  # periodic: across the seam
     for u0 in starts:
         res = minimize(neg, u0, jac=True, method="L-BFGS-B", bounds=box, options={"maxiter": maxiter})
-        u = np.clip(res.x, 0.0, 1.0)
+        u = wrap(res.x[None, :], periodic)[0]
         if too_close is not None and too_close(u[None, :])[0]:
             continue
         v = float(np.asarray(fun(u[None, :]))[0])
@@ -135,13 +165,13 @@ def maximize(
     return best_u, best_v
 
 
-def _near(exclude: np.ndarray | None, radius: float):
+def _near(exclude: np.ndarray | None, radius: float, metric: Callable):
     """``U (m x d) -> mask (m,)`` of points within ``radius`` of an excluded point, or None."""
     if exclude is None or radius <= 0 or len(exclude) == 0:
         return None
     E = np.atleast_2d(np.asarray(exclude, dtype=float))
 
     def near(U: np.ndarray) -> np.ndarray:
-        return np.min(cdist(U, E), axis=1) < radius
+        return np.min(metric(U, E), axis=1) < radius
 
     return near

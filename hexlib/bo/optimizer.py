@@ -43,8 +43,8 @@ from ._utils import (
     to_unit,
 )
 from .acquisition import ACQUISITIONS, make_acquisition
-from .gp import GPSurrogate
-from .optimize import local_candidates, maximize, sobol
+from .gp import GPSurrogate, Hyperparameters, check_periodic
+from .optimize import local_candidates, maximize, sobol, unit_distance
 
 __all__ = ["BaseOptimizer", "BayesOpt", "Trace"]
 
@@ -55,6 +55,9 @@ _VERSION = 1
 #: same context: on a deterministic objective a repeat tells nothing, and on
 #: a noisy one a point this close is as good as a repeat.
 MIN_DISTANCE = 1e-4
+#: On top of that, a proposal keeps at least this distance, in units of the
+#: GP's fitted length scales, from every point evaluated or pending.
+NEAR_RADIUS = 0.0
 
 
 @dataclass(frozen=True)
@@ -115,12 +118,13 @@ class BaseOptimizer:
     _n_objectives = 1  # length of one observation
     _context_bounds: np.ndarray | None = None
     #: Constructor arguments a save made before they existed implies (so it resumes as it ran).
-    _legacy_params: dict[str, Any] = {}
+    _legacy_params: dict[str, Any] = {"periodic": ()}
 
     # --------------------------------------------------------------- config
     def _init_common(self, bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
-                     gp_restarts, seed) -> None:
+                     gp_restarts, seed, periodic=()) -> None:
         self.bounds = check_bounds(bounds, "bounds")
+        self.periodic = check_periodic(periodic, self.bounds.shape[0])
         if acquisition not in ACQUISITIONS:
             raise ValueError(f"acquisition must be one of {ACQUISITIONS}; got {acquisition!r}")
         self.acquisition = acquisition
@@ -153,7 +157,8 @@ class BaseOptimizer:
     # ---------------------------------------------------------------- state
     def _reset(self) -> None:
         self.rng_ = as_generator(self.seed)
-        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts, kernel=getattr(self, "kernel", "matern52"))
+        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts, kernel=getattr(self, "kernel", "matern52"),
+                               periodic=self.periodic)
         self.design_ = sobol(self.n_initial, self.dim, self.rng_)
         self.n_design_asked_ = 0
         self.n_asks_ = 0
@@ -177,6 +182,27 @@ class BaseOptimizer:
     def trace(self) -> Trace:
         """All evaluations so far as a :class:`Trace`."""
         return Trace(self.X_, self.Y_, self.t_ask_, self.t_tell_, self.failed_, self.C_)
+
+    @property
+    def hyperparameters(self) -> Hyperparameters:
+        """The GP's hyperparameters, fitted to every evaluation told so far (read-only).
+
+        Length scales are in the units of each row of ``bounds`` (then of
+        ``context_bounds``), variances in squared objective units; see
+        :class:`~hexlib.bo.gp.Hyperparameters`. The fit is the one the next
+        ask uses; reading it does not change later asks.
+
+        Raises:
+            RuntimeError: Before the first evaluation is told.
+        """
+        return self._fitted_gp(commit=False).hyperparameters(self._input_scale())
+
+    def _input_scale(self) -> np.ndarray:
+        """Width of each GP input's range in the user's units, shape (d + d_c,)."""
+        scale = np.ptp(self.bounds, axis=1)
+        if self._context_dim:
+            scale = np.concatenate([scale, np.ptp(self._context_bounds, axis=1)])
+        return scale
 
     @property
     def best(self) -> tuple[np.ndarray, Any]:
@@ -350,12 +376,36 @@ class BaseOptimizer:
             return v, g[:, :d]
 
         top = U_obs[np.argsort(rank, kind="stable")[:3]]
-        extra = local_candidates(top, 32, self.rng_)
-        exclude = self._same_context(np.vstack([U_obs, U_pend]),
-                                     np.vstack([self._context_unit(self.C_), C_pend]), c_unit)
+        extra = local_candidates(top, 32, self.rng_, periodic=self.periodic)
+        seen = np.vstack([full(U_obs) if len(U_obs) else np.empty((0, d + self._context_dim)),
+                          np.hstack([U_pend, C_pend])])
         u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra,
-                        exclude=exclude, radius=MIN_DISTANCE)
+                        exclude=seen, radius=1.0, periodic=self.periodic, metric=self._near_metric(full))
         return u
+
+    def _near_metric(self, full: Callable) -> Callable:
+        """``metric(U, E)``: distances (m x n) from candidates U (m x d) to seen points E (n x (d + d_c)), < 1: a repeat.
+
+        In units of the guard: the kernel distance (in fitted length scales,
+        the largest over the optimiser's GPs) over :data:`NEAR_RADIUS`, or
+        the unit-cube distance over :data:`MIN_DISTANCE`, whichever is
+        smaller.
+        """
+        gps = self._metric_gps()
+        periodic = self.periodic
+
+        def metric(U: np.ndarray, E: np.ndarray) -> np.ndarray:
+            F = full(np.atleast_2d(U))
+            out = unit_distance(F, E, periodic) / MIN_DISTANCE
+            if NEAR_RADIUS > 0:
+                out = np.minimum(out, np.max([gp.distance(F, E) for gp in gps], axis=0) / NEAR_RADIUS)
+            return out
+
+        return metric
+
+    def _metric_gps(self) -> list[GPSurrogate]:
+        """The fitted GPs whose length scales judge a near-repeat."""
+        return [self.gp_]
 
     def _model_acquisition(self, full: Callable, U_obs: np.ndarray, pending: np.ndarray) -> tuple[Callable, np.ndarray]:
         """The acquisition of the fitted model, and a ranking (n,) of the evaluated points (lower: better).
@@ -383,13 +433,6 @@ class BaseOptimizer:
         U = to_unit(np.array([p[0] for p in self.pending_], dtype=float).reshape(k, self.dim), self.bounds)
         C = np.array([p[1] for p in self.pending_], dtype=float).reshape(k, self._context_dim)
         return U, self._context_unit(C)
-
-    @staticmethod
-    def _same_context(U: np.ndarray, C: np.ndarray, c_unit: np.ndarray | None) -> np.ndarray:
-        """Rows of U whose context is (within MIN_DISTANCE) ``c_unit``; all rows without contexts."""
-        if c_unit is None or C.shape[1] == 0:
-            return U
-        return U[np.linalg.norm(C - c_unit, axis=1) < MIN_DISTANCE]
 
     def _ask_points(self, n: int | None, c: np.ndarray | None = None) -> np.ndarray:
         """``n`` points for parallel workers ((n x d)), or one (d,) if n is None.
@@ -430,13 +473,19 @@ class BaseOptimizer:
             return -mu, -dmu[:, :d]
 
         rng = np.random.default_rng(20170101)  # private: recommend() never touches rng_
-        u, _ = maximize(fun, d, rng, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=U_obs)
+        u, _ = maximize(fun, d, rng, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=U_obs,
+                        periodic=self.periodic)
         return u
 
     # ------------------------------------------------------------ persistence
-    def _ask_tell_loop(self, f: Callable, n_iter: int, progress: bool) -> None:
-        """``n_iter`` rounds of ask, evaluate ``f``, tell (the body of ``minimize``)."""
+    def _ask_tell_loop(self, f: Callable, n_iter: int, progress: bool, callback: Callable | None = None) -> None:
+        """``n_iter`` rounds of ask, evaluate ``f``, tell, then ``callback(self)`` (the body of ``minimize``).
+
+        Stops early after an evaluation for which the callback returns True.
+        """
         n_iter = check_positive_int(n_iter, "n_iter", 0)
+        if callback is not None and not callable(callback):
+            raise ValueError(f"callback must be None or a callable taking the optimiser; got {callback!r}")
         it = range(n_iter)
         if progress:
             from tqdm.auto import tqdm
@@ -445,6 +494,8 @@ class BaseOptimizer:
         for _ in it:
             x = self.ask()
             self.tell(x, f(x))
+            if callback is not None and callback(self) is True:
+                break
 
     def _extra_state(self) -> tuple[dict, dict]:
         """Subclass state: (JSON-able dict, dict of arrays)."""
@@ -584,6 +635,12 @@ class BayesOpt(BaseOptimizer):
         n_polish: Number of sweep points polished with L-BFGS-B.
         gp_restarts: Marginal-likelihood restarts on the first GP fits.
         seed: None, an integer, or a numpy Generator (copied).
+        periodic: Indices of the inputs that are periodic over their row of
+            ``bounds``, whose two ends are one point (a phase on
+            [-pi, pi]): the GP sees them on a circle (a valid kernel, one
+            length scale each; see :func:`~hexlib.bo.gp.embed`), local
+            search wraps around them, and distances are measured around the
+            circle. Default: none.
 
     The first ``n_initial`` asks (while fewer evaluations are known) return
     the Sobol design; later asks maximise the acquisition of the GP fitted to
@@ -616,8 +673,9 @@ class BayesOpt(BaseOptimizer):
         n_polish: int = 5,
         gp_restarts: int = 3,
         seed=None,
+        periodic: tuple[int, ...] = (),
     ) -> None:
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed)
+        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
         self._reset()
 
     def ask(self, n: int | None = None) -> np.ndarray:
@@ -665,18 +723,22 @@ class BayesOpt(BaseOptimizer):
         for xi, yi in zip(X, y):
             self._record(xi, np.empty(0), float(yi))
 
-    def minimize(self, f: Callable[[np.ndarray], float], n_iter: int, progress: bool = False):
+    def minimize(self, f: Callable[[np.ndarray], float], n_iter: int, progress: bool = False,
+                 callback: Callable[["BayesOpt"], Any] | None = None):
         """Run ``n_iter`` ask/evaluate/tell rounds (initial design included).
 
         Args:
             f: Objective taking x of shape (d,) and returning a real number.
             n_iter: Number of evaluations of ``f`` in this call.
             progress: Show a tqdm progress bar.
+            callback: Called as ``callback(self)`` after every evaluation is
+                told (read ``trace``, ``best``, ``hyperparameters``, or
+                ``save`` a checkpoint); returning True stops the run there.
 
         Returns:
             :attr:`best`, the ``(x, y)`` best observed.
         """
-        self._ask_tell_loop(f, n_iter, progress)
+        self._ask_tell_loop(f, n_iter, progress, callback)
         return self.best
 
     def recommend(self) -> np.ndarray:

@@ -48,6 +48,8 @@ Two models:
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import itertools
 import warnings
 
@@ -55,7 +57,15 @@ import numpy as np
 from scipy.special import logsumexp, ndtri
 from scipy.stats import qmc
 
-from ._utils import check_float, check_point, check_points, check_positive_int, single_threaded_blas
+from ._utils import (
+    check_float,
+    check_point,
+    check_points,
+    check_positive_int,
+    generator_from_state,
+    generator_state,
+    single_threaded_blas,
+)
 from .gp import GPSurrogate
 from .optimize import sobol
 from .optimizer import BaseOptimizer
@@ -151,8 +161,8 @@ class ParEGO(BaseOptimizer):
             simplex) or ``"lattice"`` (random lattice vectors, Knowles 2006).
         normalize: ``"front"`` (ideal point to the observed front's nadir)
             or ``"range"`` (each objective's observed range, Knowles 2006).
-        n_initial, kappa, n_candidates, n_polish, gp_restarts, seed: As in
-            :class:`~hexlib.bo.optimizer.BayesOpt`.
+        n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic:
+            As in :class:`~hexlib.bo.optimizer.BayesOpt`.
 
     Attributes:
         weights_: Lattice of weight vectors (n_weights x k) (used with
@@ -161,7 +171,8 @@ class ParEGO(BaseOptimizer):
         n_weights_: Number of weight vectors drawn so far.
     """
 
-    _legacy_params = {"weights": "lattice", "normalize": "range"}  # saves from before the options ran Knowles's
+    # saves from before the options ran Knowles's ParEGO, without periodic inputs
+    _legacy_params = {"weights": "lattice", "normalize": "range", "periodic": ()}
 
     def __init__(
         self,
@@ -179,6 +190,7 @@ class ParEGO(BaseOptimizer):
         model: str = "objectives",
         weights: str = "sobol",
         normalize: str = "front",
+        periodic: tuple[int, ...] = (),
     ) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}; got {model!r}")
@@ -193,7 +205,7 @@ class ParEGO(BaseOptimizer):
         self.n_divisions = None if n_divisions is None else check_positive_int(n_divisions, "n_divisions", 1)
         self.rho = check_float(rho, "rho", 0.0)
         self._n_objectives = self.n_objectives
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed)
+        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
         self._reset()
 
     def _reset(self) -> None:
@@ -204,7 +216,7 @@ class ParEGO(BaseOptimizer):
         self.n_weights_ = 0
         # scrambling of the weight sequence (drawn only when used, so the lattice keeps its stream)
         self._weight_seed = int(self.rng_.integers(2**63 - 1)) if self.weights == "sobol" else 0
-        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts) for _ in range(self.n_objectives)]
+        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts, periodic=self.periodic) for _ in range(self.n_objectives)]
         self._gps_fit_n: int | None = None  # number of observations the objective GPs are fitted on
 
     # -------------------------------------------------------------- ask/tell
@@ -235,10 +247,47 @@ class ParEGO(BaseOptimizer):
         for xi, yi in zip(X, Y):
             self._record(xi, np.empty(0), yi)
 
-    def minimize(self, f, n_iter: int, progress: bool = False) -> tuple[np.ndarray, np.ndarray]:
-        """Run ``n_iter`` evaluations of the vector objective ``f``; returns :meth:`pareto`."""
-        self._ask_tell_loop(f, n_iter, progress)
+    def minimize(self, f, n_iter: int, progress: bool = False, callback=None) -> tuple[np.ndarray, np.ndarray]:
+        """Run ``n_iter`` evaluations of the vector objective ``f``; returns :meth:`pareto`.
+
+        ``callback(self)`` runs after every evaluation, as in
+        :meth:`~hexlib.bo.optimizer.BayesOpt.minimize` (True stops).
+        """
+        self._ask_tell_loop(f, n_iter, progress, callback)
         return self.pareto()
+
+    @property
+    def hyperparameters(self) -> tuple:
+        """Hyperparameters of the GPs, fitted to every evaluation so far (read-only).
+
+        With ``model="objectives"`` one :class:`~hexlib.bo.gp.Hyperparameters`
+        per objective, in that objective's units (variances squared); with
+        ``model="scalarized"`` one, of the GP on the scalarised values of
+        the last weight vector (normalised units). Length scales are in the
+        units of ``bounds``.
+
+        Raises:
+            RuntimeError: Before the first evaluation is told.
+        """
+        if self.model == "scalarized":
+            return (super().hyperparameters,)
+        if self.n_observations == 0:
+            raise RuntimeError("no observations yet: tell() an evaluation first")
+        gps = self.gps_
+        if self._gps_fit_n != self.n_observations:  # fit copies: the optimiser's own state is untouched
+            gps, rng = copy.deepcopy(self.gps_), generator_from_state(generator_state(self.rng_))
+            U, Z = self._inputs(), self._normalised()
+            for j, gp in enumerate(gps):
+                gp.fit(U, Z[:, j], rng)
+        lo, hi = self._bounds()
+        span = np.where(hi - lo > 0, hi - lo, 1.0)
+        out = []
+        for j, gp in enumerate(gps):
+            h = gp.hyperparameters(np.ptp(self.bounds, axis=1))
+            out.append(dataclasses.replace(h, signal_variance=float(h.signal_variance * span[j] ** 2),
+                                           noise_variance=float(h.noise_variance * span[j] ** 2),
+                                           mean=float(h.mean * span[j] + lo[j])))
+        return tuple(out)
 
     def pareto(self) -> tuple[np.ndarray, np.ndarray]:
         """Observed non-dominated evaluations.
@@ -327,6 +376,9 @@ class ParEGO(BaseOptimizer):
         best = float(np.min(scal[ok])) if ok.any() else float(np.min(scal))
         base = ndtri(np.clip(sobol(N_SAMPLES, self.n_objectives, self.rng_), 1e-6, 1 - 1e-6))
         return _ScalarisedEI(gps, self.weight_, self.rho, best, base), scal
+
+    def _metric_gps(self) -> list[GPSurrogate]:
+        return self.gps_ if self.model == "objectives" else [self.gp_]
 
     def _chebyshev(self, Z: np.ndarray) -> np.ndarray:
         wz = Z * self.weight_

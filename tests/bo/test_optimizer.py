@@ -341,3 +341,39 @@ def test_load_of_a_file_that_is_not_a_save_names_the_problem(tmp_path):
             path.write_bytes(content)
         with pytest.raises(ValueError, match="is not a hexlib.bo save file"):
             BayesOpt.load(path)
+
+
+# ------------------------------------------------------------ a library a BO user can drive
+def test_callback_runs_after_every_evaluation_and_can_stop_the_run():
+    f = Branin()
+    seen = []
+    opt = BayesOpt(f.bounds, seed=0, n_initial=4)
+    opt.minimize(f, 7, callback=lambda o: seen.append((o.n_observations, o.trace.y[-1])))
+    assert [n for n, _ in seen] == list(range(1, 8))
+    np.testing.assert_array_equal([y for _, y in seen], opt.Y_)
+    stop = BayesOpt(f.bounds, seed=0, n_initial=4)
+    stop.minimize(f, 20, callback=lambda o: o.n_observations == 6)  # True ends the run after that evaluation
+    assert stop.n_observations == 6
+    np.testing.assert_array_equal(stop.X_, opt.X_[:6])  # the callback does not change the asks
+    with pytest.raises(ValueError, match="callback must be None or a callable"):
+        stop.minimize(f, 1, callback=3)
+
+
+def test_hyperparameters_are_in_the_units_of_bounds_and_objective_and_reading_them_changes_nothing():
+    f = Branin()
+    with pytest.raises(RuntimeError, match="no observations"):
+        BayesOpt(f.bounds, seed=0).hyperparameters
+    a, b = _run(f, 14, 2), _run(f, 14, 2)
+    scaled = BayesOpt(f.bounds * 10.0, seed=2)  # the same run in inputs 10x larger and outputs 3x larger
+    scaled.minimize(lambda x: 3.0 * f(x / 10.0), 14)
+    h, hs = a.hyperparameters, scaled.hyperparameters
+    np.testing.assert_allclose(hs.length_scales, 10.0 * h.length_scales, rtol=1e-6)
+    assert hs.signal_variance == pytest.approx(9.0 * h.signal_variance, rel=1e-6)
+    assert hs.noise_variance == pytest.approx(9.0 * h.noise_variance, rel=1e-6)
+    assert hs.mean == pytest.approx(3.0 * h.mean, rel=1e-6)
+    np.testing.assert_array_equal(a.ask(), b.ask())  # reading them changed nothing
+    gp = a.gp_  # the fit that ask used: unit-cube length scales times the box widths
+    np.testing.assert_allclose(h.length_scales, gp.length_scale_ * np.ptp(f.bounds, axis=1))
+    assert h.signal_variance == pytest.approx(gp.constant_ * gp.y_std_**2)
+    assert h.noise_variance == pytest.approx(gp.noise_ * gp.y_std_**2)
+    assert h.length_scales.shape == (2,) and h.kernel == "matern52" and not h.length_scales.flags.writeable
