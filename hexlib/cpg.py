@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hexlib import libm
 from hexlib.gaits import LEFT_LEGS
 
 N_LEGS = 6
@@ -121,7 +122,7 @@ def critically_damped(target: np.ndarray, t: np.ndarray, gain: float = GAIN) -> 
     Returns:
         (n, T, k) values y(t) = Y (1 − (1 + a t / 2) e^{−a t / 2}).
     """
-    s = 1.0 - (1.0 + 0.5 * gain * t) * np.exp(-0.5 * gain * t)
+    s = 1.0 - (1.0 + 0.5 * gain * t) * libm.exp(-0.5 * gain * t)
     return target[:, None, :] * s[None, :, None]
 
 
@@ -159,12 +160,12 @@ class CPGTrace:
     @property
     def output(self) -> np.ndarray:
         """(n, T, 12) raw oscillator outputs x + r cos θ."""
-        return self.offset + self.amplitude * np.cos(self.theta)
+        return self.offset + self.amplitude * libm.cos(self.theta)
 
     def commands(self, mapping: str = "saturated") -> np.ndarray:
         """(n, T, 12) motor commands x + r·s in [x − r, x + r]: s from ``mapping`` ("saturated", "encode",
         or "none" for the raw cos θ)."""
-        shapes = {"saturated": saturated_shape, "encode": lambda th: encode_shape(th, self.amplitude), "none": np.cos}
+        shapes = {"saturated": saturated_shape, "encode": lambda th: encode_shape(th, self.amplitude), "none": libm.cos}
         shape = shapes[mapping](self.theta)
         shape *= self.amplitude
         shape += self.offset
@@ -173,7 +174,7 @@ class CPGTrace:
 
 def saturated_shape(theta: np.ndarray) -> np.ndarray:
     """(…, 12) clip(√2 cos θ, −1, 1): each motor moves only within π/4 of its output's zero crossings."""
-    return np.clip(SATURATION * np.cos(theta), -1.0, 1.0)
+    return np.clip(SATURATION * libm.cos(theta), -1.0, 1.0)
 
 
 def encode_shape(theta: np.ndarray, amplitude: np.ndarray) -> np.ndarray:
@@ -198,9 +199,9 @@ def encode_shape(theta: np.ndarray, amplitude: np.ndarray) -> np.ndarray:
     Returns:
         (…, 12) shapes in [−1, 1].
     """
-    rising = -amplitude * np.sin(theta) > 0
+    cos, sin = libm.cos_sin(theta)
+    rising = -amplitude * sin > 0
     v_rise, h_rise = rising[..., :N_LEGS], rising[..., N_LEGS:]
-    cos = np.cos(theta)
     out = np.empty_like(cos)
     out[..., :N_LEGS] = np.where(v_rise, cos[..., :N_LEGS], 1.0)
     out[..., N_LEGS:] = np.where(h_rise, cos[..., N_LEGS:], np.where(v_rise, -1.0, 1.0))
@@ -243,7 +244,7 @@ def integrate(omega, phase_vh, leg_phases, amp_left, amp_right, n_samples: int, 
     leg_phases, phase_vh = np.asarray(leg_phases, float), np.asarray(phase_vh, float)
     # Every amplitude follows the same law, r_j(t) = R_j s(t): fold w R_j into the weights,
     # A_ij = w_ij R_j e^{-i phi_ij}, so the coupling sum is s(t) Im(e^{-i theta_i} (A e^{i theta})_i).
-    a = (coupling / COUPLING) * _WEIGHTS[None] * targets[:, None, :] * np.exp(-1j * phase_biases(leg_phases, phase_vh))
+    a = (coupling / COUPLING) * _WEIGHTS[None] * targets[:, None, :] * libm.expi(-phase_biases(leg_phases, phase_vh))
 
     t_keep = sample_dt_s * np.arange(n_samples)
     n_kept = int(np.ceil(t_keep[-1] / update_dt_s)) + 2 if n_samples else 1
@@ -267,6 +268,14 @@ def _rise(t: np.ndarray, from_rest: bool) -> np.ndarray:
     return critically_damped(np.ones((1, 1)), t)[0, :, 0] if from_rest else np.ones_like(t)
 
 
+def _pull(a_re: np.ndarray, a_im: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """(n, 12) coupling rates Im(e^{-iθ_i} Σ_j A_ij e^{iθ_j}) in real arithmetic (no BLAS: see :mod:`hexlib.libm`)."""
+    c, s = libm.cos_sin(theta)
+    re = libm.dot(a_re, c[:, None, :]) - libm.dot(a_im, s[:, None, :])
+    im = libm.dot(a_re, s[:, None, :]) + libm.dot(a_im, c[:, None, :])
+    return im * c - re * s
+
+
 def _phases(a: np.ndarray, start: np.ndarray, drive: np.ndarray, ramp_dt: np.ndarray, transient: int,
             n_kept: int) -> np.ndarray:
     """(n, n_kept, 12) phases at the updates after the transient (Euler, then extrapolated once locked).
@@ -284,10 +293,10 @@ def _phases(a: np.ndarray, start: np.ndarray, drive: np.ndarray, ramp_dt: np.nda
     history[0] = start
     locked_at = np.full(n, total)
     step = drive[:, None]
+    a_re, a_im = a.real.copy(), a.imag.copy()
     for k in range(total):
         theta = history[k]
-        e = np.exp(1j * theta)
-        pull = ((a @ e[:, :, None])[:, :, 0] * e.conj()).imag  # rad/s at full amplitude
+        pull = _pull(a_re, a_im, theta)  # rad/s at full amplitude
         if k % LOCK_CHECK_EVERY == 0:
             locked_at[(locked_at == total) & (np.abs(pull).max(axis=1) < LOCK_TOL_RAD_S)] = k
             if (locked_at < total).all():

@@ -45,6 +45,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hexlib import libm
+
 MAPPINGS = ("saturated", "encode")
 AMPLITUDE_MODES = ("cpg", "multiplier")
 
@@ -122,7 +124,7 @@ class JointLaw:
         t_ramp = np.maximum(mag - ramp_error, 0.0) / self.v_max  # time spent at the cap
         t = np.asarray(t, dtype=float)
         lin = mag - self.v_max * t
-        exp = np.minimum(mag, ramp_error) * np.exp(-np.maximum(t - t_ramp, 0.0) / self.tau_s)
+        exp = np.minimum(mag, ramp_error) * libm.exp(-np.maximum(t - t_ramp, 0.0) / self.tau_s)
         return np.sign(e0) * np.where(t < t_ramp, lin, exp)
 
 

@@ -20,6 +20,7 @@ exception.
 """
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 
@@ -27,7 +28,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from hexlib import cpg, timing
+from hexlib import cpg, libm, timing
 from hexlib.gaits import as_float_array, check_gait, check_params, default_params, leg_phases_and_amps
 from hexlib.profiles import Profile, resolve_profile
 from hexlib.robot import constants as C
@@ -130,14 +131,27 @@ def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: f
                 resolve_profile(profile), n_threads)
 
 
+#: A batch is simulated in chunks of at most this many physics steps over all its trials (each chunk one
+#: rollout): a rollout keeps every step's full state and sensors, 87 numbers (0.7 kB), so a chunk holds
+#: 0.7 GB at most (500 trials of 20 s would need 7 GB at once). Each trial is simulated alone, so chunking
+#: changes no result.
+MAX_STEPS_PER_ROLLOUT = 1_000_000
+
+
 def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, profile: Profile,
          n_threads: int | None) -> list[Trial]:
-    """Trials of validated inputs: controls, one rollout, metrics."""
+    """Trials of validated inputs: controls, rollouts in chunks, metrics."""
     with timing.timed("simulation"):
         model = build_model(scene, profile.contact)
-        controls, n_settle = trial_controls(gait, params, model, duration, profile)
-        states, sensors = _rollout(model, controls, n_threads, profile)
-        return [_measure(scene, model, s, y, n_settle, profile.name) for s, y in zip(states, sensors)]
+        steps = int(round(SETTLE_S / model.opt.timestep)) + int(round(duration / model.opt.timestep))
+        chunk = max(1, MAX_STEPS_PER_ROLLOUT // steps)
+        trials = []
+        for k in range(0, len(params), chunk):
+            controls, n_settle = trial_controls(gait, params[k:k + chunk], model, duration, profile)
+            states, sensors = _rollout(model, controls, n_threads, profile)
+            trials += [_measure(scene, model, s, y, n_settle, profile.name) for s, y in zip(states, sensors)]
+            del states, sensors
+        return trials
 
 
 def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: float,
@@ -299,14 +313,14 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     rot_g = scene.ground_rotation
     normal = rot_g[:, 2]
     time = state[:, 0]
-    height = state[:, 1:4] @ normal
-    # A NaN or inf anywhere propagates through the row sums; MuJoCo resets time when unstable.
+    height = libm.dot(state[:, 1:4], normal)
+    # MuJoCo resets time when unstable; every product below is written out (no BLAS: see hexlib.libm).
     start = n_settle - 1  # the sample at the end of settling: the pose where the walk starts
     checks = (
-        ("nonfinite", np.isfinite(state[start:] @ np.ones(state.shape[1]) + sens[start:] @ np.ones(sens.shape[1]))),
+        ("nonfinite", np.isfinite(state[start:]).all(axis=1) & np.isfinite(sens[start:]).all(axis=1)),
         ("reset", np.diff(time[start - 1:]) > 0),
         ("fell", sens[start:, C.SENSOR_BELLY.start] == 0),
-        ("flipped", sens[start:, C.SENSOR_ZAXIS] @ normal > 0.0),
+        ("flipped", libm.dot(sens[start:, C.SENSOR_ZAXIS], normal) > 0.0),
         ("thrown", height[start:] < FLY_HEIGHT_M),
     )
     sound = np.logical_and.reduce([ok for _, ok in checks])
@@ -319,10 +333,10 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     samples = np.arange(start, end + 1, stride)
     if samples[-1] != end:
         samples = np.append(samples, end)
-    pos = state[samples, 1:4] @ rot_g  # world → ground frame (row vectors: p_g = R^T p)
-    heading = sens[samples, C.SENSOR_XAXIS] @ rot_g[:, :2]
-    yaw = np.unwrap(np.arctan2(heading[:, 1], heading[:, 0]))
-    c, s = np.cos(yaw[0]), np.sin(yaw[0])
+    pos = libm.rotate_rows(state[samples, 1:4], rot_g)  # world → ground frame (row vectors: p_g = R^T p)
+    heading = libm.rotate_rows(sens[samples, C.SENSOR_XAXIS], rot_g)[:, :2]
+    yaw = np.unwrap(libm.atan2(heading[:, 1], heading[:, 0]))
+    c, s = math.cos(yaw[0]), math.sin(yaw[0])
     rel = pos[:, :2] - pos[0, :2]
     x, y = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]
     yaw = yaw - yaw[0]
@@ -330,7 +344,7 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     walk = slice(n_settle, end + 1)
     energy = np.abs(sens[walk, C.SENSOR_FORCE] * sens[walk, C.SENSOR_VELOCITY]).sum() * dt
     feet = sens[walk, C.SENSOR_FEET]
-    depth = C.FOOT_RADIUS_M - (feet.reshape(-1, 3) @ normal).min() if feet.size else 0.0
+    depth = C.FOOT_RADIUS_M - libm.dot(feet.reshape(-1, 3), normal).min() if feet.size else 0.0
     duration = (len(time) - n_settle) * dt
     return Trial(
         speed_m_s=_finite(x[-1] / duration), drift_m=_finite(y[-1]), dx_m=_finite(x[-1]), dy_m=_finite(y[-1]),

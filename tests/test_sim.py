@@ -159,3 +159,14 @@ def test_bad_input_names_the_field_and_its_range(call, message):
 def test_inputs_of_the_wrong_kind_are_value_errors_not_silent_defaults(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_a_batch_simulated_in_chunks_gives_each_trial_as_alone(monkeypatch):
+    from hexlib import sim
+
+    params = np.array([[30.0, 1.5, 1.0, 1.0], [45.0, 0.5, 0.6, 0.9], [20.0, -2.0, 1.0, 0.3]])
+    whole = sim.evaluate_batch("tripod", params, duration=0.2, n_threads=2)
+    monkeypatch.setattr(sim, "MAX_STEPS_PER_ROLLOUT", 400)  # one 0.3 s trial (300 steps) per rollout
+    chunked = sim.evaluate_batch("tripod", params, duration=0.2, n_threads=2)
+    for a, b in zip(whole, chunked):
+        assert a.metrics() == b.metrics() and np.array_equal(a.x_m, b.x_m)

@@ -8,7 +8,8 @@ one run and side by side:
 * one hexlib trial — :func:`hexlib.evaluate` (CPG, rollout, metrics), and its overhead over raw;
 * :func:`hexlib.evaluate_batch` of a Sobol batch on one thread and on all cores.
 
-``--creep`` prints instead why the timestep does not cure the creep of hexlib 0.1.0's contact: a
+``--blas-check`` prints instead whether trials are bit-identical under other OpenBLAS kernels and numpy
+dispatch levels (:mod:`hexlib.bench.determinism`). ``--creep`` prints instead why the timestep does not cure the creep of hexlib 0.1.0's contact: a
 standing tripod (R = 0) on 25° under that contact, at the 1 ms step and at half of it — how far its
 chassis travels in a 1 s trial, and the rollout's wall time.
 
@@ -133,7 +134,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--batch", type=int, default=64, help="trials per batch (default 64)")
     p.add_argument("--profile", default="all", choices=("all", *PROFILES), help="profile(s) to measure (default all)")
     p.add_argument("--creep", action="store_true", help="the old contact's creep at 1 ms and 0.5 ms instead")
+    p.add_argument("--blas-check", action="store_true",
+                   help="whether trials are bit-identical under other OpenBLAS kernels and numpy dispatch levels")
     args = p.parse_args(argv)
+    if args.blas_check:
+        from hexlib.bench.determinism import blas_check, blas_report
+
+        print(blas_report(blas_check()))
+        return 0
     if args.creep:
         print(creep_report(creep()))
         return 0

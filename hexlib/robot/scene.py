@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -57,9 +58,10 @@ class Scene:
     @property
     def ground_rotation(self) -> np.ndarray:
         """(3, 3) rotation from the ground frame to the world frame."""
-        a = np.deg2rad(self.incline_deg)
-        # Rotation about world y by −a: the ground's x axis points up the slope.
-        return np.array([[np.cos(a), 0.0, -np.sin(a)], [0.0, 1.0, 0.0], [np.sin(a), 0.0, np.cos(a)]])
+        a = math.radians(self.incline_deg)
+        # Rotation about world y by −a: the ground's x axis points up the slope (math: the C library's cos and
+        # sin on every CPU, see hexlib.libm).
+        return np.array([[math.cos(a), 0.0, -math.sin(a)], [0.0, 1.0, 0.0], [math.sin(a), 0.0, math.cos(a)]])
 
 
 def as_scene(scene: "Scene | str | None" = None, incline_deg: float | None = None) -> Scene:
@@ -122,7 +124,7 @@ def build_spec(scene: Scene, contact: "Contact | None" = None) -> mujoco.MjSpec:
     belly.intprm[2] = 1
     # The robot starts at rest on the ground, heading +x of the ground frame.
     chassis = spec.body(C.ROOT_BODY)
-    chassis.pos = rot @ np.array([0.0, 0.0, C.STANDING_HEIGHT_M])
+    chassis.pos = rot[:, 2] * C.STANDING_HEIGHT_M
     chassis.quat = quat
     if contact is not None:
         _set_contact(spec, contact)
@@ -162,10 +164,10 @@ def _add_walls(world, layout: dict) -> None:
     half_t = 0.5 * float(layout.get("wall_thickness_m", 0.0015))
     half_h = 0.5 * float(layout.get("wall_height_m", 0.008))
     for k, (x0, y0, x1, y1) in enumerate(layout["walls"]):
-        length = float(np.hypot(x1 - x0, y1 - y0))
-        yaw = float(np.arctan2(y1 - y0, x1 - x0))
+        length = math.hypot(x1 - x0, y1 - y0)
+        yaw = math.atan2(y1 - y0, x1 - x0)
         world.add_geom(name=f"wall{k}", type=mujoco.mjtGeom.mjGEOM_BOX,
                        size=[0.5 * length + half_t, half_t, half_h],
                        pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1), half_h],
-                       quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)],
+                       quat=[math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)],
                        material="wall", contype=1, conaffinity=1)
