@@ -1,4 +1,5 @@
-"""Named compute budgets: ``paper`` (the paper's budgets) and ``smoke`` (same code path, tiny numbers).
+"""Named compute budgets: ``paper`` (the paper's budgets), ``decisive`` (the paper's with twice the
+repetitions, for verdicts the paper's budget cannot decide) and ``smoke`` (same code path, tiny numbers).
 
 Each notebook takes its budget from its papermill parameter ``budget`` or, when that is None, from
 the ``HEXLIB_BUDGET`` environment variable (default ``paper``). Experiment modules add their own
@@ -38,6 +39,12 @@ class Budget:
         n_mazes: 07 — generated mazes for the open- vs closed-loop success rates.
         plan_candidates: 07 — candidate sequences the planner scores at every step (paper: 10,000).
         maze_video_primitives: 07 — primitives of the plan shown in the maze video (None: the whole plan).
+        max_trial_s: the longest trial (s) any experiment walks at this budget (None: each profile's own
+            lengths, :class:`hexlib.profiles.TrialLengths`); the smoke budgets cap trials at 1 s.
+        committed: results at this budget are committed under ``data/`` (paper, ablation, decisive);
+            the others go to ``build/<name>/``.
+        reuses: a budget whose finished tasks this one loads where they are the same task (same key,
+            configuration, seed and code): ``decisive`` adds repetitions to ``paper``'s.
     """
 
     name: str
@@ -64,6 +71,9 @@ class Budget:
     n_mazes: int
     plan_candidates: int
     maze_video_primitives: int | None
+    max_trial_s: float | None = None
+    committed: bool = False
+    reuses: str | None = None
 
 
 BUDGETS: dict[str, Budget] = {
@@ -75,15 +85,22 @@ BUDGETS: dict[str, Budget] = {
                     incline_angles_deg=tuple(float(a) for a in range(26)), incline_bo_angles_deg=(0.0, 7.0, 12.0, 20.0, 25.0),
                     curve_reps=10, curve_iters=250, curve_reach_samples=2048,
                     n_shooting=10_000, model_fit_points=600, n_mazes=20, plan_candidates=10_000,
-                    maze_video_primitives=None),
+                    maze_video_primitives=None, committed=True),
     "smoke": Budget("smoke", video_seconds=0.5, video_fps=15, landscape_points=6, n_initial=4, walk_reps=2, walk_iters=8,
                     parego_reps=1, parego_iters=8, free_reps=1, free_iters=10,
                     incline_reps=2, incline_train_iters=12, incline_transfer_iters=6,
                     incline_angles_deg=(0.0, 12.0, 20.0, 25.0), incline_bo_angles_deg=(12.0, 20.0),
                     curve_reps=1, curve_iters=15, curve_reach_samples=128,
                     n_shooting=1000, model_fit_points=100, n_mazes=2, plan_candidates=1000,
-                    maze_video_primitives=2),
+                    maze_video_primitives=2, max_trial_s=1.0),
 }
+#: Enough repetitions to decide (issue 21): the paper's budget with every repetition count doubled, once,
+#: fixed here before any of its results existed. It reruns only the notebooks whose claims are undecided at
+#: the paper budget (``reproduce --budget decisive``), reuses the paper's repetitions, and is reported beside
+#: the paper's verdicts, never in their place.
+BUDGETS["decisive"] = dataclasses.replace(
+    BUDGETS["paper"], name="decisive", walk_reps=40, parego_reps=10, free_reps=6, incline_reps=20, curve_reps=20,
+    reuses="paper")
 
 
 #: Notebook 08 runs experiments 01–04 once per simulator variant; at the paper budget it uses these
@@ -101,7 +118,8 @@ ABLATION = dataclasses.replace(
 #: that their results (``build/ablation-smoke/``) never replace the smoke curriculum's (``build/smoke/``).
 ABLATION_SMOKE = dataclasses.replace(
     BUDGETS["smoke"], name="ablation-smoke", walk_reps=1, walk_iters=6, parego_iters=6, free_iters=8, incline_reps=1, incline_train_iters=8,
-    incline_transfer_iters=4, incline_angles_deg=(0.0, 12.0, 20.0), incline_bo_angles_deg=(12.0,), landscape_points=4)
+    incline_transfer_iters=4, incline_angles_deg=(0.0, 12.0, 20.0), incline_bo_angles_deg=(12.0,), landscape_points=4,
+    committed=False)
 
 
 def ablation_budget(budget: "str | Budget | None" = None) -> Budget:

@@ -62,7 +62,8 @@ def _parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="execute the notebooks headless into build/ (build/<budget>/ for a "
                                              "budget other than paper) and write the report there")
     rep.add_argument("--budget", default=None, choices=BUDGETS,
-                     help="paper or smoke (default: $HEXLIB_BUDGET, else paper)")
+                     help="paper, decisive (twice the repetitions, for the claims paper leaves undecided) or smoke "
+                          "(default: $HEXLIB_BUDGET, else paper)")
     rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")
     rep.add_argument("--cluster", default=None, metavar="ADDRESS",
                      help="Dask scheduler for the repetitions (default: $HEXLIB_DASK_SCHEDULER, else local cores)")

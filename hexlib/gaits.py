@@ -64,6 +64,9 @@ ALL_GAITS = NAMED_GAITS + (FREE_GAIT,)
 PARAM_NAMES = ("omega_rad_s", "phase_vh_rad", "amp_left", "amp_right")
 FREE_PARAM_NAMES = ("omega_rad_s", "phase_vh_rad") + tuple(f"phase_{leg}_rad" for leg in LEGS)
 
+#: The phase entries of each gait's θ (indices): X, and the free gait's six leg phases. A phase's bounds
+#: are one period (−π and π, or 0 and 2π, are the same gait), so the optimisers treat these as periodic.
+PHASE_DIMS = {**{g: (1,) for g in ("tripod", "ripple", "wave", "four-two")}, "free": tuple(range(1, 8))}
 #: (4, 2) bounds of θ = [ω, X, R_l, R_r] for the named gaits.
 PARAM_BOUNDS = np.array([OMEGA_BOUNDS, PHASE_VH_BOUNDS, AMP_BOUNDS, AMP_BOUNDS])
 #: (8, 2) bounds of the free gait's θ = [ω, X, g_FL … g_FR].

@@ -141,6 +141,9 @@ class Plan:
         expected_error_m: sqrt of the expected squared distance of the end to the goal.
         reaches_goal: the predicted end lies inside the goal region.
         n_scored: candidate sequences scored in all.
+        horizon: the most primitives the planner could chain (:func:`horizon`).
+        why: how the search ended, in words ("" when the plan reaches the goal): no collision-free
+            extension from some step on, the horizon spent, or no primitive to choose from.
     """
 
     indices: np.ndarray
@@ -149,10 +152,37 @@ class Plan:
     expected_error_m: float
     reaches_goal: bool
     n_scored: int
+    horizon: int = 0
+    why: str = ""
+
+
+#: The horizon allows this many times the primitives a walk of median steps needs along the walls' detour.
+HORIZON_FACTOR = 3.0
+#: ... and never more than this many primitives (the planner's cost grows with the horizon).
+MAX_HORIZON = 200
+#: Once a sequence reaches the goal, the search goes on this many steps for a better one, then stops (longer
+#: sequences carry more uncertainty, so they rarely win).
+STEPS_AFTER_GOAL = 2
+
+
+def horizon(library: Library, field, start: np.ndarray, factor: float = HORIZON_FACTOR,
+            cap: int = MAX_HORIZON) -> int:
+    """The most primitives a plan may chain: ``factor`` × (walking distance from ``start`` to the goal around
+    the walls) / (the library's median predicted step length), at least 1 and at most ``cap``.
+
+    The maze and the primitives' reach set it, not a fixed number: a library of short steps in a long maze
+    gets a long horizon.
+    """
+    grid, origin, cell = field
+    distance = float(field_at(grid, origin, cell, np.asarray(start, dtype=float)[:2]))
+    step = float(np.median(np.hypot(library.mean[:, 0], library.mean[:, 1]))) if len(library.mean) else 0.0
+    if not (np.isfinite(distance) and step > 0):
+        return cap if step > 0 else 1
+    return int(min(cap, max(1, np.ceil(factor * distance / step))))
 
 
 def plan(library: Library, start: np.ndarray, goal: np.ndarray, goal_radius: float, walls: np.ndarray,
-         clearance: float, n_candidates: int = 10_000, beam: int = 100, max_steps: int = 20, seed: int = 0,
+         clearance: float, n_candidates: int = 10_000, beam: int = 100, max_steps: int | None = None, seed: int = 0,
          field=None) -> Plan:
     """Plan a sequence of primitives from ``start`` pose (3,) to the ``goal`` point (2,).
 
@@ -160,21 +190,28 @@ def plan(library: Library, start: np.ndarray, goal: np.ndarray, goal_radius: flo
     drawn from the library, rejects extensions whose chord passes within ``clearance`` of a wall,
     and keeps the ``beam`` partial sequences closest to the goal by walking distance (plus their
     accumulated position uncertainty). Sequences whose predicted end lies in the goal region are
-    complete; the one with the smallest expected error to the goal wins. With an empty library the
-    plan is empty (and does not reach the goal).
+    complete; the one with the smallest expected error to the goal wins (the search goes on
+    :data:`STEPS_AFTER_GOAL` steps after the first). It runs for at most
+    ``max_steps`` steps (default: :func:`horizon`, from the maze and the library). When no sequence
+    reaches the goal, the plan is the closest partial one, and ``why`` says what stopped the search.
+    With an empty library the plan is empty (and does not reach the goal).
     """
+    start = np.asarray(start, dtype=float)
     if len(library.params) == 0:
-        start = np.asarray(start, dtype=float)
         return Plan(np.zeros(0, dtype=int), library.params[:0], start[None, :],
-                    float(np.linalg.norm(start[:2] - goal)), False, 0)
+                    float(np.linalg.norm(start[:2] - goal)), False, 0, 0, "no primitive to choose from")
     rng = np.random.default_rng(seed)
-    field, origin, cell = field if field is not None else distance_field(walls, goal, clearance)
+    field = field if field is not None else distance_field(walls, goal, clearance)
+    steps = horizon(library, field, start) if max_steps is None else int(max_steps)
+    field, origin, cell = field
     per = max(1, n_candidates // beam)
     poses = np.asarray(start, dtype=float)[None, :]          # (B, 3)
     var = np.zeros(1)                                         # accumulated position variance (m²)
     seqs = np.zeros((1, 0), dtype=int)
-    best, n_scored = None, 0
-    for _ in range(max_steps):
+    best, n_scored, blocked, first_done = None, 0, None, None
+    for step in range(steps):
+        if first_done is not None and step > first_done + STEPS_AFTER_GOAL:
+            break
         pick = rng.integers(len(library.params), size=(len(poses), per))
         new = compose(poses[:, None, :], library.mean[pick])  # (B, per, 3)
         new_var = var[:, None] + np.sum(library.std[pick, :2] ** 2, axis=-1)
@@ -184,10 +221,12 @@ def plan(library: Library, start: np.ndarray, goal: np.ndarray, goal_radius: flo
         cost = field_at(field, origin, cell, new[..., :2])
         ok &= np.isfinite(cost)
         if not ok.any():
+            blocked = step
             break
         err2 = np.sum((new[..., :2] - goal) ** 2, axis=-1) + new_var
         done = ok & (np.linalg.norm(new[..., :2] - goal, axis=-1) <= goal_radius)
         if done.any():
+            first_done = step if first_done is None else first_done
             b, k = np.unravel_index(np.argmin(np.where(done, err2, np.inf)), done.shape)
             if best is None or err2[b, k] < best[0]:
                 best = (err2[b, k], np.append(seqs[b], pick[b, k]))
@@ -197,11 +236,14 @@ def plan(library: Library, start: np.ndarray, goal: np.ndarray, goal_radius: flo
         b, k = np.unravel_index(keep, ok.shape)
         poses, var = new[b, k], new_var[b, k]
         seqs = np.concatenate([seqs[b], pick[b, k][:, None]], axis=1)
+    why = ""
     if best is None:  # no sequence reached the goal: the closest partial one
         err2 = np.sum((poses[:, :2] - goal) ** 2, axis=1) + var
         b = int(np.argmin(err2))
         best = (err2[b], seqs[b])
+        why = (f"no primitive keeps {1e3 * clearance:.1f} mm from the walls after step {blocked}" if blocked is not None
+               else f"the horizon of {steps} primitives was spent before reaching the goal region")
     idx = np.asarray(best[1], dtype=int)
-    path = chain(np.asarray(start, dtype=float), library.mean[idx])
+    path = chain(start, library.mean[idx])
     return Plan(idx, library.params[idx], path, float(np.sqrt(best[0])),
-                bool(np.linalg.norm(path[-1, :2] - goal) <= goal_radius), n_scored)
+                bool(np.linalg.norm(path[-1, :2] - goal) <= goal_radius), n_scored, steps, why)

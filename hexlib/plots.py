@@ -66,8 +66,8 @@ def plot_oscillators(gait: str, params, seconds: float = 0.4, ax=None, profile: 
             ax[row].plot(t, trace.joint[:, cols][:, leg], color=colour, lw=1.6, label=LEGS[leg] if row == 0 else None)
         ax[row].set_ylabel(name)
         ax[row].set_ylim(-1.15, 1.15)
-    ax[0].legend(ncol=6, fontsize=7, loc="upper right")
-    ax[0].set_title(f"{gait}, {trace.profile} profile: oscillator outputs (thin) and joint targets (thick)")
+    ax[0].legend(ncol=6, fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.12), frameon=False)  # above the axes
+    ax[0].set_title(f"{gait}, {trace.profile} profile: oscillator outputs (thin) and joint targets (thick)", pad=22)
     ax[1].set_xlabel("time since the start of the walk (s); stroke units")
     return ax
 

@@ -61,17 +61,20 @@ class LocomotionPrimitives:
         max_fit_points: evaluations used to fit the hyperparameters (all are used for the posterior).
         n_restarts: marginal-likelihood restarts of each fit.
         seed: seeds the subset and the restarts.
+        periodic: indices of θ's periodic entries (a phase such as X), modelled on the circle.
 
     Attributes:
         gps_: one fitted :class:`GPSurrogate` per output.
         n_train_: number of evaluations the posterior is conditioned on.
     """
 
-    def __init__(self, bounds=PARAM_BOUNDS, max_fit_points: int = 600, n_restarts: int = 3, seed: int = 0):
+    def __init__(self, bounds=PARAM_BOUNDS, max_fit_points: int = 600, n_restarts: int = 3, seed: int = 0,
+                 periodic=()):
         self.bounds = bounds
         self.max_fit_points = max_fit_points
         self.n_restarts = n_restarts
         self.seed = seed
+        self.periodic = periodic
 
     def fit(self, X, Y) -> "LocomotionPrimitives":
         """Fit on parameters X (n x d) and outcomes Y (n x 3) = [Δx (m), Δy (m), Δψ (rad)].
@@ -96,7 +99,7 @@ class LocomotionPrimitives:
         subset = np.sort(rng.choice(len(X), self.max_fit_points, replace=False)) if len(X) > self.max_fit_points else None
         self.gps_ = []
         for k in range(len(OUTPUTS)):
-            gp = GPSurrogate(n_restarts=self.n_restarts)
+            gp = GPSurrogate(n_restarts=self.n_restarts, periodic=tuple(self.periodic))
             if subset is None:
                 gp.fit(U, Y[:, k], rng)
             else:

@@ -159,6 +159,52 @@ LEGACY_CONTACT = Contact(solref=(0.002, 1.0), solimp=(0.95, 0.99, 0.0001, 0.5, 2
 
 
 @dataclass(frozen=True)
+class TrialLengths:
+    """How long one trial of each experiment walks (s): a profile's experiment, like its command path.
+
+    Every objective stays in m/s (the distance over the trial divided by its length), so profiles with
+    different lengths compare.
+
+    Attributes:
+        walk_s: 01 (BO walking) and 00's landscapes, which explain 01.
+        fronts_s: 02 (ParEGO speed–energy fronts).
+        free_s: 03 (free gait discovery).
+        incline_s: 04 (incline cBO).
+        curve_s: 05 (curving cBO), and 06 and 07, whose primitives are 05's trials.
+    """
+
+    walk_s: float
+    fronts_s: float
+    free_s: float
+    incline_s: float
+    curve_s: float
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and 0.05 <= v <= 30.0):
+                raise ValueError(f"{f.name} must be a trial length in [0.05, 30] s; got {v!r}")
+
+    def capped(self, max_s: float | None) -> "TrialLengths":
+        """These lengths, each at most ``max_s`` (None: unchanged) — the smoke budget's short trials."""
+        if max_s is None:
+            return self
+        return TrialLengths(**{f.name: min(getattr(self, f.name), max_s) for f in dataclasses.fields(self)})
+
+
+#: The paper's text: speed is the "distance traveled after 1 s" (Sec. 5), for every experiment.
+PAPER_TRIALS = TrialLengths(walk_s=1.0, fronts_s=1.0, free_s=1.0, incline_s=1.0, curve_s=1.0)
+#: The authors' code (github.com/bhyang/microrobot-locomotion), steps of 50 ms:
+#: ``normal.py:19`` (Fig. 2) ``steps=400``, 20 s; ``discovery.py:19`` (Fig. 4) 20 s; ``incline.py`` →
+#: ``objective_functions.py:159–202`` (Figs. 5, 6a) 100 steps, 5 s; ``turning.py`` →
+#: ``objective_functions.py:211–281`` (Fig. 6b) 100 steps, 5 s. For Fig. 3 ``moo.py:19`` runs ``steps=2``
+#: (0.1 s), too short to measure a gait — its first two CPG updates, before a single stride — so 02 walks
+#: as long as ``discovery.py``, which scores the same [distance, energy] pair, and as 01 and 03, whose best
+#: gaits notebook 03 compares with 02's (docs/reproduction.md, "Trial lengths").
+AUTHORS_TRIALS = TrialLengths(walk_s=20.0, fronts_s=20.0, free_s=20.0, incline_s=5.0, curve_s=5.0)
+
+
+@dataclass(frozen=True)
 class Profile:
     """Everything that differs between the authors' experiment and the physical robot.
 
@@ -177,6 +223,7 @@ class Profile:
             oscillators' amplitude targets, and scale the coupling).
         joint_law: the motors' law (:class:`JointLaw`), or None for the MJCF's own servos.
         contact: the foot–ground contact, or None for the MJCF's own (see :mod:`hexlib.robot`).
+        trials: each experiment's trial length (:class:`TrialLengths`).
     """
 
     name: str
@@ -189,6 +236,7 @@ class Profile:
     amplitude: str
     joint_law: JointLaw | None
     contact: Contact | None = None
+    trials: TrialLengths = PAPER_TRIALS
 
     def __post_init__(self):
         if self.mapping not in MAPPINGS:
@@ -215,6 +263,7 @@ class Profile:
         """The profile described by :meth:`as_dict` (inverse of it)."""
         doc = dict(doc)
         law, contact = doc.pop("joint_law"), doc.pop("contact")
+        doc["trials"] = TrialLengths(**doc["trials"]) if "trials" in doc else PAPER_TRIALS
         return cls(**doc, joint_law=None if law is None else JointLaw(**law),
                    contact=None if contact is None else Contact(**{k: tuple(v) if isinstance(v, list) else v
                                                                    for k, v in contact.items()}))
@@ -232,8 +281,10 @@ def _change_label(field: str, value) -> str:
 
 #: The authors' experiment (module docstring): 20 Hz hold, encode(), R as multipliers, V-REP's joint law.
 AUTHORS = Profile(name="authors", cpg_dt_s=0.05, hold=True, coupling=20.0 * 0.04, amplitude_from_rest=False,
-                  transient_updates=1000, mapping="encode", amplitude="multiplier", joint_law=JointLaw())
-#: The physical robot: 100 Hz CPG sampled at the physics rate, R as amplitudes, saturated mapping, ms servos.
+                  transient_updates=1000, mapping="encode", amplitude="multiplier", joint_law=JointLaw(),
+                  trials=AUTHORS_TRIALS)
+#: The physical robot: 100 Hz CPG sampled at the physics rate, R as amplitudes, saturated mapping, ms servos,
+#: and the paper's 1 s trials (nothing about the physical robot asks for another length).
 ROBOT = Profile(name="robot", cpg_dt_s=0.01, hold=False, coupling=20.0, amplitude_from_rest=True,
                 transient_updates=100, mapping="saturated", amplitude="cpg", joint_law=None)
 PROFILES: dict[str, Profile] = {"authors": AUTHORS, "robot": ROBOT}

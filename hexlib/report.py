@@ -1,43 +1,53 @@
-"""The reproduction's claims: ``claims.json``, and the README's claims table.
+"""The reproduction's claims: ``claims.json``, the tables that show them, and a comparison of two recomputes.
 
 * ``<root>/claims.json`` (``data/claims.json`` for the paper budget): one entry per claim of the
-  paper — its statement and notebook, and for each simulator profile our measured figure and whether
-  it holds — gathered from every experiment's ``summary.json`` under ``results/<profile>/``. A claim
-  whose notebook did not produce it is listed as not measured.
+  paper — its statement and notebook, and for each simulator profile the verdict (holds, fails or
+  undecided: :mod:`hexlib.experiments.claims`), the deciding statistic with its interval, level and
+  method, every test, the measured text, the budget, trial length and commits — gathered from every
+  experiment's ``summary.json`` under ``results/<profile>/``, and the machine(s) that computed them.
+  A claim whose notebook did not produce it is listed as not measured.
+* ``python -m hexlib.report [claims.json]`` prints the verdict grid and each claim's deciding test;
+  ``--compare OTHER/claims.json`` judges a recompute against it (exit 1 when two decided verdicts disagree).
 
-The HTML report of the executed notebooks, which shows these claims, is :mod:`hexlib.site`.
+The HTML report of the executed notebooks is :mod:`hexlib.site`.
 """
 from __future__ import annotations
 
+import sys
 import warnings
 from pathlib import Path
 
-from hexlib.experiments.common import PAPER_CLAIMS
+from hexlib.experiments.claims import NOT_MEASURED as NOT_MEASURED_VERDICT
+from hexlib.experiments.claims import PAPER_CLAIMS, statistic_text
 from hexlib.profiles import PROFILES
 from hexlib.storage import ResultFileError, load_json
 
-
-NOT_MEASURED = {"measured": "not measured (no results)", "holds": None}
+NOT_MEASURED = {"verdict": NOT_MEASURED_VERDICT, "measured": "not measured (no results)"}
+#: The figure that shows each claim's evidence (``data/figures/<profile>/<name>.png``).
+FIGURES = {1: "01_bo_walk_learning_curves", 2: "01_bo_walk_learning_curves", 3: "02_parego_fronts_fronts",
+           4: "03_free_gait_front", 5: "04_incline_cbo_generalisation", 6: "05_curving_cbo_distance",
+           7: "06_primitive_model_accuracy_maps", 8: "07_maze_paper_maze"}
 
 
 def collect_claims(results_root: Path, profiles=tuple(PROFILES)) -> list[dict]:
-    """Every claim with, per profile, what was measured and whether it holds.
+    """Every claim with, per profile, its verdict, deciding statistic and interval, and what was measured.
 
     Read from the experiments' summaries under ``results_root/<profile>/``; a claim whose notebook
     produced no summary is listed as not measured. A summary that cannot be read is skipped with a
     warning naming it.
 
     Returns:
-        [{"number", "paper", "notebook", "profiles": {profile: {"measured", "holds", "budget",
-        "git_commits"}}}], in the claims' order.
+        [{"number", "paper", "notebook", "profiles": {profile: {"verdict", "statistic", "interval", "level",
+        "interval_method", "statistic_name", "threshold", "n", "criteria", "measured", "budget", "trial_s",
+        "git_commits", "figure"}}}], in the claims' order.
     """
-    found = {p: _claims_of(Path(results_root) / p) for p in profiles}
+    found = {p: _claims_of(Path(results_root) / p, p) for p in profiles}
     return [{"number": number, "paper": paper, "notebook": notebook,
              "profiles": {p: found[p].get(number, NOT_MEASURED) for p in profiles}}
             for number, (paper, notebook) in PAPER_CLAIMS.items()]
 
 
-def _claims_of(folder: Path) -> dict[int, dict]:
+def _claims_of(folder: Path, profile: str) -> dict[int, dict]:
     out = {}
     for summary in sorted(Path(folder).glob("*/summary.json")):
         try:
@@ -47,58 +57,187 @@ def _claims_of(folder: Path) -> dict[int, dict]:
                           stacklevel=3)
             continue
         for claim in doc.get("claims", []):
-            out[int(claim["number"])] = {"measured": claim["measured"], "holds": claim["holds"],
-                                         "budget": doc.get("budget"),
-                                         "git_commits": doc.get("provenance", {}).get("git_commits")}
+            number = int(claim["number"])
+            entry = {k: v for k, v in claim.items() if k not in ("number", "paper", "notebook")}
+            entry.setdefault("verdict", _legacy_verdict(claim))
+            out[number] = {**entry, "budget": doc.get("budget"), "trial_s": doc.get("trial_s"),
+                           "git_commits": doc.get("provenance", {}).get("git_commits"),
+                           "figure": f"data/figures/{profile}/{FIGURES[number]}.png" if number in FIGURES else None}
     return out
 
 
-def write_claims(root: Path) -> Path:
+def _legacy_verdict(claim: dict) -> str:
+    """The verdict of a summary written before verdicts had intervals (``holds`` true/false)."""
+    return {True: "holds", False: "fails"}.get(claim.get("holds"), NOT_MEASURED_VERDICT)
+
+
+def machines(results_root: Path, profiles=tuple(PROFILES)) -> list[dict]:
+    """The distinct machines recorded in the summaries' provenance (what computed the results)."""
+    out = []
+    for p in profiles:
+        for summary in sorted((Path(results_root) / p).glob("*/summary.json")):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                try:
+                    m = load_json(summary).get("provenance", {}).get("machine")
+                except ResultFileError:
+                    continue
+            for one in (m if isinstance(m, list) else [m]):
+                if one and one not in out:
+                    out.append(one)
+    return out
+
+
+def write_claims(root: Path, budget: str | None = None) -> Path:
     """``<root>/claims.json`` from ``<root>/results`` (rewritten only when its content changes)."""
     from hexlib.experiments.common import save_json_if_changed
 
-    return save_json_if_changed(Path(root) / "claims.json",
-                                {"profiles": list(PROFILES), "claims": collect_claims(Path(root) / "results")})
+    found = machines(Path(root) / "results")
+    return save_json_if_changed(Path(root) / "claims.json", {
+        "profiles": list(PROFILES), "budget": budget, "machine": found[0] if len(found) == 1 else found,
+        "claims": collect_claims(Path(root) / "results")})
 
 
-VERDICT = {True: "holds", False: "does not hold", None: "not measured"}
+def verdict_of(cell: dict) -> str:
+    """A claims.json cell's verdict (files written before verdicts had intervals carry ``holds``)."""
+    return cell.get("verdict") or _legacy_verdict(cell)
 
 
-def _bold_verdict(holds: bool | None) -> str:
-    return VERDICT[holds] if holds is None else f"**{VERDICT[holds]}**"
+def number_text(cell: dict) -> str:
+    """``0.93 [0.88, 1.02]``: a cell's deciding statistic and interval in display units ("" when not measured)."""
+    return statistic_text(cell.get("statistic"), cell.get("interval"), cell.get("unit", ""))
 
 
-def claims_markdown(claims: list[dict]) -> str:
-    """The claims as a Markdown table with a column per profile (for the README)."""
+MARKS = {"holds": "✅ holds", "fails": "❌ fails", "undecided": "❔ undecided", NOT_MEASURED_VERDICT: "– not measured"}
+
+
+def verdict_grid(claims: list[dict], decisive: list[dict] | None = None) -> str:
+    """The claims as a Markdown grid: claim × profile, each cell the verdict with its deciding number and
+    interval (the README's grid; ``python -m hexlib.report`` prints it).
+
+    Args:
+        claims: as :func:`collect_claims` (the paper budget's).
+        decisive: the same at the ``decisive`` budget, or None: then each profile gets a second column with
+            the verdict there, where that budget reran the claim ("–" where it did not).
+    """
     names = list(claims[0]["profiles"]) if claims else []
-    titles = {"authors": "the authors' experiment (`authors`)", "robot": "the physical robot (`robot`)"}
-    lines = ["| # | the paper | " + " | ".join(titles.get(n, n) for n in names) + " |",
-             "|---|---|" + "---|" * len(names)]
+    more = {c["number"]: c["profiles"] for c in decisive or []}
+    head = [f"`{n}`" + (f" | `{n}`, decisive" if decisive is not None else "") for n in names]
+    lines = ["| # | the paper claims | " + " | ".join(head) + " |",
+             "|---|---|" + "---|" * (len(names) * (2 if decisive is not None else 1))]
     for c in claims:
-        cells = [f"{_bold_verdict(c['profiles'][n]['holds'])}: {c['profiles'][n]['measured']}".replace("|", chr(92) + "|")
-                 for n in names]
+        cells = []
+        for n in names:
+            cells.append(_cell(c["profiles"][n]))
+            if decisive is not None:
+                other = more.get(c["number"], {}).get(n)
+                cells.append("–" if other is None or verdict_of(other) == NOT_MEASURED_VERDICT else _cell(other))
         lines.append(f"| {c['number']} | {c['paper']} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Print the claims of ``data/claims.json`` as Markdown: ``python -m hexlib.report``."""
+def _cell(cell: dict) -> str:
+    number = number_text(cell)
+    return f"{MARKS[verdict_of(cell)]}" + (f" {number}" if number else "")
+
+
+def claims_markdown(claims: list[dict]) -> str:
+    """Every claim in full, per profile: the verdict, the deciding test with its rule, interval and method,
+    and the measured text (Markdown; docs/reproduction.md holds it)."""
+    names = list(claims[0]["profiles"]) if claims else []
+    lines = []
+    for c in claims:
+        lines += [f"**{c['number']}. {c['paper']}**", ""]
+        for n in names:
+            cell = c["profiles"][n]
+            v = verdict_of(cell)
+            if v == NOT_MEASURED_VERDICT:
+                lines.append(f"- `{n}`: not measured")
+                continue
+            rule = f"{cell.get('statistic_name', '')}: {number_text(cell)}, rule {cell.get('threshold', '')}"
+            how = f"n = {cell.get('n')}, {cell.get('interval_method', '')}"
+            lines.append(f"- `{n}` ({cell.get('trial_s')} s trials): **{v}**. Decided by {rule} ({how}). "
+                         f"{cell['measured']}".replace("|", chr(92) + "|"))
+        lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def compare(claims: dict, other: dict) -> tuple[str, int]:
+    """Judge a recompute: per claim and profile both verdicts, and whether each statistic lies inside the
+    other's interval.
+
+    Returns:
+        (the table as text, 1 if a decided verdict contradicts the other's decided verdict, else 0).
+    """
+    mine = {c["number"]: c["profiles"] for c in claims["claims"]}
+    theirs = {c["number"]: c["profiles"] for c in other["claims"]}
+    lines = [f"{'claim':5s} {'profile':8s} {'this':10s} {'other':10s} {'this value [interval]':34s} "
+             f"{'other value [interval]':34s} this in other's / other in this", ]
+    contradictions = 0
+    for n in sorted(set(mine) & set(theirs)):
+        for p in [p for p in mine[n] if p in theirs[n]]:
+            a, b = mine[n][p], theirs[n][p]
+            va, vb = verdict_of(a), verdict_of(b)
+            decided = {"holds", "fails"}
+            clash = va in decided and vb in decided and va != vb
+            contradictions += clash
+            inside = f"{_inside(a, b)} / {_inside(b, a)}"
+            lines.append(f"{n:<5d} {p:8s} {va:10s} {vb:10s} {number_text(a):34s} {number_text(b):34s} {inside}"
+                         + ("   CONTRADICTS" if clash else ""))
+    verdict = (f"{contradictions} decided verdict(s) contradict" if contradictions
+               else "no decided verdict contradicts the other's")
+    return "\n".join(lines + [verdict]), int(contradictions > 0)
+
+
+def _inside(a: dict, b: dict) -> str:
+    """Whether ``a``'s statistic lies inside ``b``'s interval: "yes", "no" or "–" (no number or interval)."""
+    stat, (lo, hi) = a.get("statistic"), (b.get("interval") or [None, None])
+    if stat is None or lo is None or hi is None or a.get("statistic_name") != b.get("statistic_name"):
+        return "–"
+    return "yes" if lo <= stat <= hi else "no"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m hexlib.report [claims.json] [--compare OTHER] [--full]``."""
     import argparse
 
-    from hexlib.robot.scene import DATA_DIR
+    from hexlib.experiments.paths import data_dir
 
     parser = argparse.ArgumentParser(prog="python -m hexlib.report",
-                                     description="Print the claims of a claims.json as a Markdown table "
-                                                 "(the README's table).")
-    parser.add_argument("claims", nargs="?", default=str(DATA_DIR / "claims.json"),
+                                     description="Print the verdict grid of a claims.json and each claim's deciding "
+                                                 "test, or compare it with another recompute.")
+    parser.add_argument("claims", nargs="?", default=str(data_dir() / "claims.json"),
                         help="claims file (default: data/claims.json, written by make reproduce)")
+    parser.add_argument("--compare", metavar="OTHER", default=None,
+                        help="another claims.json (e.g. data/recompute/claims.json): print both verdicts and whether "
+                             "each value lies in the other's interval; exit 1 if two decided verdicts disagree")
+    parser.add_argument("--full", action="store_true", help="every claim in full (the measured texts)")
     args = parser.parse_args(argv)
     try:
-        claims = load_json(args.claims)["claims"]
+        doc = load_json(args.claims)
+        claims = doc["claims"]
+        other = load_json(args.compare) if args.compare else None
     except (ResultFileError, KeyError, TypeError) as err:
         parser.exit(2, f"{parser.prog}: error: {' '.join(str(err).split())}\n")
-    print(claims_markdown(claims))
+    if other is not None:
+        text, status = compare(doc, other)
+        print(f"{args.claims} (this) against {args.compare} (other)\n{text}")
+        return status
+    print(verdict_grid(claims))
+    print()
+    print(claims_markdown(claims) if args.full else _deciding(claims))
+    return 0
+
+
+def _deciding(claims: list[dict]) -> str:
+    lines = []
+    for c in claims:
+        for p, cell in c["profiles"].items():
+            if verdict_of(cell) != NOT_MEASURED_VERDICT:
+                lines.append(f"{c['number']} {p:8s} {verdict_of(cell):10s} {cell.get('statistic_name', '')}: "
+                             f"{number_text(cell)}, rule {cell.get('threshold', '')}; n = {cell.get('n')}")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

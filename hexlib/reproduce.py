@@ -128,7 +128,8 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     Every argument is checked before anything runs or is written.
 
     Args:
-        budget: "paper" (default) or "smoke".
+        budget: "paper" (default), "decisive" (reruns only the notebooks whose claims the paper budget leaves
+            undecided, with twice the repetitions) or "smoke".
         only: notebook prefixes (see :func:`notebooks`); None: all.
         cluster: a Dask scheduler for the experiments' repetitions.
         notebook_dir, build_dir: where the notebooks are, and the build folder (executed copies and the
@@ -140,7 +141,7 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
         ValueError: an unknown budget or profile, a bad ``only`` (see :func:`notebooks`), no notebooks
             in ``notebook_dir``, or a cluster address that is malformed or where no scheduler answers.
     """
-    from hexlib.experiments.common import DASK_ENV, check_cluster
+    from hexlib.experiments.tasks import DASK_ENV, check_cluster
 
     b = resolve_budget(budget)
     profile = check_profile(profile)
@@ -152,11 +153,13 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
 
     import papermill
 
-    from hexlib.experiments.common import output_root
+    from hexlib.experiments.paths import output_root
     from hexlib.report import write_claims
     from hexlib.site import write_site
 
     todo = plan(selected, every, profile, only)
+    if b.reuses and only is None:  # the decisive budget: only the notebooks whose claims the other leaves undecided
+        todo = _undecided_plan(todo, b)
     if fresh:
         _remove_results(todo, b)
     everything = [(nb, p) for p in PROFILES for nb in every if not is_cross_profile(nb)]
@@ -192,7 +195,7 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
                               "seconds": seconds, "error": error, "breakdown_s": breakdown(out_dir / nb.name, clock)}
             print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
     root = output_root(b)
-    claims_path = write_claims(root)
+    claims_path = write_claims(root, budget=b.name)
     index = write_site(out_root / "report", list(runs.values()), _load(claims_path) or {}, budget=b.name,
                        profile=profile, **_site_sources(b, claims_path))
     print(f"report: {index}\nclaims: {claims_path}")
@@ -201,6 +204,20 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
         print(f"failed notebooks: {', '.join(failed)}", file=sys.stderr)
         return 1
     return 0
+
+
+def _undecided_plan(todo: list[tuple[Path, str | None]], budget) -> list[tuple[Path, str | None]]:
+    """The runs of ``todo`` whose notebook decides a claim that ``budget.reuses``'s claims leave undecided."""
+    from hexlib.budget import BUDGETS
+    from hexlib.experiments.claims import undecided_notebooks
+    from hexlib.experiments.paths import output_root
+
+    source = output_root(BUDGETS[budget.reuses]) / "claims.json"
+    base = _load(source) or {}
+    keep = [(nb, p) for nb, p in todo if p is not None and nb.stem in undecided_notebooks(base, p)]
+    names = ", ".join(f"{nb.stem} ({p})" for nb, p in keep) or "none"
+    print(f"budget {budget.name}: the notebooks of the claims {source} leaves undecided: {names}", flush=True)
+    return keep
 
 
 def _earlier_copy(out_root: Path, notebook: Path, prof: str | None) -> str | None:
@@ -214,7 +231,7 @@ def _site_sources(budget, claims_path: Path) -> dict:
     realisation beside the claims (``recompute/claims.json``), the ``decisive`` budget's claims (for the paper
     budget, ``decisive/claims.json``), and notebook 08's summary (under its own budget's results)."""
     from hexlib.budget import ablation_budget
-    from hexlib.experiments.common import output_root, portable
+    from hexlib.experiments.paths import output_root, portable
 
     root = Path(claims_path).parent
     files = {"claims": Path(claims_path), "compare": root / "recompute" / "claims.json",
@@ -264,7 +281,7 @@ def _remove_results(todo: list[tuple[Path, str | None]], budget) -> None:
     import importlib
 
     from hexlib.budget import ablation_budget
-    from hexlib.experiments.common import remove_results
+    from hexlib.experiments.paths import remove_results
 
     for nb, prof in todo:
         if prof is None:  # a cross-profile notebook: its module knows its variants, experiments and budget

@@ -24,7 +24,6 @@ not measured) with ``"statistic"``, ``"interval"``, ``"level"`` and the rest (is
 from __future__ import annotations
 
 import datetime
-import math
 import os
 import re
 from dataclasses import dataclass
@@ -125,24 +124,14 @@ def verdict_of(cell: dict) -> str:
 
 
 def statistic_text(cell: dict) -> str:
-    """``0.93 [0.88, 1.02] (90%)``: the deciding statistic and its interval, "" when not measured.
+    """``0.93 [0.88, 1.02] (90%)``: the deciding statistic and its interval in display units, "" when not
+    measured (:func:`hexlib.experiments.claims.statistic_text`)."""
+    from hexlib.experiments.claims import statistic_text as text
 
-    The three numbers share their decimals, enough for two significant digits of the interval's
-    width (``1.004 [0.970, 1.030]``, ``79 [47, 94]``); a statistic without an interval gets three
-    significant digits.
-    """
-    stat, interval, level = cell.get("statistic"), cell.get("interval"), cell.get("level")
-    if stat is None:
-        return ""
+    stat = cell.get("statistic")
     if isinstance(stat, str):
         return stat
-    if interval is None or len(interval) != 2 or None in interval:
-        return f"{float(stat):.3g}"
-    lo, hi = (float(v) for v in interval)
-    width = abs(hi - lo)
-    decimals = max(0, 1 - math.floor(math.log10(width))) if width > 0 and math.isfinite(width) else 3
-    text = f"{float(stat):.{decimals}f} [{lo:.{decimals}f}, {hi:.{decimals}f}]"
-    return text + (f" ({100 * float(level):.0f}%)" if level is not None else "")
+    return text(stat, cell.get("interval"), cell.get("unit", ""), cell.get("level"))
 
 
 # --- pages -------------------------------------------------------------------------------------------
@@ -308,7 +297,12 @@ def _machine(machine) -> str:
         return ""
     if isinstance(machine, str):
         return machine
+    if isinstance(machine, list):  # results computed on several machines
+        return "; ".join(filter(None, (_machine(m) for m in machine)))
     words = []
+    for lib in machine.get("blas") or []:  # hexlib.storage.machine(): threadpoolctl's BLAS entries
+        if isinstance(lib, dict):
+            words.append(" ".join(str(lib[k]) for k in ("internal_api", "version", "architecture") if lib.get(k)))
     for key, value in machine.items():
         if isinstance(value, (str, int, float)) and any(w in key.lower() for w in ("cpu", "core", "blas", "kernel")):
             words.append(f"{value} cores" if "core" in key.lower() else str(value))

@@ -6,6 +6,7 @@ renamed into place, so a kill at any moment leaves either the old file or the ne
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -138,15 +139,18 @@ def git_commit(root: "Path | str | None" = None) -> str:
 #: and the notebook's explorer. Editing them keeps results current.
 NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "readout.py", "reproduce.py", "report.py", "site.py",
                                 "progress.py", "timing.py", "plots.py", "render.py", "explorer.py"})
+DATA_SUFFIXES = (".xml", ".json")
+#: Data files that are part of the code a module runs (the MJCF). Maze layouts are inputs: a maze task's
+#: configuration carries its layout's digest instead.
+MODEL_SUFFIXES = (".xml",)
 
 
 def code_fingerprint(package: "Path | str | None" = None) -> str:
-    """A hash of the code that computes results: hexlib's source, model and data files, and ``environment.lock``.
+    """A hash of all the code that computes results: hexlib's source, model and data files, and ``environment.lock``.
 
-    A result file written by other code (another simulator model, optimiser, maze layout or set of pinned
-    packages) carries another fingerprint and is recomputed rather than reused. Python files count by
-    their syntax tree without docstrings, so comments, docstrings and layout do not; the modules in
-    :data:`NOT_IN_FINGERPRINT` compute no results and are left out.
+    Python files count by their syntax tree without docstrings, so comments, docstrings and layout do
+    not; the modules in :data:`NOT_IN_FINGERPRINT` compute no results and are left out. Results are keyed
+    on the narrower :func:`module_fingerprint` of the module that computes them.
 
     Args:
         package: the hexlib package folder to hash (default: this one); ``environment.lock`` is looked
@@ -155,25 +159,129 @@ def code_fingerprint(package: "Path | str | None" = None) -> str:
     Returns:
         16 hex digits of a SHA-256 over the files' paths and contents.
     """
-    if package is None:
-        return _own_fingerprint()
-    return _fingerprint(Path(package).resolve())
+    package = _package(package)
+    files = sorted(p for p in package.rglob("*") if p.suffix in (".py",) + DATA_SUFFIXES and _counts(package, p))
+    return _digest(package, files)
 
 
-@functools.lru_cache(maxsize=1)
-def _own_fingerprint() -> str:
-    return _fingerprint(Path(__file__).resolve().parent)
+def module_fingerprint(module: str, package: "Path | str | None" = None) -> str:
+    """A hash of the code a module runs: the module, every hexlib module it imports (transitively, lazy
+    imports inside functions included) with their packages' ``__init__``, the model files in those
+    packages' data folders (the MJCF) and ``environment.lock``.
+
+    An experiment's results carry the fingerprint of the module its tasks live in, so editing the maze
+    planner recomputes notebook 07 alone, while editing :mod:`hexlib.bo` recomputes everything that
+    optimises with it. Docstrings, comments and the modules of :data:`NOT_IN_FINGERPRINT` count for
+    nothing, as in :func:`code_fingerprint`.
+
+    Args:
+        module: dotted name, e.g. ``"hexlib.experiments.maze"``.
+        package: the hexlib package folder (default: this one).
+
+    Returns:
+        16 hex digits.
+
+    Raises:
+        ValueError: ``module`` is not a module of that package.
+    """
+    package = _package(package)
+    return _module_fingerprint(module, package, _tree_key(package))
 
 
-def _fingerprint(package: Path) -> str:
-    files = sorted(p for p in package.rglob("*") if p.suffix in (".py", ".xml", ".json")
-                   and not ({"__pycache__"} | NOT_IN_FINGERPRINT) & set(p.relative_to(package).parts))
+@functools.lru_cache(maxsize=256)
+def _module_fingerprint(module: str, package: Path, _key) -> str:
+    if _module_file(module, package) is None:
+        raise ValueError(f"module must be a module of {package}; got {module!r}")
+    modules = _closure(module, package)
+    files = {f for m in modules for f in [_module_file(m, package)] if f is not None and _counts(package, f)}
+    for folder in {f.parent for f in files}:  # model files in a package's data folders (robot/assets)
+        files |= {p for sub in folder.iterdir() if sub.is_dir() and not (sub / "__init__.py").exists()
+                  for p in sub.rglob("*") if p.suffix in MODEL_SUFFIXES and _counts(package, p)}
+    return _digest(package, sorted(files))
+
+
+def _package(package) -> Path:
+    return Path(__file__).resolve().parent if package is None else Path(package).resolve()
+
+
+def _tree_key(package: Path) -> tuple:
+    """Changes whenever a file of the package changes (the cache key of a fingerprint)."""
+    return tuple(sorted((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in package.rglob("*")
+                        if p.suffix in (".py",) + DATA_SUFFIXES))
+
+
+def _counts(package: Path, path: Path) -> bool:
+    return not ({"__pycache__"} | NOT_IN_FINGERPRINT) & set(path.relative_to(package).parts)
+
+
+def _digest(package: Path, files: list[Path]) -> str:
     lock = package.parent / "environment.lock"
     digest = hashlib.sha256()
     for path in files + ([lock] if lock.exists() else []):
-        content = _code_of(path.read_text()) if path.suffix == ".py" else path.read_bytes()
-        digest.update(path.relative_to(package.parent).as_posix().encode() + b"\0" + content + b"\0")
+        digest.update(path.relative_to(package.parent).as_posix().encode() + b"\0" + _content(path, _stamp(path)) + b"\0")
     return digest.hexdigest()[:16]
+
+
+def _stamp(path: Path) -> tuple:
+    st = path.stat()
+    return (st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=1024)
+def _content(path: Path, _stamp: tuple) -> bytes:
+    """What a file contributes to a fingerprint: Python by its syntax tree without docstrings, else its bytes."""
+    return _code_of(path.read_text()) if path.suffix == ".py" else path.read_bytes()
+
+
+def _module_file(module: str, package: Path) -> Path | None:
+    """The source file of a dotted hexlib module name (a package's ``__init__.py``), or None."""
+    parts = module.split(".")
+    if parts[0] != package.name:
+        return None
+    base = package.joinpath(*parts[1:])
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _closure(module: str, package: Path) -> set[str]:
+    """``module`` and every hexlib module it imports, transitively, with the packages on the way."""
+    seen, todo = set(), [module]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        parts = name.split(".")
+        todo += [".".join(parts[:k]) for k in range(1, len(parts))]  # importing a.b.c runs a and a.b
+        path = _module_file(name, package)
+        if path is None:
+            continue
+        todo += _imports(path, _stamp(path), name)
+    return {m for m in seen if _module_file(m, package) is not None}
+
+
+@functools.lru_cache(maxsize=1024)
+def _imports(path: Path, _stamp: tuple, name: str) -> tuple[str, ...]:
+    """Every module name the file of module ``name`` imports (relative imports resolved; may name attributes)."""
+    import ast
+
+    parts = name.split(".")
+    is_pkg = path.name == "__init__.py"
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = parts if is_pkg else parts[:-1]
+                base = ".".join(anchor[:len(anchor) - node.level + 1] + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            out.append(base)
+            out += [f"{base}.{a.name}" for a in node.names]  # "from hexlib.bo import gp" imports a module
+    return tuple(out)
 
 
 def _code_of(source: str) -> bytes:
@@ -191,7 +299,7 @@ def _code_of(source: str) -> bytes:
 
 
 def provenance(**extra) -> dict:
-    """Versions of hexlib, MuJoCo, numpy, scipy and scikit-learn, the git commit, plus ``extra``."""
+    """Versions of hexlib, MuJoCo, numpy, scipy and scikit-learn, the git commit, the machine, plus ``extra``."""
     import mujoco
     import scipy
     import sklearn
@@ -199,4 +307,34 @@ def provenance(**extra) -> dict:
     import hexlib
 
     return {"hexlib": hexlib.__version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
-            "scipy": scipy.__version__, "scikit-learn": sklearn.__version__, "git_commit": git_commit(), **extra}
+            "scipy": scipy.__version__, "scikit-learn": sklearn.__version__, "git_commit": git_commit(),
+            "machine": machine(), **extra}
+
+
+@functools.lru_cache(maxsize=1)
+def machine() -> dict:
+    """What computed a result: CPU model and cores, the BLAS library with its version and kernel, and numpy's
+    SIMD baseline and the dispatched features this CPU has.
+
+    Trials are bit-identical on every x86-64 CPU (:mod:`hexlib.libm`); the optimisers' GP fits go through
+    LAPACK and OpenBLAS's kernels, so their last bits depend on these.
+    """
+    import platform
+
+    from threadpoolctl import threadpool_info
+
+    cpu = platform.processor() or platform.machine()
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    blas = [{k: lib.get(k) for k in ("internal_api", "version", "architecture", "threading_layer")}
+            for lib in threadpool_info() if lib.get("user_api") == "blas"]
+    try:
+        from numpy._core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__, __cpu_features__
+    except ImportError:  # numpy < 2
+        from numpy.core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__, __cpu_features__
+    return {"cpu": cpu, "cores": os.cpu_count(), "architecture": platform.machine(), "blas": blas,
+            "numpy_simd_baseline": list(__cpu_baseline__),
+            "numpy_simd_dispatched": [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]}

@@ -38,7 +38,7 @@ def test_the_ablation_compares_the_recommendation_with_bo_between_the_training_i
 
 
 def test_the_ablation_budgets_keep_their_results_apart_from_the_curriculum():
-    from hexlib.experiments.common import output_root
+    from hexlib.experiments.paths import output_root
 
     for name in ("paper", "smoke"):
         assert ablation_budget(name).name != name

@@ -1,25 +1,42 @@
+import json
+
 import pytest
 
-from hexlib.report import PAPER_CLAIMS, claims_markdown, collect_claims
+from hexlib.report import PAPER_CLAIMS, claims_markdown, collect_claims, compare, main, verdict_grid
 from hexlib.storage import save_json
 
 
-def test_every_claim_has_a_column_per_profile_and_missing_ones_are_marked(tmp_path):
-    save_json(tmp_path / "authors" / "01_bo_walk" / "summary.json", {"budget": "paper", "claims": [
-        {"number": 2, "paper": "p", "measured": "ripple first", "holds": False, "notebook": "01_bo_walk"},
-        {"number": 3, "paper": "q", "measured": "0.1|dy|", "holds": True, "notebook": "02_parego_fronts"}]})
-    save_json(tmp_path / "robot" / "01_bo_walk" / "summary.json", {"budget": "paper", "claims": [
-        {"number": 2, "paper": "p", "measured": "wave first", "holds": True, "notebook": "01_bo_walk"}]})
+def _claim(number, verdict, stat, lo, hi, measured="m"):
+    return {"number": number, "paper": "p", "notebook": "01_bo_walk", "verdict": verdict, "statistic": stat,
+            "statistic_name": "ratio", "threshold": "≥ 1", "interval": [lo, hi], "level": 0.9,
+            "interval_method": "percentile bootstrap", "n": 20, "unit": "", "measured": measured, "criteria": []}
+
+
+def test_every_claim_has_a_cell_per_profile_and_missing_ones_are_marked(tmp_path):
+    save_json(tmp_path / "authors" / "01_bo_walk" / "summary.json", {"budget": "paper", "trial_s": 20.0, "claims": [
+        _claim(2, "fails", 0.8, 0.7, 0.9, "ripple first"), _claim(3, "holds", 1.2, 1.1, 1.3, "0.1|dy|")]})
+    save_json(tmp_path / "robot" / "01_bo_walk" / "summary.json", {"budget": "paper", "trial_s": 1.0, "claims": [
+        _claim(2, "undecided", 1.0, 0.9, 1.1, "wave first")]})
     claims = collect_claims(tmp_path)
     assert [c["number"] for c in claims] == list(PAPER_CLAIMS) and claims[1]["paper"] == PAPER_CLAIMS[2][0]
-    assert claims[1]["profiles"]["authors"]["measured"] == "ripple first" and claims[1]["profiles"]["authors"]["holds"] is False
-    assert claims[1]["profiles"]["robot"]["holds"] is True
-    assert claims[0]["profiles"]["authors"]["holds"] is None and "not measured" in claims[0]["profiles"]["robot"]["measured"]
-    assert claims[2]["profiles"]["robot"]["holds"] is None  # the robot's run measured no claim 3
-    table = claims_markdown(claims)
-    assert "the authors' experiment" in table.splitlines()[0] and "the physical robot" in table.splitlines()[0]
-    assert "| **does not hold**: ripple first | **holds**: wave first |" in table
-    assert "**holds**: 0.1\\|dy\\|" in table
+    cell = claims[1]["profiles"]["authors"]
+    assert cell["measured"] == "ripple first" and cell["verdict"] == "fails" and cell["interval"] == [0.7, 0.9]
+    assert cell["trial_s"] == 20.0 and cell["figure"] == "data/figures/authors/01_bo_walk_learning_curves.png"
+    assert claims[1]["profiles"]["robot"]["verdict"] == "undecided"
+    assert claims[0]["profiles"]["authors"]["verdict"] == "not measured"
+    grid = verdict_grid(claims)
+    assert grid.splitlines()[0] == "| # | the paper claims | `authors` | `robot` |"
+    assert "| ❌ fails 0.80 [0.70, 0.90] | ❔ undecided 1.00 [0.90, 1.10] |" in grid
+    assert "✅ holds 1.20 [1.10, 1.30]" in grid and "– not measured" in grid
+    full = claims_markdown(claims)
+    assert "**fails**. Decided by ratio: 0.80 [0.70, 0.90], rule ≥ 1 (n = 20, percentile bootstrap). ripple first" in full
+    assert "0.1\\|dy\\|" in full
+
+
+def test_a_summary_from_before_intervals_still_reads(tmp_path):
+    save_json(tmp_path / "authors" / "01_bo_walk" / "summary.json", {"budget": "paper", "claims": [
+        {"number": 1, "paper": "p", "measured": "old", "holds": False, "notebook": "01_bo_walk"}]})
+    assert collect_claims(tmp_path)[0]["profiles"]["authors"]["verdict"] == "fails"
 
 
 def test_a_corrupt_summary_is_reported_not_silently_unmeasured(tmp_path):
@@ -27,4 +44,30 @@ def test_a_corrupt_summary_is_reported_not_silently_unmeasured(tmp_path):
     (tmp_path / "authors" / "01_bo_walk" / "summary.json").write_text('{"claims": [')
     with pytest.warns(UserWarning, match="01_bo_walk/summary.json is not valid JSON.*listed as not measured"):
         claims = collect_claims(tmp_path)
-    assert claims[0]["profiles"]["authors"]["holds"] is None
+    assert claims[0]["profiles"]["authors"]["verdict"] == "not measured"
+
+
+def _doc(*cells):
+    return {"claims": [{"number": n, "paper": "p", "notebook": "nb", "profiles": {"authors": cell}}
+                       for n, cell in enumerate(cells, 1)]}
+
+
+def test_a_recompute_is_judged_by_its_decided_verdicts_and_intervals(tmp_path, capsys):
+    this = _doc(_claim(1, "holds", 1.2, 1.1, 1.3), _claim(2, "undecided", 1.0, 0.9, 1.1), _claim(3, "fails", 0.5, 0.4, 0.6))
+    agree = _doc(_claim(1, "holds", 1.25, 1.15, 1.35), _claim(2, "holds", 1.2, 1.05, 1.3), _claim(3, "fails", 0.7, 0.6, 0.8))
+    text, status = compare(this, agree)
+    assert status == 0 and "no decided verdict contradicts" in text
+    row = next(line for line in text.splitlines() if line.startswith("1 "))
+    assert row.rstrip().endswith("yes / yes")  # 1.2 in [1.15, 1.35] and 1.25 in [1.1, 1.3]
+    assert next(line for line in text.splitlines() if line.startswith("3 ")).rstrip().endswith("no / no")
+    clash = _doc(_claim(1, "fails", 0.9, 0.8, 0.95), _claim(2, "fails", 0.5, 0.4, 0.6), _claim(3, "fails", 0.5, 0.4, 0.6))
+    text, status = compare(this, clash)
+    assert status == 1 and text.count("CONTRADICTS") == 1  # undecided against fails is no contradiction
+    save_json(tmp_path / "a.json", this)
+    save_json(tmp_path / "b.json", clash)
+    assert main([str(tmp_path / "a.json"), "--compare", str(tmp_path / "b.json")]) == 1
+    assert "CONTRADICTS" in capsys.readouterr().out
+    assert main([str(tmp_path / "a.json"), "--compare", str(tmp_path / "a.json")]) == 0
+    with pytest.raises(SystemExit) as stop:
+        main([str(tmp_path / "missing.json")])
+    assert stop.value.code == 2

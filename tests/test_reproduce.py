@@ -68,19 +68,19 @@ def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path)
 def test_fresh_removes_the_selected_results_and_the_comparison_only_its_own(tmp_path, monkeypatch, capsys):
     from hexlib import reproduce as rep
     from hexlib.budget import ablation_budget, resolve_budget
-    from hexlib.experiments import common, what_the_claims_depend_on as wcd
+    from hexlib.experiments import paths, what_the_claims_depend_on as wcd
 
-    monkeypatch.setattr(common, "output_root", lambda budget, root=None: tmp_path / resolve_budget(budget).name)
+    monkeypatch.setenv(paths.HOME_ENV, str(tmp_path))
     paper, ablation = resolve_budget("paper"), ablation_budget("paper")
-    kept = [common.results_dir(name, paper, profile=p) for name in wcd.EXPERIMENTS for p in ("authors", "robot")]
-    gone = [common.results_dir(name, ablation, profile=v) for name in wcd.EXPERIMENTS for v in wcd.VARIANTS.values()]
+    kept = [paths.results_dir(name, paper, profile=p) for name in wcd.EXPERIMENTS for p in ("authors", "robot")]
+    gone = [paths.results_dir(name, ablation, profile=v) for name in wcd.EXPERIMENTS for v in wcd.VARIANTS.values()]
     for folder in kept + gone:
         folder.mkdir(parents=True)
     rep._remove_results([(Path("notebooks/08_what_the_claims_depend_on.ipynb"), None)], paper)
     assert all(f.exists() for f in kept) and not any(f.exists() for f in gone)
     rep._remove_results([(Path("notebooks/01_bo_walk.ipynb"), "robot")], paper)
-    assert not common.results_dir("01_bo_walk", paper, profile="robot").exists()
-    assert common.results_dir("01_bo_walk", paper, profile="authors").exists()
+    assert not paths.results_dir("01_bo_walk", paper, profile="robot").exists()
+    assert paths.results_dir("01_bo_walk", paper, profile="authors").exists()
     assert "--fresh: removed" in capsys.readouterr().out
 
 
@@ -177,7 +177,7 @@ def test_killing_reproduce_leaves_no_kernel_or_worker_computing(tmp_path):
 import os, time
 from pathlib import Path
 from hexlib.budget import BUDGETS
-from hexlib.experiments.common import run_tasks
+from hexlib.experiments.tasks import run_tasks
 Path({str(pids)!r}, "kernel").write_text(str(os.getpid()))
 def long_task(config, seed, checkpoint):
     Path({str(pids)!r}, f"worker{{config['k']}}").write_text(str(os.getpid()))
@@ -248,7 +248,7 @@ def test_progress_is_one_bar_per_notebook_with_no_warnings(smoke_reproduce):
                 assert "TqdmWarning" not in text and "IProgress" not in text, path.name
                 assert "\r" not in text, f"a text progress bar in {path.name}"
     page = (smoke_reproduce.build / "smoke" / "report" / "authors" / "01_bo_walk.html").read_text()
-    assert "widget-view+json\">" not in page and re.search(r"bo: 100% \d+/\d+ \[", page)  # each bar one line of text
+    assert "widget-view+json\">" not in page and re.search(r"01_bo_walk: 100% \d+/\d+ \[", page)  # each bar one line of text
     assert "█" not in page  # no bar drawn in block characters (a black block in a browser)
 
 

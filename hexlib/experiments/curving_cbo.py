@@ -1,17 +1,20 @@
 """Experiment 5 (notebook 05): contextual BO of curved walking to a target.
 
-θ = [ω, X, R_l, R_r] drives the tripod; the context is the wanted displacement c = [Δx_des, Δy_des] in
-the start frame after one 1 s trial; the objective (minimised) is the distance from the final position
-to the target. Five targets lie at one radius, at the angles the original code used: 0, ±π/8, ±π/4,
-taken in turn. Every evaluation records θ, the target, and the observed Δx, Δy and heading change:
-notebook 06 learns its locomotion primitives from exactly these data.
+θ = [ω, X, R_l, R_r] drives the tripod (X periodic to the optimiser); the context is the wanted
+displacement c = [Δx_des, Δy_des] in the start frame after one trial (the profile's ``curve_s``: 5 s
+under ``authors``, as the authors' ``turning.py``; 1 s under ``robot``); the objective (minimised) is
+the distance from the final position to the target. Five targets lie at one radius, at the angles the
+original code used: 0, ±π/8, ±π/4, taken in turn. Every evaluation records θ, the target, and the
+observed Δx, Δy and heading change: notebook 06 learns its locomotion primitives from exactly these data.
 
-The radius: the robot turns only by walking its sides at different amplitudes, so its reach in one
-trial shrinks with the direction, and it depends on the simulator profile (the authors' robot walks
-a few mm/s, the physical-robot profile several times faster). :func:`reach` measures it on Sobol θ
-first; the radius is the largest whole millimetre reached in every target direction — or, where that
-is under a millimetre, the largest tenth of one (:func:`radius_from_reach`) — and the contexts the
-model may be asked about scale with it.
+The radius: the authors' targets lie 4 scene units from the start (``turning.py``), 2.2 lengths of
+their scene robot (1.8 m long), which is :data:`AUTHORS_RADIUS_M` at the real robot's 13 mm. The robot
+turns only by walking its sides at different amplitudes, so its reach in one trial shrinks with the
+direction, and it depends on the profile. :func:`reach` measures it — on Sobol θ over the whole box and
+on a scan of the turning corner, where one side's R is weakened and the other's is 1 — and the radius is
+the authors' where the robot reaches it in every target direction, else the largest whole millimetre it
+reaches in every direction (below a millimetre, the largest tenth: :func:`radius_from_reach`). The
+contexts the model may be asked about scale with it.
 
 A random search with the same budget per target (each target gets every fifth random θ, as cBO
 takes the targets in turn) shows what the model buys.
@@ -27,9 +30,11 @@ from scipy.stats import qmc
 
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import CBO_KERNEL, Claim, resumable_loop, run_tasks, task_profile, write_summary
-from hexlib.experiments.objectives import DURATION_S
-from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES
+from hexlib.experiments.claims import Claim, bootstrap_criterion, count
+from hexlib.experiments.common import CBO_KERNEL, write_summary
+from hexlib.experiments.objectives import trial_lengths
+from hexlib.experiments.tasks import resumable_loop, run_tasks, task_profile
+from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES, PHASE_DIMS
 from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import evaluate, evaluate_batch
 
@@ -40,6 +45,12 @@ TARGET_ANGLES_RAD = (0.0, np.pi / 8, -np.pi / 8, np.pi / 4, -np.pi / 4)
 CONTEXT_BOUNDS_RADII = np.array([[-2 / 3, 8 / 3], [-2.0, 2.0]])
 #: A target counts as reached when the final error is at most this fraction of its distance.
 REACHED_FRACTION = 0.1
+#: The authors' target radius: 4 scene units (``turning.py``) for a scene robot 1.8 m long
+#: (REPRODUCTION: about 1.8 × 0.67 × 0.7 m), i.e. 2.2 body lengths, at the real robot's 13 mm.
+AUTHORS_RADIUS_M = 4.0 / 1.8 * 0.013
+#: The turning corner of the reach scan: one side's R in [0, 1], the other's 1, ω and X over their bounds.
+CORNER_SAMPLES_PER_SIDE = 0.25  # × budget.curve_reach_samples per side
+PERIODIC = PHASE_DIMS[GAIT]
 FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
 
 
@@ -55,22 +66,36 @@ def context_bounds(radius: float) -> np.ndarray:
 
 
 def radius_from_reach(reach_m: dict) -> float:
-    """The largest whole millimetre reached in every target direction, below 1 mm the largest tenth (m; ≥ 0.1 mm)."""
+    """The authors' radius if reached in every target direction; else the largest whole millimetre reached in
+    every direction, below 1 mm the largest tenth (m; ≥ 0.1 mm)."""
+    if min(reach_m.values()) >= AUTHORS_RADIUS_M:
+        return AUTHORS_RADIUS_M
     mm = 1e3 * min(reach_m.values()) + 1e-9
     return 1e-3 * (np.floor(mm) if mm >= 1.0 else max(0.1, np.floor(10 * mm) / 10))
 
 
+def reach_samples(n_samples: int, seed: int = 0) -> np.ndarray:
+    """(n, 4) θ of the reach scan: ``n_samples`` Sobol θ over the box, and as many again on the turning corner
+    (:data:`CORNER_SAMPLES_PER_SIDE` of them per side: that side's R over [0, 1], the other's 1)."""
+    box = qmc.scale(qmc.Sobol(4, seed=seed).random(n_samples), PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])
+    k = int(round(CORNER_SAMPLES_PER_SIDE * n_samples))
+    corner = qmc.scale(qmc.Sobol(3, seed=seed + 1).random(k), PARAM_BOUNDS[:3, 0], PARAM_BOUNDS[:3, 1])
+    left = np.column_stack([corner[:, :2], corner[:, 2], np.ones(k)])   # left side weakened: turns left
+    right = np.column_stack([corner[:, :2], np.ones(k), corner[:, 2]])  # right side weakened: turns right
+    return np.vstack([box, left, right])
+
+
 def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0),
-          profile: "Profile | str | None" = None) -> dict[float, float]:
-    """Farthest displacement (m) any of ``n_samples`` Sobol θ reaches within ``tolerance_rad`` of each target angle."""
-    P = qmc.scale(qmc.Sobol(4, seed=seed).random(n_samples), PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])
-    D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=DURATION_S, profile=profile)])
+          profile: "Profile | str | None" = None, duration: float = 1.0) -> dict[float, float]:
+    """Farthest displacement (m) the θ of :func:`reach_samples` reach within ``tolerance_rad`` of each target angle."""
+    P = reach_samples(n_samples, seed)
+    D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=duration, profile=profile)])
     dist, ang = np.hypot(D[:, 0], D[:, 1]), np.arctan2(D[:, 1], D[:, 0])
     return {float(a): float(dist[np.abs(ang - a) <= tolerance_rad].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
 
 
 def _reach_task(config: dict, seed: int, checkpoint=None) -> dict:
-    r = reach(config["n_samples"], seed, profile=task_profile(config))
+    r = reach(config["n_samples"], seed, profile=task_profile(config), duration=config["trial_s"])
     return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values()))}
 
 
@@ -78,7 +103,7 @@ def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
     """Random θ, the same number as cBO's evaluations, aimed in turn at the targets as cBO's are."""
     tg = np.array(config["targets"])
     X = np.random.default_rng(seed).uniform(PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1], size=(config["iters"], 4))
-    trials = evaluate_batch(GAIT, X, duration=DURATION_S, n_threads=1, profile=task_profile(config))
+    trials = evaluate_batch(GAIT, X, duration=config["trial_s"], n_threads=1, profile=task_profile(config))
     C = tg[np.arange(len(X)) % len(tg)]
     return {"X": X, "C": C, "distance_m": np.array([np.hypot(t.dx_m - c[0], t.dy_m - c[1]) for t, c in zip(trials, C)])}
 
@@ -90,20 +115,24 @@ def _curve_task(config: dict, seed: int, checkpoint=None) -> dict:
     def step(cbo, i):
         c = tg[i % len(tg)]
         x = cbo.ask(context=c)
-        t = evaluate(GAIT, x, duration=DURATION_S, profile=prof)
+        t = evaluate(GAIT, x, duration=config["trial_s"], profile=prof)
         d = float(np.hypot(t.dx_m - c[0], t.dy_m - c[1]))
         cbo.tell(x, c, d)
         return {"X": x, "C": c, **{f: getattr(t, f) for f in FIELDS}, "distance_m": d}
 
     make = lambda: ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), n_initial=config["n_initial"],  # noqa: E731
-                                seed=seed, kernel=CBO_KERNEL)
+                                seed=seed, kernel=CBO_KERNEL, periodic=PERIODIC)
     out, cbo = resumable_loop(make, step, config["iters"], checkpoint)
     rec_X = np.array([cbo.recommend(c) for c in tg])
-    rec = [evaluate(GAIT, x, duration=DURATION_S, profile=prof) for x in rec_X]
+    rec = [evaluate(GAIT, x, duration=config["trial_s"], profile=prof) for x in rec_X]
     out.update(rec_X=rec_X, rec_dx_m=np.array([t.dx_m for t in rec]), rec_dy_m=np.array([t.dy_m for t in rec]),
                rec_heading_change_rad=np.array([t.heading_change_rad for t in rec]),
                rec_x_path_m=np.stack([t.x_m for t in rec]), rec_y_path_m=np.stack([t.y_m for t in rec]))
     return out
+
+
+def _task(config: dict, seed: int, checkpoint=None) -> dict:
+    return (_curve_task if config["method"] == "cbo" else _random_task)(config, seed, checkpoint)
 
 
 @dataclass(frozen=True)
@@ -118,6 +147,7 @@ class CurvingResult:
         reach_m: target angle → farthest reach measured (m).
         random: "X", "C", "distance_m" → (R, N) arrays of random search with the same budget.
         budget, seed, wall_time_s, profile: provenance.
+        trial_s: the length of every trial (s).
     """
 
     targets: np.ndarray
@@ -129,6 +159,7 @@ class CurvingResult:
     seed: int
     wall_time_s: float
     profile: str = "authors"
+    trial_s: float = 1.0
 
     @property
     def radius_m(self) -> float:
@@ -162,51 +193,60 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     """Run (or resume) experiment 5 and write its summary."""
     b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    reached = run_tasks(NAME, {"reach": {"n_samples": b.curve_reach_samples}}, _reach_task, b, seed,
+    trial_s = trial_lengths(b, prof).curve_s
+    reached = run_tasks(NAME, {"reach": {"n_samples": b.curve_reach_samples, "trial_s": trial_s}}, _reach_task, b, seed,
                         desc=f"{NAME} reach", n_jobs=n_jobs, root=root, profile=prof)
     reach_m = dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["reach_m"].tolist()))
     radius = radius_from_reach(reach_m)
     tg = targets(radius)
-    config = {"iters": b.curve_iters, "n_initial": b.n_initial, "targets": tg.tolist(),
-              "context_bounds": context_bounds(radius).tolist()}
+    config = {"method": "cbo", "iters": b.curve_iters, "n_initial": b.n_initial, "targets": tg.tolist(),
+              "trial_s": trial_s, "context_bounds": context_bounds(radius).tolist()}
     tasks = {f"rep{r:02d}": config for r in range(b.curve_reps)}
-    out = run_tasks(NAME, tasks, _curve_task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root,
-                    profile=prof)
-    rnd = run_tasks(NAME, {f"random_rep{r:02d}": {"iters": b.curve_iters, "targets": tg.tolist()} for r in range(b.curve_reps)},
-                    _random_task, b, seed, units=b.curve_iters, desc=f"{NAME} random", n_jobs=n_jobs, root=root,
-                    profile=prof)
+    random = {f"random_rep{r:02d}": {"method": "random", "iters": b.curve_iters, "targets": tg.tolist(), "trial_s": trial_s}
+              for r in range(b.curve_reps)}
+    # cBO's repetitions (the longer tasks) and random search in one pool, so both cores stay busy to the end.
+    both = run_tasks(NAME, {**tasks, **random}, _task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root,
+                     profile=prof)
+    out, rnd = ({k: both[k] for k in group} for group in (tasks, random))
     keys = list(tasks)
     fields = ("X", "C", "distance_m") + FIELDS
     rec_fields = ("rec_X", "rec_dx_m", "rec_dy_m", "rec_heading_change_rad", "rec_x_path_m", "rec_y_path_m")
     result = CurvingResult(tg, {f: np.stack([out[k][f] for k in keys]) for f in fields},
                            {f: np.stack([out[k][f] for k in keys]) for f in rec_fields}, reach_m,
                            {f: np.stack([rnd[k][f] for k in rnd]) for f in ("X", "C", "distance_m")}, b.name, seed,
-                           time.perf_counter() - start, prof.name)
+                           time.perf_counter() - start, prof.name, trial_s)
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, [reached, out, rnd], root=root, profile=prof)
+        write_summary(NAME, summary(result), b, seed, [reached, both], root=root, profile=prof)
     return result
 
 
 def claims(result: CurvingResult) -> list[Claim]:
-    """Claim 6 from the evaluations."""
+    """Claim 6: the worst target's median best error (fraction of the target distance), with a bootstrap
+    interval over the repetitions; it holds at ≤ :data:`REACHED_FRACTION`."""
     r = np.linalg.norm(result.targets, axis=1)
-    best = np.median(result.best_so_far()[:, :, -1], axis=0) / r
+    per_rep = result.best_so_far()[:, :, -1] / r  # (R, K)
+    best = np.median(per_rep, axis=0)
     rnd = np.median(result.best_so_far("random")[:, :, -1], axis=0) / r
     rec = np.median(result.rec_error(), axis=0) / r
     n = result.data["distance_m"].shape[1]
+    R = per_rep.shape[0]
+    test = bootstrap_criterion("worst target's median best error / target distance", [R],
+                          lambda i: np.median(per_rep[i], axis=0).max(), (-np.inf, REACHED_FRACTION), 6, unit="%")
     words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.1f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
                       for a, e, q, z in zip(TARGET_ANGLES_RAD, best, rec, rnd))
-    return [Claim.of(6, f"final error as a fraction of the target distance ({1e3 * result.radius_m:g} mm, the reach "
-                  f"in every direction), median over repetitions, best of cBO's evaluations within {n} iterations, "
-                  f"beside its recommendation and random search with the same budget per target: {words} "
-                  f"[reached if ≤ {100 * REACHED_FRACTION:.0f}%]", bool(np.all(best <= REACHED_FRACTION)))]
+    where = "the authors' radius" if np.isclose(result.radius_m, AUTHORS_RADIUS_M) else "the reach in every direction"
+    return [Claim.of(6, f"{count(R, 'repetition')}, {result.trial_s:g} s trials: final error as a fraction of the target "
+                        f"distance ({1e3 * result.radius_m:.3g} mm, {where}), median over repetitions, best of cBO's "
+                        f"evaluations within {n} iterations, beside its recommendation and random search with the same "
+                        f"budget per target: {words} [reached if ≤ {100 * REACHED_FRACTION:.0f}%]", [test])]
 
 
 def summary(result: CurvingResult) -> dict:
     """Headline figures and the claim."""
     rec_err = np.median(result.rec_error(), axis=0)
     return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT, "params": list(PARAM_NAMES),
-            "radius_m": result.radius_m, "targets_m": result.targets.tolist(),
+            "trial_s": result.trial_s, "radius_m": result.radius_m, "authors_radius_m": AUTHORS_RADIUS_M,
+            "targets_m": result.targets.tolist(),
             "reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.reach_m.items()},
             "median_best_distance_m": np.median(result.best_so_far()[:, :, -1], axis=0).tolist(),
             "random_median_best_distance_m": np.median(result.best_so_far("random")[:, :, -1], axis=0).tolist(),

@@ -10,7 +10,9 @@ Budget: the paper does not state one (the original code allowed up to 1250 evalu
 for twice the dimensions.
 
 The comparison (Fig. 4, claim 4) is against the nature-inspired gaits' best evaluations from
-notebooks 01 (BO for speed) and 02 (ParEGO), scored with the same straight-speed objective.
+notebooks 01 (BO for speed) and 02 (ParEGO), scored with the same straight-speed objective. Claim 4 is
+decided by medians over repetitions: each free-gait repetition's fastest gait against each BO
+repetition's of notebook 01, with a bootstrap interval over both.
 """
 from __future__ import annotations
 
@@ -22,9 +24,11 @@ import numpy as np
 
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import bo_walk, parego_fronts
-from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.claims import Claim, bootstrap_criterion, count
+from hexlib.experiments.common import write_summary
 from hexlib.experiments.mo_search import FIELDS, SPEEDS, front, parego_task
-from hexlib.experiments.objectives import straight_speed
+from hexlib.experiments.objectives import straight_speed, trial_lengths
+from hexlib.experiments.tasks import run_tasks
 from hexlib.gaits import FREE_GAIT, FREE_PARAM_NAMES, GAITS, NAMED_GAITS
 from hexlib.profiles import Profile, notebook_profile
 
@@ -42,20 +46,28 @@ class FreeGaitResult:
         data: field → (R, N) array (X: (R, N, 8)).
         named_best: gait → {"speed_m_s", "energy_j", "params", "source"}: each named gait's fastest
             evaluation in notebooks 01 and 02, by straight speed.
+        named_reps: gait → (R,) each BO repetition's fastest straight speed in notebook 01 (m/s).
         budget, seed, wall_time_s, profile: provenance.
+        trial_s: the length of every trial (s).
     """
 
     data: dict
     named_best: dict
+    named_reps: dict
     budget: str
     seed: int
     wall_time_s: float
     profile: str = "authors"
+    trial_s: float = 1.0
 
     def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pooled over repetitions: straight speed (m/s), energy (J), θ (n x 8)."""
-        return (SPEEDS[SPEED](self.data).reshape(-1), self.data["energy_j"].reshape(-1),
+        return (SPEEDS[SPEED](self.data, self.trial_s).reshape(-1), self.data["energy_j"].reshape(-1),
                 self.data["X"].reshape(-1, len(FREE_PARAM_NAMES)))
+
+    def rep_fastest(self) -> np.ndarray:
+        """(R,) each free-gait repetition's fastest straight speed (m/s)."""
+        return SPEEDS[SPEED](self.data, self.trial_s).max(axis=1)
 
     def front(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pooled Pareto front, sorted by speed."""
@@ -83,13 +95,20 @@ def leg_phase_distance(phases, gait: str) -> float:
     return float(np.mean(np.abs(d)))
 
 
+def _named_reps(walk: bo_walk.BOWalkResult) -> dict:
+    """gait → (R,) each BO repetition's fastest straight speed in notebook 01 (m/s)."""
+    d = walk.data["bo"]
+    return {gait: straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g], walk.trial_s).max(axis=1)
+            for g, gait in enumerate(walk.gaits)}
+
+
 def _named_best(walk: bo_walk.BOWalkResult, fronts: parego_fronts.FrontsResult) -> dict:
     out = {}
     for gait in NAMED_GAITS:
         candidates = []
-        for source, d, g in (("01_bo_walk", walk.data["bo"], walk.gaits.index(gait)),
-                             ("02_parego_fronts", fronts.data, fronts.gaits.index(gait))):
-            s = straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g]).reshape(-1)
+        for source, d, g, T in (("01_bo_walk", walk.data["bo"], walk.gaits.index(gait), walk.trial_s),
+                                ("02_parego_fronts", fronts.data, fronts.gaits.index(gait), fronts.trial_s)):
+            s = straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g], T).reshape(-1)
             k = int(np.argmax(s))
             candidates.append({"speed_m_s": float(s[k]), "energy_j": float(d["energy_j"][g].reshape(-1)[k]),
                                "params": d["X"][g].reshape(-1, 4)[k].tolist(), "source": source})
@@ -102,27 +121,48 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     """Run (or resume) experiment 3 — and 01/02 if their results are missing — and write its summary."""
     b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    named = _named_best(bo_walk.run(b, seed, n_jobs, root, record=False, profile=prof),
-                        parego_fronts.run(b, seed, n_jobs, root, record=False, profile=prof))
-    config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED}
+    walk = bo_walk.run(b, seed, n_jobs, root, record=False, profile=prof)
+    named = _named_best(walk, parego_fronts.run(b, seed, n_jobs, root, record=False, profile=prof))
+    trial_s = trial_lengths(b, prof).free_s
+    config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": trial_s}
     tasks = {f"free_rep{r:02d}": config for r in range(b.free_reps)}
     out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.free_iters, desc=NAME, n_jobs=n_jobs, root=root,
                     profile=prof)
     data = {f: np.stack([out[k][f] for k in tasks]) for f in ("X",) + FIELDS}
-    result = FreeGaitResult(data, named, b.name, seed, time.perf_counter() - start, prof.name)
+    result = FreeGaitResult(data, named, _named_reps(walk), b.name, seed, time.perf_counter() - start, prof.name,
+                            trial_s)
     write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
 
 def claims(result: FreeGaitResult) -> list[Claim]:
-    """Claim 4."""
+    """Claim 4: the median free-gait repetition's fastest gait over the fastest named gait's median BO repetition.
+
+    Both are medians over repetitions of each repetition's fastest gait (straight speed), so the bootstrap
+    resamples the free-gait repetitions and notebook 01's BO repetitions of every named gait; the fastest
+    named gait is chosen again in each resample. It holds at a gain ≥ :data:`CLAIM_MARGIN`.
+    """
+    free_reps = result.rep_fastest()
+    named = [result.named_reps[g] for g in NAMED_GAITS]
+
+    def gain(i_free, *i_named):
+        best = max(np.median(r[i]) for r, i in zip(named, i_named))
+        return np.median(free_reps[i_free]) / best - 1 if best > 0 else np.inf
+
+    test = bootstrap_criterion("gain of the median free-gait repetition over the fastest named gait's median",
+                          [len(free_reps)] + [len(r) for r in named], gain, (CLAIM_MARGIN, np.inf), 4, unit="%")
+    medians = {g: float(np.median(r)) for g, r in zip(NAMED_GAITS, named)}
+    top = max(medians, key=medians.get)
     free = result.fastest()
     gait, best = result.fastest_named()
-    gain = free["speed_m_s"] / best["speed_m_s"] - 1 if best["speed_m_s"] > 0 else np.inf
-    return [Claim.of(4, f"fastest free gait {1e3 * free['speed_m_s']:.2f} mm/s vs the fastest nature-inspired gait, {gait}, "
-                  f"{1e3 * best['speed_m_s']:.2f} mm/s (from {best['source']}), both scored as speed − 0.1|Δy| − "
-                  f"0.01 m/s/rad·|Δψ|: {100 * gain:+.0f}% [holds if ≥ +{100 * CLAIM_MARGIN:.0f}%]",
-                  bool(gain >= CLAIM_MARGIN))]
+    best_gain = free["speed_m_s"] / best["speed_m_s"] - 1 if best["speed_m_s"] > 0 else np.inf
+    return [Claim.of(4, f"median over {count(len(free_reps), 'free-gait repetition')} of the fastest gait "
+                        f"{1e3 * np.median(free_reps):.2f} mm/s vs the fastest named gait, {top}, median over "
+                        f"{count(len(named[0]), 'BO repetition')} {1e3 * medians[top]:.2f} mm/s ({result.trial_s:g} s "
+                        f"trials, straight speed − 0.1|Δy|/T − 0.01 m/s per rad/s of turning): {100 * test.statistic:+.0f}% "
+                        f"[holds if ≥ +{100 * CLAIM_MARGIN:.0f}%]; best of any run: free {1e3 * free['speed_m_s']:.2f} vs "
+                        f"{gait} {1e3 * best['speed_m_s']:.2f} mm/s (from {best['source']}), {100 * best_gain:+.0f}%",
+                     [test])]
 
 
 def summary(result: FreeGaitResult) -> dict:
@@ -131,7 +171,11 @@ def summary(result: FreeGaitResult) -> dict:
     fastest = result.fastest()
     phases = fastest["params"][2:]
     return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
-            "speed": "speed_m_s - 0.1 * |dy_m| / 1 s - 0.01 m/s per rad * |heading_change_rad|",
+            "trial_s": result.trial_s,
+            "speed": f"speed_m_s - 0.1 * |dy_m| / {result.trial_s:g} s - 0.01 m/s per rad/s * |heading_change_rad| / "
+                     f"{result.trial_s:g} s",
+            "free_rep_fastest_m_s": result.rep_fastest().tolist(),
+            "named_rep_fastest_m_s": {g: v.tolist() for g, v in result.named_reps.items()},
             "front_speed_m_s": s.tolist(), "front_energy_j": e.tolist(),
             "fastest": {"params": dict(zip(FREE_PARAM_NAMES, fastest["params"].tolist())),
                         "speed_m_s": fastest["speed_m_s"], "energy_j": fastest["energy_j"],
@@ -164,8 +208,8 @@ def plot_front(result: FreeGaitResult, ax=None):
     for k, (gait, best) in enumerate(result.named_best.items()):
         ax.scatter(1e3 * best["speed_m_s"], 1e6 * best["energy_j"], s=80, marker="*", color=f"C{k}",
                    edgecolor="k", zorder=3, label=f"best {gait}")
-    ax.set_xlabel("speed − 0.1|Δy| − 0.01|Δψ| (mm/s)")
-    ax.set_ylabel("motor energy (µJ per 1 s trial)")
+    ax.set_xlabel("straight speed − 0.1|Δy|/T − 0.01|Δψ|/T (mm/s)")
+    ax.set_ylabel(f"motor energy (µJ per {result.trial_s:g} s trial)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("free gait discovery vs nature-inspired gaits")

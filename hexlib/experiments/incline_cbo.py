@@ -1,8 +1,9 @@
 """Experiment 4 (notebook 04): contextual BO of the tripod's uphill speed, the incline as context.
 
-θ = [ω, X, R] (one amplitude for both sides, as the original code) drives the tripod; the context is
-the incline angle (deg), climbed along +x. The objective is the uphill walking speed, speed − 0.1|Δy|
-along the slope (as notebook 01).
+θ = [ω, X, R] (one amplitude for both sides, as the original code; X periodic to the optimisers)
+drives the tripod; the context is the incline angle (deg), climbed along +x. The objective is the
+uphill walking speed, speed − 0.1|Δy|/T along the slope (as notebook 01), over trials of the profile's
+``incline_s`` (5 s under ``authors``, as the authors' ``incline.py``; 1 s under ``robot``).
 
 * **Training**: one cBO (Krause & Ong 2011) over (θ, angle) with the three training inclines 5°, 10°,
   15° taken in turn, 50 evaluations in all, the first 10 a Sobol design (the paper's protocol).
@@ -22,8 +23,10 @@ import numpy as np
 
 from hexlib.bo import BayesOpt, ContextualBO
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import CBO_KERNEL, Claim, resumable_loop, run_tasks, task_profile, write_summary
-from hexlib.experiments.objectives import DURATION_S, walking_speed
+from hexlib.experiments.claims import BOOTSTRAP_METHOD, Claim, bootstrap_criterion, count
+from hexlib.experiments.common import CBO_KERNEL, write_summary
+from hexlib.experiments.objectives import trial_lengths, walking_speed
+from hexlib.experiments.tasks import resumable_loop, run_tasks, task_profile
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import evaluate
@@ -32,6 +35,7 @@ NAME = "04_incline_cbo"
 GAIT = "tripod"
 PARAM_NAMES = ("omega_rad_s", "phase_vh_rad", "amp")
 BOUNDS = PARAM_BOUNDS[:3].copy()  # ω, X, and one amplitude R for both sides
+PERIODIC = (1,)  # X, a phase
 TRAIN_ANGLES_DEG = (5.0, 10.0, 15.0)
 TRANSFER_ANGLES_DEG = (12.0, 20.0)
 CONTEXT_BOUNDS_DEG = np.array([[0.0, 25.0]])
@@ -48,52 +52,63 @@ def tripod_params(theta) -> np.ndarray:
     return np.concatenate([theta[..., :3], theta[..., 2:3]], axis=-1)
 
 
-def uphill_speed(theta, angle_deg: float, profile: "Profile | str | None" = None) -> tuple[float, dict]:
-    """One trial on the incline: (objective m/s, metrics)."""
-    t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=DURATION_S,
+def uphill_speed(theta, angle_deg: float, duration: float, profile: "Profile | str | None" = None) -> tuple[float, dict]:
+    """One trial of ``duration`` s on the incline: (objective m/s, metrics)."""
+    t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=duration,
                  profile=profile)
-    return float(walking_speed(t.speed_m_s, t.dy_m)), t.metrics()
+    return float(walking_speed(t.speed_m_s, t.dy_m, duration)), t.metrics()
 
 
-def _contextual_step(angle_of, profile: Profile):
+def _contextual_step(angle_of, config: dict):
+    profile, duration = task_profile(config), config["trial_s"]
+
     def step(cbo, i):
         c = angle_of(i)
         x = cbo.ask(context=[c])
-        f, _ = uphill_speed(x, c, profile)
+        f, _ = uphill_speed(x, c, duration, profile)
         cbo.tell(x, [c], -f)
         return {"X": x, "C": c, "objective": f}
     return step
 
 
+def _cbo(config: dict, seed: int) -> ContextualBO:
+    return ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed, kernel=CBO_KERNEL,
+                        periodic=PERIODIC)
+
+
 def _train_task(config: dict, seed: int, checkpoint=None) -> dict:
-    make = lambda: ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed,  # noqa: E731
-                                kernel=CBO_KERNEL)
-    prof = task_profile(config)
-    rows, cbo = resumable_loop(make, _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)], prof),
+    rows, cbo = resumable_loop(lambda: _cbo(config, seed),
+                               _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)], config),
                                config["iters"], checkpoint)
     rec = np.array([cbo.recommend([a]) for a in config["angles"]])
-    rec_speed = np.array([uphill_speed(x, a, prof)[0] for x, a in zip(rec, config["angles"])])
+    prof = task_profile(config)
+    rec_speed = np.array([uphill_speed(x, a, config["trial_s"], prof)[0] for x, a in zip(rec, config["angles"])])
     return {**rows, "rec_X": rec, "rec_objective": rec_speed}
 
 
 def _transfer_task(config: dict, seed: int, checkpoint=None) -> dict:
     def make():
-        cbo = ContextualBO(BOUNDS, CONTEXT_BOUNDS_DEG, n_initial=config["n_initial"], seed=seed, kernel=CBO_KERNEL)
+        cbo = _cbo(config, seed)
         cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
         return cbo
-    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"], task_profile(config)), config["iters"],
-                             checkpoint)
+    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"], config), config["iters"], checkpoint)
     return {"X": rows["X"], "objective": rows["objective"]}
 
 
 def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
+    prof = task_profile(config)
+
     def step(opt, i):
         x = opt.ask()
-        f, _ = uphill_speed(x, config["angle"], task_profile(config))
+        f, _ = uphill_speed(x, config["angle"], config["trial_s"], prof)
         opt.tell(x, -f)
         return {"X": x, "objective": f}
-    return resumable_loop(lambda: BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed), step,
+    return resumable_loop(lambda: BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed, periodic=PERIODIC), step,
                           config["iters"], checkpoint)[0]
+
+
+def _after_training_task(config: dict, seed: int, checkpoint=None) -> dict:
+    return (_transfer_task if "train_X" in config else _bo_task)(config, seed, checkpoint)
 
 
 @dataclass(frozen=True)
@@ -108,6 +123,7 @@ class InclineResult:
         transfer: angle → (R, T) uphill speeds of warm-started cBO on that new incline.
         bo: angle → (R, T) uphill speeds of BO from scratch at that angle.
         budget, seed, wall_time_s, profile: provenance.
+        trial_s: the length of every trial (s).
     """
 
     angles_deg: np.ndarray
@@ -120,6 +136,7 @@ class InclineResult:
     seed: int
     wall_time_s: float
     profile: str = "authors"
+    trial_s: float = 1.0
 
     def bo_best(self, angle: float) -> float:
         """Best uphill speed BO alone found at ``angle`` over all repetitions (m/s)."""
@@ -136,16 +153,26 @@ class InclineResult:
         r = int(np.argmax(self.rec_objective[:, k]))
         return float(self.angles_deg[k]), self.rec_X[r, k]
 
-    def evaluations_to_reach(self, angle: float) -> tuple[float, dict[str, int | None]]:
-        """Target speed at a new incline and, per method, evaluations until the median best-so-far reaches it."""
+    def transfer_target(self, angle: float) -> float:
+        """"High speed" on a new incline: :data:`TRANSFER_TARGET` × the best any method found there (m/s)."""
+        return float(TRANSFER_TARGET * max(self.transfer[angle].max(), self.bo[angle].max()))
+
+    def evaluations_to_reach(self, angle: float, reps: dict | None = None) -> tuple[float, dict[str, int | None]]:
+        """Target speed at a new incline and, per method, evaluations until the median best-so-far reaches it.
+
+        Args:
+            angle: one of :data:`TRANSFER_ANGLES_DEG`.
+            reps: method → indices of the repetitions to use (a bootstrap resample); None: all.
+        """
         runs = {"cBO (warm start)": self.transfer[angle], "BO (scratch)": self.bo[angle]}
-        target = TRANSFER_TARGET * max(r.max() for r in runs.values())
+        target = self.transfer_target(angle)
         out = {}
         for name, r in runs.items():
+            r = r if reps is None else r[reps[name]]
             med = np.median(np.maximum.accumulate(r, axis=1), axis=0)
             hit = np.flatnonzero(med >= target)
             out[name] = int(hit[0]) + 1 if hit.size else None
-        return float(target), out
+        return target, out
 
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
@@ -154,7 +181,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
     angles = [float(a) for a in b.incline_angles_deg]
-    base = {"n_initial": b.n_initial}
+    trial_s = trial_lengths(b, prof).incline_s
+    base = {"n_initial": b.n_initial, "trial_s": trial_s}
     train_tasks = {f"train_rep{r:02d}": {**base, "iters": b.incline_train_iters, "angles": angles}
                    for r in range(b.incline_reps)}
     train = run_tasks(NAME, train_tasks, _train_task, b, seed, units=b.incline_train_iters + len(angles),
@@ -166,10 +194,10 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     bo_angles = sorted(set(b.incline_bo_angles_deg) | set(TRANSFER_ANGLES_DEG))
     bo_tasks = {f"bo_{a:g}deg_rep{r:02d}": {**base, "iters": b.incline_transfer_iters, "angle": a}
                 for a in bo_angles for r in range(b.incline_reps)}
-    transfer = run_tasks(NAME, transfer_tasks, _transfer_task, b, seed, units=b.incline_transfer_iters,
-                         desc=f"{NAME} transfer", n_jobs=n_jobs, root=root, profile=prof)
-    bo = run_tasks(NAME, bo_tasks, _bo_task, b, seed, units=b.incline_transfer_iters, desc=f"{NAME} BO alone",
-                   n_jobs=n_jobs, root=root, profile=prof)
+    # The transfer and BO-alone runs in one pool, so both cores stay busy to the end.
+    both = run_tasks(NAME, {**transfer_tasks, **bo_tasks}, _after_training_task, b, seed, units=b.incline_transfer_iters,
+                     desc=f"{NAME} transfer and BO alone", n_jobs=n_jobs, root=root, profile=prof)
+    transfer, bo = both, both
     reps = range(b.incline_reps)
     result = InclineResult(
         angles_deg=np.array(angles),
@@ -178,45 +206,75 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         rec_X=np.stack([train[f"train_rep{r:02d}"]["rec_X"] for r in reps]),
         transfer={a: np.stack([transfer[f"transfer_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in TRANSFER_ANGLES_DEG},
         bo={a: np.stack([bo[f"bo_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in bo_angles},
-        budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name)
-    write_summary(NAME, summary(result), b, seed, [train, transfer, bo], root=root, profile=prof)
+        budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name, trial_s=trial_s)
+    write_summary(NAME, summary(result), b, seed, [train, both], root=root, profile=prof)
     return result
 
 
-def _ratios(result: InclineResult) -> dict[float, float]:
-    return {a: result.rec_median(a) / result.bo_best(a) for a in result.bo
-            if a in result.angles_deg and result.bo_best(a) > 0}
+def _ratios(result: InclineResult, reps=None) -> dict[float, float]:
+    """angle → the median recommendation (over the training runs ``reps``) over the best of BO alone there."""
+    rec = result.rec_objective if reps is None else result.rec_objective[reps]
+    k = {a: list(result.angles_deg).index(a) for a in result.bo if a in result.angles_deg}
+    return {a: float(np.median(rec[:, j])) / result.bo_best(a) for a, j in k.items() if result.bo_best(a) > 0}
 
 
 def claims(result: InclineResult) -> list[Claim]:
-    """Claim 5: interpolation, generalisation and transfer, from the evaluations."""
+    """Claim 5: interpolation, generalisation and transfer, each a test with a bootstrap interval.
+
+    Interpolation and generalisation: the worst ratio of the median recommendation (over the training
+    runs, resampled) to the best of BO alone at the angles between and outside the training inclines;
+    the best of BO alone is a fixed reference. Transfer, per new incline: BO's evaluations until its median
+    best-so-far reaches 90% of the best found there minus cBO's ("never" counts as one more than the budget);
+    it holds at ≥ 1 (cBO strictly faster). The transfer runs and BO's runs are resampled.
+    """
     ratios = _ratios(result)
     lo, hi = min(TRAIN_ANGLES_DEG), max(TRAIN_ANGLES_DEG)
-    inter = {a: r for a, r in ratios.items() if lo <= a <= hi}
-    extra = {a: r for a, r in ratios.items() if not lo <= a <= hi}
-    words = ", ".join(f"{a:g}°: {100 * r:.0f}%" for a, r in sorted(ratios.items()))
-    transfer, ok_transfer = [], True
+    inter = sorted(a for a in ratios if lo <= a <= hi)
+    extra = sorted(a for a in ratios if not lo <= a <= hi)
+    R = result.rec_objective.shape[0]
+    method = BOOTSTRAP_METHOD + "; the best of BO alone is a fixed reference"
+    tests = []
+    if inter:
+        tests.append(bootstrap_criterion(f"worst recommendation / best of BO alone between {lo:g}° and {hi:g}° "
+                                    f"({', '.join(f'{a:g}°' for a in inter)})", [R],
+                                    lambda i: min(_ratios(result, i)[a] for a in inter), (INTERPOLATION_RATIO, np.inf), 5,
+                                    unit="%", method=method))
+    if extra:
+        tests.append(bootstrap_criterion(f"worst recommendation / best of BO alone outside ({', '.join(f'{a:g}°' for a in extra)})",
+                                    [R], lambda i: min(_ratios(result, i)[a] for a in extra),
+                                    (GENERALISATION_RATIO, np.inf), 5, unit="%", method=method))
+    transfer = []
     for a in TRANSFER_ANGLES_DEG:
         target, n = result.evaluations_to_reach(a)
+        never = result.transfer[a].shape[1] + 1
+
+        def faster(i_c, i_b, a=a, never=never):
+            m = result.evaluations_to_reach(a, {"cBO (warm start)": i_c, "BO (scratch)": i_b})[1]
+            return (m["BO (scratch)"] or never) - (m["cBO (warm start)"] or never)
+
+        tests.append(bootstrap_criterion(f"{a:g}°: BO's evaluations to 90% minus cBO's", [len(result.transfer[a]), len(result.bo[a])],
+                                    faster, (1.0, np.inf), 5, method=BOOTSTRAP_METHOD + "; the target is a fixed reference"))
         c, s = n["cBO (warm start)"], n["BO (scratch)"]
-        ok_transfer &= c is not None and (s is None or c < s)
         says = {k: f"{v} evaluation{'s' if v > 1 else ''}" if v else "never" for k, v in (("cBO", c), ("BO", s))}
         transfer.append(f"{a:g}° (target {1e3 * target:.2f} mm/s): cBO {says['cBO']}, BO {says['BO']}")
+    words = ", ".join(f"{a:g}°: {100 * r:.0f}%" for a, r in sorted(ratios.items()))
     if not inter:  # no BO-alone run between the training inclines: interpolation is not measured
         words += f"{'; ' if words else ''}no comparison between {lo:g}° and {hi:g}°"
-    holds = (bool(inter) and all(r >= INTERPOLATION_RATIO for r in inter.values()) and
-             all(r >= GENERALISATION_RATIO for r in extra.values()) and ok_transfer)
-    return [Claim.of(5, f"speed of recommend(angle), median over training runs, relative to the best of BO alone: {words} "
-                  f"[holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% between {lo:g}° and {hi:g}°, ≥ "
-                  f"{100 * GENERALISATION_RATIO:.0f}% outside]. Evaluations until the median best-so-far reaches "
-                  f"{100 * TRANSFER_TARGET:.0f}% of the best speed found: " + "; ".join(transfer), holds)]
+        tests.append(bootstrap_criterion("interpolation not measured", [1], lambda i: np.nan, (0.0, np.inf), 5))
+    return [Claim.of(5, f"{count(R, 'training run')}, {result.trial_s:g} s trials: speed of recommend(angle), median over "
+                        f"training runs, relative to the best of BO alone: {words} [holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% "
+                        f"between {lo:g}° and {hi:g}°, ≥ {100 * GENERALISATION_RATIO:.0f}% outside, and cBO reaches "
+                        f"{100 * TRANSFER_TARGET:.0f}% of the best speed found sooner than BO on each new incline]. "
+                        f"Evaluations until the median best-so-far reaches {100 * TRANSFER_TARGET:.0f}% of the best speed "
+                        f"found: " + "; ".join(transfer), tests)]
 
 
 def summary(result: InclineResult) -> dict:
     """Headline figures and the claim."""
     steepest, theta = result.steepest()
     return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT,
-            "params": list(PARAM_NAMES), "objective": "uphill speed_m_s - 0.1 * |dy_m| / 1 s",
+            "params": list(PARAM_NAMES), "trial_s": result.trial_s,
+            "objective": f"uphill speed_m_s - 0.1 * |dy_m| / {result.trial_s:g} s",
             "recommendation_speed_m_s": {f"{a:g}": result.rec_median(a) for a in result.angles_deg},
             "bo_alone_best_speed_m_s": {f"{a:g}": result.bo_best(a) for a in result.bo},
             "transfer": {f"{a:g}": dict(zip(("target_speed_m_s", "evaluations"), result.evaluations_to_reach(a)))
@@ -239,7 +297,7 @@ def plot_generalisation(result: InclineResult, ax=None):
     for t in TRAIN_ANGLES_DEG:
         ax.axvline(t, color="k", ls=":", lw=1)
     ax.set_xlabel("incline (deg); dotted: training inclines")
-    ax.set_ylabel("uphill speed − 0.1|Δy| (mm/s)")
+    ax.set_ylabel(f"uphill speed − 0.1|Δy|/T (mm/s), {result.trial_s:g} s trials")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("generalisation of cBO over inclines")

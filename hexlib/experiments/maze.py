@@ -1,24 +1,31 @@
 """Experiment 7 (notebook 07): navigating a maze with a sequence of learned primitives.
 
-The primitive model of notebook 06 (fitted on every evaluation of 05) predicts, for any θ, the
-displacement and turn of one 1 s trial. A library of candidate primitives (Sobol θ with their
-predictions) feeds the planner of :mod:`hexlib.planning`: it chains primitives in SE(2), rejects
+A primitive model of notebook 06 predicts, for any θ, the displacement and turn of one of notebook 05's
+trials (5 s under ``authors``, 1 s under ``robot``). A library of candidate primitives (Sobol θ with
+their predictions) feeds the planner of :mod:`hexlib.planning`: it chains primitives in SE(2), rejects
 sequences whose path passes within a clearance of a wall, and keeps the one with the smallest
 expected error to the goal — scoring 10,000 candidate sequences at every step, as the paper's
-10,000 sampled trajectories. The robot then walks the primitives one after another in MuJoCo.
+10,000 sampled trajectories, for as many steps as the maze and the library's step length ask
+(:func:`hexlib.planning.horizon`). The robot then walks the primitives one after another in MuJoCo.
 
 * **Open loop** (the paper): the whole plan is executed blind.
 * **Closed loop** (beyond the paper): after every primitive the robot's observed pose is the start of
-  a new plan, and only its first primitive is walked.
+  a new plan, and only its first primitive is walked. Each walk records why it stopped.
 
-Success: the executed path ends inside the goal region without touching a wall. Measured on the
-paper-like layout of ``hexlib/robot/mazes/paper.json`` and on seeded generated mazes.
+Success: the executed path ends inside the goal region without touching a wall. Claim 8 rests on
+independent realisations of the whole pipeline on the paper-like layout
+(``hexlib/robot/mazes/paper.json``): one primitive model per repetition of notebook 05, fitted on that
+repetition's 250 trials alone — the paper's "locomotion primitives within 250 trials" — and its own
+library, plan and walk; the verdict is their success rate with its exact binomial interval. Beside it,
+the model fitted on all of 05's data walks the paper-like maze (the figure and the video) and seeded
+generated mazes.
 """
 from __future__ import annotations
 
 import functools
 import hashlib
 import json
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,12 +36,14 @@ import numpy as np
 
 from hexlib import progress, render, timing
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments import primitive_model
-from hexlib.experiments.common import Claim, portable, resolve, results_dir, run_tasks, task_profile, write_summary
-from hexlib.experiments.objectives import DURATION_S
+from hexlib.experiments import curving_cbo, primitive_model
+from hexlib.experiments.claims import Claim, binomial_interval, binomial_criterion, count
+from hexlib.experiments.common import write_summary
+from hexlib.experiments.paths import portable, resolve, results_dir
+from hexlib.experiments.tasks import run_tasks, task_profile
 from hexlib.gaits import PARAM_BOUNDS
-from hexlib.planning import Library, chain, distance_field, plan
-from hexlib.primitives import sobol_candidates
+from hexlib.planning import Library, chain, distance_field, horizon, plan
+from hexlib.primitives import LocomotionPrimitives, sobol_candidates
 from hexlib.profiles import Profile, notebook_profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import DEFAULT_MAZE, Scene, build_model, load_maze
@@ -48,6 +57,9 @@ CORRIDOR_M = 0.030
 CLEARANCE_M = 0.0085
 BLEND_S = 0.05
 MAX_PRIMITIVES = 30
+#: Claim 8 holds when the pipeline solves the paper-like maze open loop in more than half its
+#: realisations: the success rate's interval lies wholly at or above this share.
+NAVIGATES_RATE = 0.5
 #: Library filter: primitives that move at least this far, with a predicted position std below the cap.
 MIN_STEP_M = 0.001
 MAX_STD_M = 0.0025
@@ -104,17 +116,19 @@ class Walk:
 
 
 def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render_fps: int | None = None,
-         size=(360, 480), profile: "Profile | str | None" = None) -> Walk:
+         size=(360, 480), profile: "Profile | str | None" = None, duration: float = 1.0) -> Walk:
     """Walk primitives one after another; ``choose_next(k, pose)`` returns the next θ or None to stop.
 
-    Commands are continuous: the first primitive starts with the usual settle ramp, and each later
-    one blends from the previous command over its first ``BLEND_S`` seconds.
+    Each primitive is one trial of ``duration`` s. Commands are continuous: the first primitive starts
+    with the usual settle ramp, and each later one blends from the previous command over its first
+    ``BLEND_S`` seconds.
     """
     with timing.timed("video" if render_fps else "simulation"):
-        return _walk(scene, choose_next, max_primitives, render_fps, size, resolve_profile(profile))
+        return _walk(scene, choose_next, max_primitives, render_fps, size, resolve_profile(profile), duration)
 
 
-def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None, size, prof: Profile) -> Walk:
+def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None, size, prof: Profile,
+          duration: float) -> Walk:
     model = build_model(scene, prof.contact)
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -132,7 +146,7 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
         theta = choose_next(k, pose)
         if theta is None:
             break
-        controls, n_settle = trial_controls(GAIT, np.asarray(theta, float)[None], model, DURATION_S, prof)
+        controls, n_settle = trial_controls(GAIT, np.asarray(theta, float)[None], model, duration, prof)
         seq = controls[0] if prev is None else controls[0, n_settle:].copy()
         if prev is not None:
             w = np.linspace(0.0, 1.0, n_blend, endpoint=False)[:, None]
@@ -162,7 +176,7 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
 
 def _pose(data) -> np.ndarray:
     w, x, y, z = data.qpos[3:7]
-    return np.array([data.qpos[0], data.qpos[1], np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))])
+    return np.array([data.qpos[0], data.qpos[1], math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))])
 
 
 def _top_camera(scene: Scene) -> mujoco.MjvCamera:
@@ -183,28 +197,76 @@ def library(model, n: int, seed: int) -> Library:
     return Library(theta[keep], mean[keep], std[keep])
 
 
-def _maze_task(config: dict, seed: int, checkpoint=None, lib: Library | None = None) -> dict:
+def digest(*arrays: np.ndarray) -> str:
+    """16 hex digits of a SHA-256 over arrays' shapes and bytes: what a task's library was built from."""
+    h = hashlib.sha256()
+    for a in arrays:
+        a = np.ascontiguousarray(a, dtype=float)
+        h.update(str(a.shape).encode() + a.tobytes())
+    return h.hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class LibrarySource:
+    """How a maze task gets its library: built already (``library``), or fitted in the task from one
+    repetition's trials (``X``, ``Y``) with ``max_fit_points`` and ``n_shooting`` Sobol θ of seed ``seed``."""
+
+    library: Library | None = None
+    X: np.ndarray | None = None
+    Y: np.ndarray | None = None
+    max_fit_points: int = 600
+    n_shooting: int = 10_000
+    seed: int = 0
+
+    def build(self) -> Library:
+        """The library (fitting the repetition's model first, when it has one)."""
+        if self.library is not None:
+            return self.library
+        model = LocomotionPrimitives(max_fit_points=self.max_fit_points, seed=self.seed,
+                                     periodic=curving_cbo.PERIODIC).fit(self.X, self.Y)
+        return library(model, self.n_shooting, self.seed)
+
+    def key(self) -> str:
+        """A digest of what the library is built from (the task config carries it)."""
+        if self.library is not None:
+            return digest(self.library.params, self.library.mean, self.library.std)
+        return digest(self.X, self.Y, np.array([self.max_fit_points, self.n_shooting, self.seed]))
+
+
+def _maze_task(config: dict, seed: int, checkpoint=None, sources: dict | None = None) -> dict:
+    lib = sources[config["library"]].build()
     layout = load_maze(resolve(config["layout"]))
     walls, goal, radius = layout["walls"], np.asarray(layout["goal_xy_m"]), float(layout["goal_radius_m"])
     scene = Scene("maze", maze=str(resolve(config["layout"])))
-    prof = task_profile(config)
+    prof, T = task_profile(config), config["trial_s"]
     field = distance_field(walls, goal, CLEARANCE_M)
     planner = functools.partial(plan, lib, goal=goal, goal_radius=radius, walls=walls, clearance=CLEARANCE_M,
                                 n_candidates=config["candidates"], field=field)
     start = np.array([0.0, 0.0, 0.0])
     p = planner(start=start, seed=seed)
-    open_loop = walk(scene, lambda k, pose: p.params[k] if k < len(p.params) else None, profile=prof)
+    limit = horizon(lib, field, start)
+    open_loop = walk(scene, lambda k, pose: p.params[k] if k < len(p.params) else None, max_primitives=max(1, len(p.params)),
+                     profile=prof, duration=T)
+    stop = {}
 
     def closed(k, pose):
         if np.linalg.norm(pose[:2] - goal) <= radius:
+            stop["why"] = "inside the goal region"
             return None
         q = planner(start=pose, seed=seed + k + 1)
-        return q.params[0] if len(q.params) else None
+        if not len(q.params):
+            stop["why"] = f"after {k} primitives the planner returned none: {q.why}"
+            return None
+        return q.params[0]
 
-    closed_loop = walk(scene, closed, profile=prof)
+    closed_loop = walk(scene, closed, max_primitives=limit, profile=prof, duration=T)
+    closed_why = stop.get("why", f"{limit} primitives walked, the planner's horizon")
     out = {"plan_params": p.params, "plan_poses": p.poses, "plan_expected_error_m": np.array(p.expected_error_m),
-           "plan_reaches_goal": np.array(p.reaches_goal), "goal_xy_m": goal, "goal_radius_m": np.array(radius),
-           "walls": walls}
+           "plan_reaches_goal": np.array(p.reaches_goal), "plan_horizon": np.array(p.horizon),
+           "plan_end_distance_m": np.array(np.linalg.norm(p.poses[-1, :2] - goal)),
+           "plan_why": np.array(p.why or "the plan reaches the goal region"),
+           "closed_why": np.array(closed_why), "goal_xy_m": goal, "goal_radius_m": np.array(radius), "walls": walls,
+           "library_size": np.array(len(lib.params))}
     for name, w in (("open", open_loop), ("closed", closed_loop)):
         final = np.linalg.norm(w.poses[-1, :2] - goal)
         out.update({f"{name}_poses": w.poses, f"{name}_path": w.path, f"{name}_wall_contact": np.array(w.wall_contact),
@@ -218,9 +280,12 @@ class MazeResult:
     """Experiment 7: per maze ("paper", "gen00", ...) the plan and both executions.
 
     Attributes:
-        mazes: maze name → arrays (see ``_maze_task``), and "layout": the layout file.
-        library_size: primitives in the planner's library.
+        mazes: maze name → arrays (see ``_maze_task``), and "layout": the layout file. "paper" is the
+            paper-like layout with the pooled model, "paper_rep00" ... its independent realisations (one
+            per repetition of 05), "gen00" ... the generated layouts with the pooled model.
+        library_size: primitives in the pooled model's library.
         budget, seed, wall_time_s, profile: provenance.
+        trial_s: the length of every primitive (s), notebook 05's trials.
     """
 
     mazes: dict
@@ -229,15 +294,26 @@ class MazeResult:
     seed: int
     wall_time_s: float
     profile: str = "authors"
+    trial_s: float = 1.0
 
-    def success_rate(self, mode: str, generated_only: bool = True) -> float:
-        """Fraction of mazes solved by ``mode`` ("open" or "closed")."""
-        names = [m for m in self.mazes if not generated_only or m != "paper"]
-        return float(np.mean([bool(self.mazes[m][f"{mode}_success"]) for m in names]))
+    def names(self, kind: str) -> list[str]:
+        """The mazes of a kind: "generated" (gen00 ...) or "realisations" (paper_rep00 ...)."""
+        prefix = {"generated": "gen", "realisations": "paper_rep"}[kind]
+        return [m for m in self.mazes if m.startswith(prefix)]
 
-    def final_distances(self, mode: str) -> np.ndarray:
-        """Final distance to the goal on the generated mazes (m)."""
-        return np.array([float(self.mazes[m][f"{mode}_final_distance_m"]) for m in self.mazes if m != "paper"])
+    def successes(self, mode: str, kind: str = "generated") -> tuple[int, int]:
+        """(solved, all) mazes of ``kind`` by ``mode`` ("open" or "closed")."""
+        names = self.names(kind)
+        return sum(bool(self.mazes[m][f"{mode}_success"]) for m in names), len(names)
+
+    def success_rate(self, mode: str, kind: str = "generated") -> float:
+        """Fraction of the mazes of ``kind`` solved by ``mode`` ("open" or "closed")."""
+        k, n = self.successes(mode, kind)
+        return k / n if n else float("nan")
+
+    def final_distances(self, mode: str, kind: str = "generated") -> np.ndarray:
+        """Final distance to the goal on the mazes of ``kind`` (m)."""
+        return np.array([float(self.mazes[m][f"{mode}_final_distance_m"]) for m in self.names(kind)])
 
 
 def generated_layouts(maze_dir: Path, n: int, seed: int) -> dict[str, Path]:
@@ -264,67 +340,147 @@ def maze_task_config(path: "str | Path", candidates: int) -> dict:
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
         profile: "Profile | str | None" = None) -> MazeResult:
-    """Run (or resume) experiment 7 — fitting the primitive model on notebook 05's data — and write its summary.
+    """Run (or resume) experiment 7 on notebook 05's data and write its summary.
 
-    The model is fitted once here; the mazes then run in parallel workers (``n_jobs``, default all
-    cores), each walking its own layout with that library. Task configs name the layouts relative to
-    the repository, so a clone anywhere reuses them.
+    The pooled model is fitted here; each realisation's model is fitted in its own task. The mazes run in
+    parallel workers (``n_jobs``, default all cores). Task configs name the layouts relative to the
+    repository and carry a digest of what their library is built from, so a clone anywhere reuses them and
+    other data never do.
     """
     b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    model = primitive_model.pooled_model(b, seed, root, profile=prof)
-    lib = library(model, b.n_shooting, seed)
-    layouts = {"paper": DEFAULT_MAZE, **generated_layouts(results_dir(NAME, b, root, prof) / "mazes", b.n_mazes, seed)}
-    tasks = {name: maze_task_config(path, b.plan_candidates) for name, path in layouts.items()}
-    out = run_tasks(NAME, tasks, functools.partial(_maze_task, lib=lib), b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root,
-                    profile=prof)
-    result = MazeResult({k: {**v, "layout": str(layouts[k])} for k, v in out.items()}, len(lib.params), b.name, seed,
-                        time.perf_counter() - start, prof.name)
+    curving = curving_cbo.run(b, seed, n_jobs, root, record=False, profile=prof)
+    X, _, _, Y = primitive_model._clean(curving.samples())
+    pooled = LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed, periodic=curving_cbo.PERIODIC).fit(X, Y)
+    sources = {"pooled": LibrarySource(library(pooled, b.n_shooting, seed))}
+    for r in range(curving.data["X"].shape[0]):
+        Xr, _, _, Yr = primitive_model._clean({k: v[r] for k, v in curving.data.items()})
+        sources[f"rep{r:02d}"] = LibrarySource(X=Xr, Y=Yr, max_fit_points=b.model_fit_points, n_shooting=b.n_shooting,
+                                               seed=seed + 1 + r)
+    generated = generated_layouts(results_dir(NAME, b, root, prof) / "mazes", b.n_mazes, seed)
+    runs = {"paper": (DEFAULT_MAZE, "pooled"),
+            **{f"paper_rep{r:02d}": (DEFAULT_MAZE, f"rep{r:02d}") for r in range(curving.data["X"].shape[0])},
+            **{name: (path, "pooled") for name, path in generated.items()}}
+    tasks = {name: {**maze_task_config(path, b.plan_candidates), "library": lib, "library_digest": sources[lib].key(),
+                    "trial_s": curving.trial_s} for name, (path, lib) in runs.items()}
+    out = run_tasks(NAME, tasks, functools.partial(_maze_task, sources=sources), b, seed, units=1, desc=NAME,
+                    n_jobs=n_jobs, root=root, profile=prof)
+    result = MazeResult({k: {**v, "layout": str(runs[k][0])} for k, v in out.items()},
+                        len(sources["pooled"].library.params), b.name, seed, time.perf_counter() - start, prof.name,
+                        curving.trial_s)
     write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
 
+def _rate(result: MazeResult, mode: str, kind: str) -> str:
+    k, n = result.successes(mode, kind)
+    if not n:
+        return "none"
+    low, high = binomial_interval(k, n)
+    return f"{k}/{n} = {100 * k / n:.0f}% [{100 * low:.0f}%, {100 * high:.0f}%]"
+
+
 def claims(result: MazeResult) -> list[Claim]:
-    """Claim 8: the paper-like maze walked open loop (the paper), with its margin, and the generated mazes' rates."""
-    p = result.mazes["paper"]
-    n = len(result.mazes) - 1
-    radius = float(p["goal_radius_m"])
-
-    def outcome(mode):
-        d = float(p[f"{mode}_final_distance_m"])
-        return (f"ends {1e3 * d:.1f} mm from the goal, {1e3 * abs(radius - d):.1f} mm {'inside' if d <= radius else 'outside'} "
-                f"the {1e3 * radius:.0f} mm goal radius, wall contact: {bool(p[f'{mode}_wall_contact'])}")
-
-    return [Claim.of(8, f"paper-like maze: the planned sequence of {len(p['plan_params'])} primitives, walked open loop "
-                  f"(the paper), {outcome('open')}; closed loop (replanning after every primitive) {outcome('closed')}. "
-                  f"Success on {n} generated mazes: open loop {100 * result.success_rate('open'):.0f}%, closed loop "
-                  f"{100 * result.success_rate('closed'):.0f}% [holds if the paper-like maze is solved open loop: inside "
-                  f"the goal radius without touching a wall]", bool(p["open_success"]))]
+    """Claim 8: the paper-like maze solved open loop, as the success rate of independent realisations with its
+    exact binomial interval; the pooled model's walk and the generated mazes beside it."""
+    reps = result.names("realisations")
+    k, n = result.successes("open", "realisations")
+    test = binomial_criterion("share of realisations that solve the paper-like maze open loop", k, n, (NAVIGATES_RATE, 1.0))
+    planned = np.array([float(result.mazes[m]["plan_end_distance_m"]) for m in reps])
+    walked = result.final_distances("open", "realisations")
+    reached = sum(bool(result.mazes[m]["plan_reaches_goal"]) for m in reps)
+    p = result.mazes.get("paper")
+    radius = float(p["goal_radius_m"]) if p is not None else float("nan")
+    pooled = "" if p is None else (
+        f"; the model of all 05's data plans {len(p['plan_params'])} primitives ending {1e3 * float(p['plan_end_distance_m']):.1f} "
+        f"mm from the goal and walks to {1e3 * float(p['open_final_distance_m']):.1f} mm open loop "
+        f"({'solved' if bool(p['open_success']) else 'not solved'}), {1e3 * float(p['closed_final_distance_m']):.1f} mm "
+        f"closed loop")
+    median = (lambda a: f"{1e3 * np.median(a):.1f} mm") if n else (lambda a: "–")
+    return [Claim.of(8, f"paper-like maze, {count(n, 'independent realisation')} (one primitive library per repetition of "
+                        f"05, {result.trial_s:g} s primitives): open loop {_rate(result, 'open', 'realisations')} solved, "
+                        f"closed loop {_rate(result, 'closed', 'realisations')}; {reached} of {n} plans reach the "
+                        f"{1e3 * radius:.0f} mm goal radius as planned, the plans end a median {median(planned)} from the "
+                        f"goal and the open-loop walks {median(walked)}{pooled}. Generated mazes: open loop "
+                        f"{_rate(result, 'open', 'generated')}, closed loop {_rate(result, 'closed', 'generated')} [holds "
+                        f"if the open-loop success rate's interval lies at or above {100 * NAVIGATES_RATE:.0f}%]", [test])]
 
 
 def summary(result: MazeResult) -> dict:
-    """Success rates, distances and the claim."""
-    per = {m: {"layout": Path(v["layout"]).name, "plan_primitives": int(len(v["plan_params"])),
+    """Success rates, planned against walked distances, why each walk stopped, and the claim."""
+    per = {m: {"layout": Path(v["layout"]).name, "library_size": int(v["library_size"]),
+               "plan_primitives": int(len(v["plan_params"])), "plan_horizon": int(v["plan_horizon"]),
                "plan_expected_error_m": float(v["plan_expected_error_m"]),
+               "plan_end_distance_m": float(v["plan_end_distance_m"]), "plan_why": str(v["plan_why"]),
+               "closed_why": str(v["closed_why"]), "closed_primitives": int(len(v["closed_poses"]) - 1),
                **{f"{mode}_{k}": (bool(v[f"{mode}_{k}"]) if k != "final_distance_m" else float(v[f"{mode}_{k}"]))
                   for mode in ("open", "closed") for k in ("success", "wall_contact", "final_distance_m")}}
            for m, v in result.mazes.items()}
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "library_size": result.library_size,
-            "clearance_m": CLEARANCE_M, "success_rate_open": result.success_rate("open"),
-            "success_rate_closed": result.success_rate("closed"),
+    rates = {f"{kind}_{mode}": dict(zip(("successes", "mazes"), result.successes(mode, kind)),
+                                   interval=list(binomial_interval(*result.successes(mode, kind))))
+             for kind in ("realisations", "generated") for mode in ("open", "closed")}
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "trial_s": result.trial_s,
+            "library_size": result.library_size, "clearance_m": CLEARANCE_M, "success": rates,
+            "success_rate_open": result.success_rate("open"), "success_rate_closed": result.success_rate("closed"),
             "median_final_distance_open_m": float(np.median(result.final_distances("open"))),
             "median_final_distance_closed_m": float(np.median(result.final_distances("closed"))),
             "mazes": per, "claims": [c.as_dict() for c in claims(result)]}
 
 
 def success_table(result: MazeResult) -> str:
-    """Success rate and final distance, open vs closed loop, over the generated mazes."""
-    n = len(result.mazes) - 1
-    lines = [f"{n} generated mazes (seeded), goal radius 6 mm", f"{'execution':12s} {'success':>8s} {'median final distance':>22s}"]
-    for mode in ("open", "closed"):
-        lines.append(f"{mode + ' loop':12s} {100 * result.success_rate(mode):7.0f}% "
-                     f"{1e3 * np.median(result.final_distances(mode)):19.1f} mm")
+    """Success rate (with its 90% exact interval) and median final distance, open vs closed loop: the paper-like
+    maze's realisations and the generated mazes."""
+    lines = [f"{'mazes':38s} {'execution':12s} {'solved [90% interval]':>26s} {'median final distance':>22s}"]
+    for kind, label in (("realisations", "paper-like, one library per 05 repetition"), ("generated", "generated (pooled model)")):
+        for mode in ("open", "closed"):
+            d = result.final_distances(mode, kind)
+            lines.append(f"{label:38s} {mode + ' loop':12s} {_rate(result, mode, kind):>26s} "
+                         f"{(1e3 * np.median(d)) if len(d) else float('nan'):19.1f} mm")
     return "\n".join(lines)
+
+
+def stop_table(result: MazeResult, kind: str = "realisations") -> str:
+    """Per maze of ``kind``: the plan's length and horizon, its predicted end against the walked end, and why the
+    plan and the closed loop stopped."""
+    lines = [f"{'maze':12s} {'plan':>4s} {'horizon':>7s} {'planned mm':>10s} {'open mm':>8s} {'closed mm':>9s}   why"]
+    for m in result.names(kind) + (["paper"] if kind == "realisations" and "paper" in result.mazes else []):
+        v = result.mazes[m]
+        lines.append(f"{m:12s} {len(v['plan_params']):4d} {int(v['plan_horizon']):7d} "
+                     f"{1e3 * float(v['plan_end_distance_m']):10.1f} {1e3 * float(v['open_final_distance_m']):8.1f} "
+                     f"{1e3 * float(v['closed_final_distance_m']):9.1f}   plan: {v['plan_why']}; closed loop: {v['closed_why']}")
+    return "\n".join(lines)
+
+
+def explain(result: MazeResult) -> str:
+    """Why claim 8 comes out as it does, from the numbers: do the plans reach the goal region as predicted, and
+    do the walks follow them?"""
+    reps = result.names("realisations")
+    if not reps:
+        return "no realisation of the paper-like maze was run"
+    v = [result.mazes[m] for m in reps]
+    n = len(v)
+    reach = sum(bool(m["plan_reaches_goal"]) for m in v)
+    walked = sum(bool(m["open_success"]) for m in v)
+    followed = sum(bool(m["open_success"]) for m in v if bool(m["plan_reaches_goal"]))
+    planned = np.median([float(m["plan_end_distance_m"]) for m in v])
+    open_end = np.median([float(m["open_final_distance_m"]) for m in v])
+    walls = sum(bool(m["open_wall_contact"]) for m in v)
+    whys = {}
+    for m in v:
+        if not bool(m["plan_reaches_goal"]):
+            why = str(m["plan_why"]).split(" after step")[0].split(" of ")[0]
+            whys[why] = whys.get(why, 0) + 1
+    radius = 1e3 * float(v[0]["goal_radius_m"])
+    lines = [f"{reach} of {n} plans end inside the {radius:.0f} mm goal radius as the model predicts (median planned end "
+             f"{1e3 * planned:.1f} mm from the goal); {walked} of {n} open-loop walks do (median {1e3 * open_end:.1f} mm; "
+             f"{walls} touch a wall)."]
+    if reach < n:
+        lines.append(f"The {n - reach} plans that fall short stop because " +
+                     "; ".join(f"{w} ({k})" for w, k in sorted(whys.items(), key=lambda kv: -kv[1])) + ".")
+    if reach:
+        lines.append(f"Of the {reach} plans that reach the goal region, {followed} are walked into it: the rest miss "
+                     f"because the walked primitives differ from their predictions.")
+    return " ".join(lines)
 
 
 def plot_maze(result: MazeResult, name: str = "paper", ax=None):
@@ -347,9 +503,9 @@ def plot_maze(result: MazeResult, name: str = "paper", ax=None):
     return ax
 
 
-def plot_generated(result: MazeResult, max_mazes: int = 8):
-    """Small multiples: the first generated mazes with both executions."""
-    names = [m for m in result.mazes if m != "paper"][:max_mazes]
+def plot_generated(result: MazeResult, max_mazes: int = 8, kind: str = "generated"):
+    """Small multiples: the first mazes of ``kind`` ("generated" or "realisations") with both executions."""
+    names = result.names(kind)[:max_mazes]
     cols = min(4, len(names))
     rows = int(np.ceil(len(names) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.2 * rows), squeeze=False)
@@ -381,7 +537,7 @@ def replay_frames(result: MazeResult, name: str = "paper", mode: str = "open", f
     n = len(seq) if max_primitives is None else min(len(seq), int(max_primitives))
     with progress.bar(total=n, desc=f"{NAME} video", unit="primitive", leave=False) as bar:
         w = walk(Scene("maze", maze=m["layout"]), lambda k, pose: _next_primitive(seq, k, n, bar), render_fps=fps,
-                 profile=result.profile)
+                 profile=result.profile, max_primitives=max(1, n), duration=result.trial_s)
     return w.frames
 
 

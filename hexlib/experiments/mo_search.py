@@ -8,24 +8,27 @@ from __future__ import annotations
 import numpy as np
 
 from hexlib.bo import ParEGO, pareto_front
-from hexlib.experiments.common import resumable_loop, task_profile
-from hexlib.experiments.objectives import DURATION_S, straight_speed, walking_speed
-from hexlib.gaits import param_bounds
+from hexlib.experiments.objectives import straight_speed, walking_speed
+from hexlib.experiments.tasks import resumable_loop, task_profile
+from hexlib.gaits import PHASE_DIMS, param_bounds
 from hexlib.sim import evaluate
 
 FIELDS = ("speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "diverged")
 PAREGO_MODEL = "scalarized"
-SPEEDS = {"walking": lambda d: walking_speed(d["speed_m_s"], d["dy_m"]),
-          "straight": lambda d: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"])}
+#: Speed definitions (m/s) from the recorded metrics ``d`` of trials of ``T`` seconds.
+SPEEDS = {"walking": lambda d, T: walking_speed(d["speed_m_s"], d["dy_m"], T),
+          "straight": lambda d, T: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"], T)}
 
 
 def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
     """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``."""
+    T = config["trial_s"]
+
     def step(opt, i):
         x = opt.ask()
-        t = evaluate(config["gait"], x, duration=DURATION_S, profile=task_profile(config))
+        t = evaluate(config["gait"], x, duration=T, profile=task_profile(config))
         row = {f: getattr(t, f) for f in FIELDS}
-        speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}))
+        speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}, T))
         opt.tell(x, [-speed, t.energy_j])
         return {"X": x, **row}
 
@@ -33,8 +36,10 @@ def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
     # scalarised objective (also ~8x cheaper per iteration than the per-objective model), his lattice of
     # weights and his normalisation by the observed ranges — not hexlib's defaults (Sobol weights, the
     # front's nadir), which do better on interior fronts (see hexlib.bo.parego).
+    # X and the free gait's leg phases are phases: periodic to the optimiser.
     make = lambda: ParEGO(param_bounds(config["gait"]), n_objectives=2, n_initial=config["n_initial"],  # noqa: E731
-                          seed=seed, model=PAREGO_MODEL, weights="lattice", normalize="range")
+                          seed=seed, model=PAREGO_MODEL, weights="lattice", normalize="range",
+                          periodic=PHASE_DIMS[config["gait"]])
     return resumable_loop(make, step, config["iters"], checkpoint)[0]
 
 

@@ -1,8 +1,9 @@
 """Experiment 2 (notebook 02): ParEGO speed–energy fronts of the four gaits.
 
-For each gait, ParEGO searches θ = [ω, X, R_l, R_r] for fast walking (speed − 0.1|Δy|, as notebook 01)
-at low motor energy (∫Σ|τ·q̇| dt over the 1 s trial). The paper ran one 50-iteration search per gait
-(Fig. 3); we repeat it to show the spread, and pool each gait's repetitions for its front.
+For each gait, ParEGO searches θ = [ω, X, R_l, R_r] for fast walking (speed − 0.1|Δy|/T, as notebook 01)
+at low motor energy (∫Σ|τ·q̇| dt over the trial: the profile's ``fronts_s``, 20 s under ``authors``,
+1 s under ``robot``). The paper ran one 50-iteration search per gait (Fig. 3); we repeat it to show the
+spread, and pool each gait's repetitions for its front.
 
 Which gait is preferable at which speed: for a speed v, the gait whose evaluations reach v with the
 least energy *dominates* at v. The paper: tripod below about 0.6 cm/s, ripple above.
@@ -17,8 +18,11 @@ import numpy as np
 
 from hexlib.bo import hypervolume
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import Claim, run_tasks, write_summary
+from hexlib.experiments.claims import BOOTSTRAP_METHOD, Claim, bootstrap_criterion, count
+from hexlib.experiments.common import write_summary
 from hexlib.experiments.mo_search import FIELDS, SPEEDS, energy_to_reach, front, parego_task
+from hexlib.experiments.objectives import trial_lengths
+from hexlib.experiments.tasks import run_tasks
 from hexlib.gaits import NAMED_GAITS, param_names
 from hexlib.profiles import Profile, notebook_profile
 
@@ -46,6 +50,7 @@ class FrontsResult:
         gaits: the G gait names.
         data: field → (G, R, N) array (X: (G, R, N, 4)).
         budget, seed, wall_time_s, profile: provenance.
+        trial_s: the length of every trial (s).
     """
 
     gaits: tuple[str, ...]
@@ -54,12 +59,14 @@ class FrontsResult:
     seed: int
     wall_time_s: float
     profile: str = "authors"
+    trial_s: float = 1.0
 
-    def points(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Pooled over repetitions: speed (m/s), energy (J), θ (n x 4)."""
+    def points(self, gait: str, reps=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pooled over repetitions (all, or the indices ``reps``): speed (m/s), energy (J), θ (n x 4)."""
         g = self.gaits.index(gait)
-        speed = SPEEDS[SPEED]({k: v[g] for k, v in self.data.items()}).reshape(-1)
-        return speed, self.data["energy_j"][g].reshape(-1), self.data["X"][g].reshape(-1, 4)
+        sel = slice(None) if reps is None else np.asarray(reps)
+        speed = SPEEDS[SPEED]({k: v[g][sel] for k, v in self.data.items()}, self.trial_s).reshape(-1)
+        return speed, self.data["energy_j"][g][sel].reshape(-1), self.data["X"][g][sel].reshape(-1, 4)
 
     def front(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pooled Pareto front of ``gait``, sorted by speed: speed, energy, θ."""
@@ -82,11 +89,16 @@ class FrontsResult:
             out[gait] = float(hypervolume(pts, ref)) if len(pts) else 0.0
         return out
 
-    def dominance(self) -> tuple[np.ndarray, list[str | None]]:
-        """Speed levels (m/s) and, at each, the gait that reaches it with the least energy."""
-        top = max(self.points(g)[0].max() for g in self.gaits)
+    def dominance(self, reps: dict | None = None) -> tuple[np.ndarray, list[str | None]]:
+        """Speed levels (m/s) and, at each, the gait that reaches it with the least energy.
+
+        Args:
+            reps: gait → indices of the repetitions to pool (a bootstrap resample); None: all.
+        """
+        pts = {g: self.points(g, None if reps is None else reps[g])[:2] for g in self.gaits}
+        top = max(p[0].max() for p in pts.values())
         levels = np.arange(SPEED_FLOOR_M_S, top + 1e-12, SPEED_STEP_M_S)
-        cost = np.array([energy_to_reach(*self.points(g)[:2], levels) for g in self.gaits])
+        cost = np.array([energy_to_reach(*pts[g], levels) for g in self.gaits])
         winners = [self.gaits[int(np.argmin(c))] if np.isfinite(c).any() else None for c in cost.T]
         return levels, winners
 
@@ -107,13 +119,14 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     """Run (or resume) experiment 2 and write its summary."""
     b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED}
+    trial_s = trial_lengths(b, prof).fronts_s
+    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": trial_s}
     tasks = {f"{g}_rep{r:02d}": {"gait": g, **config} for g in NAMED_GAITS for r in range(b.parego_reps)}
     out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.parego_iters, desc=NAME, n_jobs=n_jobs, root=root,
                     profile=prof)
     data = {f: np.stack([np.stack([out[f"{g}_rep{r:02d}"][f] for r in range(b.parego_reps)]) for g in NAMED_GAITS])
             for f in ("X",) + FIELDS}
-    result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start, prof.name)
+    result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start, prof.name, trial_s)
     if record:  # a later experiment that only needs these results leaves the summary as it was
         write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
@@ -162,22 +175,49 @@ def crossover(levels: np.ndarray, winners: list, low: str = LOW_GAIT, high: str 
 
 
 def claims(result: FrontsResult) -> list[Claim]:
-    """Claim 3 from the pooled evaluations."""
+    """Claim 3 from the pooled evaluations: three tests, each with a bootstrap interval over the repetitions.
+
+    The crossover's place (within :data:`CROSSOVER_RANGE` of the top speed) and the two majorities
+    (above :data:`MAJORITY`); every gait's ParEGO repetitions are resampled and pooled again. A resample
+    without a crossover (fewer than two speed levels) counts against the claim.
+    """
     levels, winners = result.dominance()
     segs = segments(levels, winners)
     words = "; ".join(f"{g} {1e3 * a:.2f}–{1e3 * z:.2f}" for g, a, z in segs)
     c = crossover(levels, winners)
     lo, hi = CROSSOVER_RANGE
+    R = result.data["energy_j"].shape[1]
     rule = (f"[holds if {LOW_GAIT} needs the least energy on most levels below the crossover, {HIGH_GAIT} on most "
             f"from there on, and the crossover lies within {100 * lo:.0f}–{100 * hi:.0f}% of the top speed]")
+    memo = {}
+
+    def crossing(idx) -> Crossover | None:
+        key = tuple(i.tobytes() for i in idx)
+        if key not in memo:
+            memo[key] = crossover(*result.dominance(dict(zip(result.gaits, idx))))
+        return memo[key]
+
+    def part(f):
+        return lambda *idx: (lambda x: -1.0 if x is None else f(x))(crossing(idx))
+
+    sizes = [R] * len(result.gaits)
+    above = np.nextafter(MAJORITY, 1.0)
+    method = BOOTSTRAP_METHOD + "; each gait's repetitions resampled and pooled"
+    tests = [bootstrap_criterion("crossover / top speed", sizes, part(lambda x: x.ratio), (lo, hi), 3, unit="%", method=method,
+                            stream="crossover"),
+             bootstrap_criterion(f"share of the levels below it where {LOW_GAIT} needs the least energy", sizes,
+                            part(lambda x: x.low_share), (above, np.inf), 3, unit="%", method=method, stream="crossover"),
+             bootstrap_criterion(f"share from it on where {HIGH_GAIT} does", sizes, part(lambda x: x.high_share),
+                            (above, np.inf), 3, unit="%", method=method, stream="crossover")]
     if c is None:
         return [Claim.of(3, f"fewer than two speed levels between {1e3 * SPEED_FLOOR_M_S:.0f} mm/s and the top speed: "
-                            f"no crossover {rule}", False)]
-    return [Claim.of(3, f"crossover at {1e3 * c.speed_m_s:.2f} mm/s = {100 * c.ratio:.0f}% of the top speed "
+                            f"no crossover {rule}", tests)]
+    return [Claim.of(3, f"{count(R, 'repetition')} per gait pooled, {result.trial_s:g} s trials: crossover at "
+                        f"{1e3 * c.speed_m_s:.2f} mm/s = {100 * c.ratio:.0f}% of the top speed "
                         f"{1e3 * c.top_m_s:.2f} mm/s (paper: 0.6 of ~1 cm/s = {100 * PAPER_CROSSOVER_RATIO:.0f}%); "
                         f"{LOW_GAIT} needs the least energy on {100 * c.low_share:.0f}% of the levels below it, "
                         f"{HIGH_GAIT} on {100 * c.high_share:.0f}% from there on {rule}. Least-energy gait by speed "
-                        f"(mm/s): {words}.", c.holds)]
+                        f"(mm/s): {words}.", tests)]
 
 
 def summary(result: FrontsResult) -> dict:
@@ -190,7 +230,8 @@ def summary(result: FrontsResult) -> dict:
                        "fastest_params": dict(zip(param_names(gait), x[-1].tolist())), "fastest_speed_m_s": float(s[-1]),
                        "hypervolume_m_s_j": hv[gait]}
     return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
-            "speed": "speed_m_s - 0.1 * |dy_m| / 1 s", "energy": "integral of sum |tau * qdot| dt over the trial (J)",
+            "trial_s": result.trial_s, "speed": f"speed_m_s - 0.1 * |dy_m| / {result.trial_s:g} s",
+            "energy": "integral of sum |tau * qdot| dt over the trial (J)",
             "reference_point": {"speed_m_s": 0.0, "energy_j": float(result.reference_point()[1])},
             "gaits": gaits, "claims": [c.as_dict() for c in claims(result)]}
 
@@ -213,8 +254,8 @@ def plot_fronts(result: FrontsResult, ax=None):
         fs, fe, _ = result.front(gait)
         ax.scatter(1e3 * s, 1e6 * e, s=6, alpha=0.3, color=f"C{k}")
         ax.step(1e3 * fs, 1e6 * fe, where="post", color=f"C{k}", lw=2, label=gait)
-    ax.set_xlabel("speed − 0.1|Δy| (mm/s)")
-    ax.set_ylabel("motor energy (µJ per 1 s trial)")
+    ax.set_xlabel("speed − 0.1|Δy|/T (mm/s)")
+    ax.set_ylabel(f"motor energy (µJ per {result.trial_s:g} s trial)")
     ax.set_xlim(left=min(0.0, ax.get_xlim()[0]))
     ax.grid(alpha=0.3)
     ax.legend()

@@ -21,8 +21,9 @@ import numpy as np
 from hexlib.bo import ContextualBO
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import curving_cbo
-from hexlib.experiments.common import CBO_KERNEL, Claim, count, run_tasks, task_profile, write_summary
-from hexlib.experiments.objectives import DURATION_S
+from hexlib.experiments.claims import Claim, bootstrap_criterion, count
+from hexlib.experiments.common import CBO_KERNEL, write_summary
+from hexlib.experiments.tasks import run_tasks, task_profile
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.primitives import OUTPUTS, LocomotionPrimitives
 from hexlib.profiles import Profile, notebook_profile
@@ -52,7 +53,8 @@ def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
     mean, std = np.empty_like(Y), np.empty_like(Y)
     for k in range(N_FOLDS):
         test = folds == k
-        model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed + k).fit(X[~test], Y[~test])
+        model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed + k,
+                                     periodic=curving_cbo.PERIODIC).fit(X[~test], Y[~test])
         mean[test], std[test] = model.predict(X[test], return_std=True)
     return {"observed": Y, "mean": mean, "std": std}
 
@@ -60,15 +62,17 @@ def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
 def _compare_task(config: dict, seed: int, checkpoint=None) -> dict:
     X, C, d, Y = (np.array(config[k]) for k in ("X", "C", "distance", "Y"))
     targets = np.array(config["targets"])
-    cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed, kernel=CBO_KERNEL)
+    cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed, kernel=CBO_KERNEL,
+                       periodic=curving_cbo.PERIODIC)
     cbo.tell_many(X, C, d)
     theta_cbo = np.array([cbo.recommend(t) for t in targets])
-    model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed).fit(X, Y)
+    model = LocomotionPrimitives(max_fit_points=config["max_fit_points"], seed=seed, periodic=curving_cbo.PERIODIC).fit(X, Y)
     shots = [model.shoot(t, n_samples=config["n_shooting"], seed=seed) for t in targets]
     theta_prim = np.array([s[0] for s in shots])
     out = {"theta_cbo": theta_cbo, "theta_prim": theta_prim, "predicted_prim": np.array([s[1] for s in shots])}
     for name, theta in (("cbo", theta_cbo), ("prim", theta_prim)):
-        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=DURATION_S, n_threads=1, profile=task_profile(config))
+        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=config["trial_s"], n_threads=1,
+                                profile=task_profile(config))
         out[f"reached_{name}"] = np.array([[t.dx_m, t.dy_m] for t in trials])
     return out
 
@@ -85,6 +89,7 @@ class PrimitivesResult:
         theta: "cbo" | "prim" → (R, K, 4) the θ each method chose.
         n_train: evaluations of notebook 05 used (diverged trials dropped).
         budget, seed, wall_time_s, profile: provenance.
+        trial_s: the length of every trial (s), notebook 05's.
     """
 
     cv: dict
@@ -97,6 +102,7 @@ class PrimitivesResult:
     seed: int
     wall_time_s: float
     profile: str = "authors"
+    trial_s: float = 1.0
 
     def errors(self, method: str) -> np.ndarray:
         """(R, K) distance from the reached displacement to each target (m)."""
@@ -127,7 +133,7 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
                               **{k: s[k] for k in OUTPUTS}})
         per_rep[f"compare_rep{r:02d}"] = {"X": X.tolist(), "C": C.tolist(), "distance": d.tolist(), "Y": Y.tolist(),
                                           "n_shooting": n_shooting, "max_fit_points": max_fit, "targets": grid.tolist(),
-                                          "context_bounds": curving.context_bounds_m.tolist()}
+                                          "context_bounds": curving.context_bounds_m.tolist(), "trial_s": curving.trial_s}
     X, _, _, Y = _clean(curving.samples())
     tasks = {"cv": {"X": X.tolist(), "Y": Y.tolist(), "max_fit_points": max_fit}, **per_rep}
     out = run_tasks(NAME, tasks, _dispatch, b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root, profile=prof)
@@ -137,7 +143,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         cv=out["cv"], targets=grid, trained=trained,
         reached={m: np.stack([out[k][f"reached_{m}"] for k in keys]) for m in ("cbo", "prim")},
         theta={m: np.stack([out[k][f"theta_{m}"] for k in keys]) for m in ("cbo", "prim")},
-        n_train=len(X), budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name)
+        n_train=len(X), budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name,
+        trial_s=curving.trial_s)
     write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result
 
@@ -151,7 +158,7 @@ def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None,
     """The primitive model fitted on every (non-diverged) evaluation of notebook 05."""
     b = resolve_budget(budget)
     X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root, record=False, profile=profile).samples())
-    return LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed).fit(X, Y)
+    return LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed, periodic=curving_cbo.PERIODIC).fit(X, Y)
 
 
 def median_errors(result: PrimitivesResult) -> dict[str, dict[str, float]]:
@@ -161,26 +168,34 @@ def median_errors(result: PrimitivesResult) -> dict[str, dict[str, float]]:
 
 
 def claims(result: PrimitivesResult) -> list[Claim]:
-    """Claim 7: median error over the grid, primitives against cBO with the same data; trained and new targets apart."""
+    """Claim 7: median error over the grid, primitives over cBO with the same data, with a paired bootstrap
+    interval over the repetitions (each repetition gives both methods' errors); it holds below 1."""
     e = median_errors(result)
     ratio = {k: v["prim"] / v["cbo"] for k, v in e.items()}
     n_trained, n_new = int(result.trained.sum()), int((~result.trained).sum())
+    prim, cbo = result.errors("prim"), result.errors("cbo")
+    R = prim.shape[0]
+    test = bootstrap_criterion("median error over all grid targets, primitives / cBO", [R],
+                          lambda i: np.median(prim[i]) / np.median(cbo[i]), (-np.inf, np.nextafter(1.0, 0.0)), 7,
+                          method="percentile bootstrap over repetitions (paired: both methods use one repetition's "
+                                 "data), B = 2000, 90%")
 
     def part(k, where):
         better = "the primitives are" if ratio[k] < 1 else "cBO is"
         return (f"{where} {better} more accurate (primitives {1e3 * e[k]['prim']:.2f} mm vs cBO {1e3 * e[k]['cbo']:.2f} mm, "
                 f"ratio {ratio[k]:.2f})")
 
-    return [Claim.of(7, f"median final error with the same data, {count(result.errors('cbo').shape[0], 'repetition')}: "
-                  f"{part('all', f'over all {len(result.targets)} grid targets')}; "
-                  f"{part('trained', f'on the {n_trained} targets cBO was trained on')}; "
-                  f"{part('new', f'on the {n_new} new targets')} [holds if the ratio over all targets is below 1]",
-                  bool(ratio["all"] < 1.0))]
+    return [Claim.of(7, f"median final error with the same data, {count(R, 'repetition')}, {result.trial_s:g} s trials: "
+                        f"{part('all', f'over all {len(result.targets)} grid targets')}; "
+                        f"{part('trained', f'on the {n_trained} targets cBO was trained on')}; "
+                        f"{part('new', f'on the {n_new} new targets')} [holds if the ratio over all targets is below 1]",
+                     [test])]
 
 
 def summary(result: PrimitivesResult) -> dict:
     """Headline figures and the claim."""
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "n_train": result.n_train,
+    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "trial_s": result.trial_s,
+            "n_train": result.n_train,
             "outputs": list(OUTPUTS), "cv_rmse": dict(zip(OUTPUTS, result.cv_rmse().tolist())),
             "cv_coverage_1sd": dict(zip(OUTPUTS, result.cv_coverage(1.0).tolist())),
             "cv_coverage_2sd": dict(zip(OUTPUTS, result.cv_coverage(2.0).tolist())),

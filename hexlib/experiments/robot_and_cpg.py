@@ -13,8 +13,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.common import run_tasks, task_profile
-from hexlib.experiments.objectives import DURATION_S
+from hexlib.experiments.objectives import trial_lengths
+from hexlib.experiments.tasks import run_tasks, task_profile
 from hexlib.gaits import GAITS, NAMED_GAITS, OMEGA_BOUNDS, PHASE_VH_BOUNDS, default_params
 from hexlib.profiles import LEGACY_CONTACT, PROFILES, Profile, resolve_profile
 from hexlib.robot import constants as C
@@ -39,18 +39,23 @@ class GaitRow:
         return self.trial.speed_m_s / model_info()["length_m"]
 
 
-def default_gaits(duration: float = 1.0, profile: "Profile | str | None" = None) -> list[GaitRow]:
-    """One trial per named gait at its default parameters, on flat ground."""
-    return [GaitRow(g, default_params(g), evaluate(g, duration=duration, profile=profile)) for g in NAMED_GAITS]
+def default_gaits(duration: float | None = None, profile: "Profile | str | None" = None,
+                  budget: "str | Budget | None" = None) -> list[GaitRow]:
+    """One trial per named gait at its default parameters, on flat ground; ``duration`` defaults to the
+    profile's walking trial (notebook 01's, capped by the budget)."""
+    prof = resolve_profile(profile)
+    T = trial_lengths(resolve_budget(budget), prof).walk_s if duration is None else duration
+    return [GaitRow(g, default_params(g), evaluate(g, duration=T, profile=prof)) for g in NAMED_GAITS]
 
 
 def gait_table(rows: list[GaitRow]) -> str:
-    """A plain-text table: speed (mm/s, body lengths/s), drift, turn and energy per gait."""
-    head = f"{'gait':9s} {'speed mm/s':>10s} {'BL/s':>6s} {'drift mm':>9s} {'turn deg':>9s} {'energy uJ':>10s} {'diverged':>8s}"
+    """A plain-text table: speed (mm/s, body lengths/s), drift, turn and energy per gait, and the trial length."""
+    head = (f"{'gait':9s} {'trial s':>7s} {'speed mm/s':>10s} {'BL/s':>6s} {'drift mm':>9s} {'turn deg':>9s} "
+            f"{'energy uJ':>10s} {'diverged':>8s}")
     lines = [head, "-" * len(head)]
     for r in rows:
         t = r.trial
-        lines.append(f"{r.gait:9s} {1e3 * t.speed_m_s:10.2f} {r.body_lengths_s:6.2f} {1e3 * t.drift_m:9.2f} "
+        lines.append(f"{r.gait:9s} {t.t_s[-1]:7.3g} {1e3 * t.speed_m_s:10.2f} {r.body_lengths_s:6.2f} {1e3 * t.drift_m:9.2f} "
                      f"{np.degrees(t.heading_change_rad):9.2f} {1e6 * t.energy_j:10.2f} {str(t.diverged):>8s}")
     return "\n".join(lines)
 
@@ -79,7 +84,7 @@ def plot_trajectories(rows: list[GaitRow], ax=None):
     ax.set_ylabel("y (mm)")
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize=8)
-    ax.set_title("chassis paths at default parameters (1 s)")
+    ax.set_title(f"chassis paths at default parameters ({rows[0].trial.t_s[-1]:.3g} s)" if rows else "chassis paths")
     return ax
 
 
@@ -128,6 +133,7 @@ class Landscape:
         speed_omega_m_s: (A,) speed at each ω (m/s).
         phase_vh_rad: (B,) phase differences X.
         speed_x_m_s: (B,) speed at each X, at the best ω (m/s).
+        trial_s: the length of every trial (s).
     """
 
     gait: str
@@ -136,6 +142,7 @@ class Landscape:
     speed_omega_m_s: np.ndarray
     phase_vh_rad: np.ndarray
     speed_x_m_s: np.ndarray
+    trial_s: float = 1.0
 
     @property
     def best_omega(self) -> float:
@@ -150,19 +157,20 @@ class Landscape:
 
 def _landscape_task(config: dict, seed: int, checkpoint=None) -> dict:
     """One gait's sweeps: speed over ω (default X, R = 1), then over X at the fastest ω."""
-    g, n, prof = config["gait"], config["n_points"], task_profile(config)
+    g, n, prof, T = config["gait"], config["n_points"], task_profile(config), config["trial_s"]
     omegas = np.linspace(OMEGA_BOUNDS[1] / n, OMEGA_BOUNDS[1], n)
     xs = np.linspace(*PHASE_VH_BOUNDS, n, endpoint=False)
     theta = np.column_stack([omegas, np.full(n, GAITS[g].phase_vh_rad), np.ones((n, 2))])
-    speed = np.array([t.speed_m_s for t in evaluate_batch(g, theta, duration=DURATION_S, n_threads=1, profile=prof)])
+    speed = np.array([t.speed_m_s for t in evaluate_batch(g, theta, duration=T, n_threads=1, profile=prof)])
     theta_x = np.column_stack([np.full(n, omegas[np.argmax(speed)]), xs, np.ones((n, 2))])
-    speed_x = np.array([t.speed_m_s for t in evaluate_batch(g, theta_x, duration=DURATION_S, n_threads=1, profile=prof)])
+    speed_x = np.array([t.speed_m_s for t in evaluate_batch(g, theta_x, duration=T, n_threads=1, profile=prof)])
     return {"omega_rad_s": omegas, "speed_omega_m_s": speed, "phase_vh_rad": xs, "speed_x_m_s": speed_x}
 
 
 def landscapes(budget: "str | Budget | None" = None, profiles=tuple(PROFILES), gaits=NAMED_GAITS, root=None,
                n_jobs: int | None = None) -> list[Landscape]:
-    """Speed against ω, then against X at the best ω, for every gait and profile (flat ground, R = 1, 1 s).
+    """Speed against ω, then against X at the best ω, for every gait and profile (flat ground, R = 1, trials of
+    the profile's ``walk_s``: notebook 01's length, whose landscape this is).
 
     ω runs over (1, 60] and X over [−π, π) in ``budget.landscape_points`` equal steps. Computed once and
     kept with the results (``00_robot_and_cpg``), like every experiment's trials.
@@ -171,26 +179,27 @@ def landscapes(budget: "str | Budget | None" = None, profiles=tuple(PROFILES), g
         budget: sets the number of points per sweep.
         profiles: profile names or :class:`~hexlib.profiles.Profile` variants.
         gaits: gait names.
-        root, n_jobs: as for every experiment (:func:`hexlib.experiments.common.run_tasks`).
+        root, n_jobs: as for every experiment (:func:`hexlib.experiments.tasks.run_tasks`).
     """
     b = resolve_budget(budget)
     out = []
     for p in profiles:
         prof = resolve_profile(p)
-        tasks = {f"landscape_{g}": {"gait": g, "n_points": b.landscape_points} for g in gaits}
+        T = trial_lengths(b, prof).walk_s
+        tasks = {f"landscape_{g}": {"gait": g, "n_points": b.landscape_points, "trial_s": T} for g in gaits}
         done = run_tasks(NAME, tasks, _landscape_task, b, seed=0, desc=f"{NAME} landscapes ({prof.name})", n_jobs=n_jobs,
                          root=root, profile=prof)
-        out += [Landscape(g, prof.name, **done[f"landscape_{g}"]) for g in gaits]
+        out += [Landscape(g, prof.name, **done[f"landscape_{g}"], trial_s=T) for g in gaits]
     return out
 
 
 def landscape_table(rows: list[Landscape]) -> str:
     """Where each gait's speed peaks under each profile, and whether that is at the ω bound."""
-    lines = [f"{'gait':9s} {'profile':8s} {'best ω rad/s':>12s} {'speed mm/s':>10s} {'best X rad':>10s} "
+    lines = [f"{'gait':9s} {'profile':8s} {'trial s':>7s} {'best ω rad/s':>12s} {'speed mm/s':>10s} {'best X rad':>10s} "
              f"{'speed mm/s':>10s}   peak"]
     for r in rows:
         where = "at the ω bound" if r.best_omega >= OMEGA_BOUNDS[1] else "inside the box"
-        lines.append(f"{r.gait:9s} {r.profile:8s} {r.best_omega:12.1f} {1e3 * r.speed_omega_m_s.max():10.2f} "
+        lines.append(f"{r.gait:9s} {r.profile:8s} {r.trial_s:7g} {r.best_omega:12.1f} {1e3 * r.speed_omega_m_s.max():10.2f} "
                      f"{r.best_x:10.2f} {1e3 * r.speed_x_m_s.max():10.2f}   {where}")
     return "\n".join(lines)
 
@@ -223,8 +232,9 @@ def figure_landscapes(rows: list[Landscape]):
             ax.grid(alpha=0.3)
     axes[0, 0].axvline(np.pi / (2 * PROFILES["authors"].cpg_dt_s), color="C0", lw=0.8, ls=":")
     axes[0, 0].legend(fontsize=7, title="dotted: π/(2·50 ms)", title_fontsize=7)
-    axes[0, 0].set_ylabel("speed (mm/s, 1 s trial)")
-    axes[1, 0].set_ylabel("speed (mm/s, 1 s trial)")
+    lengths = ", ".join(f"{p} {T:g} s" for p, T in dict((r.profile, r.trial_s) for r in rows).items())
+    axes[0, 0].set_ylabel(f"speed (mm/s; trials: {lengths})")
+    axes[1, 0].set_ylabel("speed (mm/s)")
     fig.tight_layout()
     return fig
 
@@ -260,8 +270,9 @@ def standing_check(angles_deg=(0.0, 5.0, 15.0, 20.0, 25.0), duration: float = 1.
 
 
 def standing_table(check: StandingCheck) -> str:
-    """The standing check as text (mm moved in 1 s)."""
-    lines = [f"{'variant':28s} " + " ".join(f"{a:>7.0f}°" for a in check.angles_deg)]
+    """The standing check as text: mm moved in 1 s on each incline (deg), worst gait."""
+    lines = ["distance moved by a standing robot (R = 0) in 1 s, mm, worst gait, by incline:",
+             f"{'variant':28s} " + " ".join(f"{a:>7.0f}°" for a in check.angles_deg)]
     lines += [f"{k:28s} " + " ".join(f"{1e3 * v:8.4f}" for v in d) for k, d in check.displacement_m.items()]
     return "\n".join(lines)
 

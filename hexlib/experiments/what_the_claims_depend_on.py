@@ -17,13 +17,18 @@ variant                     what it is
 ``authors``                 all of them, and R as multipliers (the ``authors`` profile)
 ``authors-R-amplitudes``    ``authors`` with R as oscillator amplitudes instead of multipliers
 ``authors-0.1-contact``     ``authors`` with hexlib 0.1's contact (no slope fix)
+``authors-1s``              ``authors`` with the paper's 1 s trials instead of the authors' lengths
 ==========================  ==================================================================
 
 R as multipliers is not switched on alone: with the robot's saturated mapping, which is symmetric
 about the neutral pose, it gives exactly the robot's commands once the CPG is phase-locked (tested);
 it matters only with ``encode()``, whose commands scale about the rest pose — hence the
 ``authors-R-amplitudes`` variant. For each variant: speed against ω per gait, and the verdicts of
-claims 1–5 with their measured values.
+claims 1–5 with their intervals (:mod:`hexlib.experiments.claims`).
+
+A part *changes* a claim only where the intervals of the claim's primary statistic (its first test)
+under the two variants that differ in that part do not overlap; otherwise the comparison is not resolved
+at this budget (:func:`dependences`). The notebook and the README state only what that says.
 """
 from __future__ import annotations
 
@@ -36,10 +41,12 @@ import numpy as np
 from hexlib import progress
 from hexlib.budget import Budget, ablation_budget
 from hexlib.experiments import bo_walk, free_gait, incline_cbo, parego_fronts, robot_and_cpg
-from hexlib.experiments.common import Claim, output_root, save_json_if_changed
+from hexlib.experiments.claims import PAPER_CLAIMS, Claim
+from hexlib.experiments.common import save_json_if_changed
 from hexlib.experiments.parego_fronts import crossover
+from hexlib.experiments.paths import output_root
 from hexlib.gaits import NAMED_GAITS
-from hexlib.profiles import AUTHORS, LEGACY_CONTACT, ROBOT, JointLaw, Profile
+from hexlib.profiles import AUTHORS, LEGACY_CONTACT, PAPER_TRIALS, ROBOT, JointLaw, Profile
 
 NAME = "08_what_the_claims_depend_on"
 #: The variants, in the order the parts are switched on (module docstring).
@@ -52,6 +59,18 @@ VARIANTS: dict[str, Profile] = {
     "authors": AUTHORS,
     "authors-R-amplitudes": AUTHORS.replace(name="authors-R-amplitudes", amplitude="cpg"),
     "authors-0.1-contact": AUTHORS.replace(name="authors-0.1-contact", contact=LEGACY_CONTACT),
+    "authors-1s": AUTHORS.replace(name="authors-1s", trials=PAPER_TRIALS),
+}
+#: The parts of the simulator, each as the pair of variants that differ in it alone: (without, with).
+PARTS = {
+    "the slope fix": ("robot-0.1", "robot"),
+    "the 20 Hz hold": ("robot", "robot+hold"),
+    "V-REP's joint law": ("robot", "robot+joint-law"),
+    "encode()": ("robot", "robot+encode"),
+    "R as multipliers": ("authors-R-amplitudes", "authors"),
+    "the slope fix, under the authors' loop": ("authors-0.1-contact", "authors"),
+    "the authors' trial lengths": ("authors-1s", "authors"),
+    "the whole authors' loop": ("robot", "authors-1s"),
 }
 #: The experiments each variant reruns (their results folders, for ``reproduce --fresh``).
 EXPERIMENTS = [robot_and_cpg.NAME, bo_walk.NAME, parego_fronts.NAME, free_gait.NAME, incline_cbo.NAME]
@@ -90,9 +109,64 @@ class AblationResult:
     seed: int
     wall_time_s: float
 
-    def table(self) -> dict[int, dict[str, tuple[bool, str]]]:
-        """claim → variant → (holds, short measured value)."""
-        return {c: {v: (r.claims[c].holds, r.values[c]) for v, r in self.variants.items()} for c in CLAIMS}
+    def table(self) -> dict[int, dict[str, tuple[str, str]]]:
+        """claim → variant → (verdict, short measured value with the primary statistic's interval)."""
+        return {c: {v: (r.claims[c].verdict, f"{r.values[c]}; {_primary_text(r.claims[c])}") for v, r in self.variants.items()}
+                for c in CLAIMS}
+
+
+def _primary_text(claim: Claim) -> str:
+    t = claim.criteria[0]
+    lo, hi = t.interval
+    fmt = (lambda v: f"{100 * v:.0f}%") if t.unit == "%" else (lambda v: f"{v:.3g}")
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return f"{fmt(t.statistic)}, no interval (n = {t.n})"
+    return f"{fmt(t.statistic)} [{fmt(lo)}, {fmt(hi)}]"
+
+
+def dependences(result: AblationResult) -> list[dict]:
+    """For every part of :data:`PARTS` present and every claim: whether switching that part on moves the claim's
+    primary statistic beyond the noise of the repetitions.
+
+    Returns:
+        [{"part", "claim", "without", "with", "statistic": (without, with), "interval": (without, with),
+        "resolved": the two intervals do not overlap, "verdicts": (without, with)}].
+    """
+    out = []
+    for part, (a, b) in PARTS.items():
+        if a not in result.variants or b not in result.variants:
+            continue
+        for c in CLAIMS:
+            ta, tb = result.variants[a].claims[c].criteria[0], result.variants[b].claims[c].criteria[0]
+            finite = all(np.isfinite(v) for v in (*ta.interval, *tb.interval))
+            apart = finite and (ta.interval[1] < tb.interval[0] or tb.interval[1] < ta.interval[0])
+            out.append({"part": part, "claim": c, "without": a, "with": b, "unit": ta.unit,
+                        "statistic": (ta.statistic, tb.statistic),
+                        "interval": (ta.interval, tb.interval), "resolved": bool(apart),
+                        "verdicts": (result.variants[a].claims[c].verdict, result.variants[b].claims[c].verdict)})
+    return out
+
+
+def findings_markdown(result: AblationResult) -> str:
+    """What the ablation can say, claim by claim: the parts whose intervals separate, and that the others are
+    not resolved at this budget (Markdown bullets; the notebook and the README show exactly this)."""
+    lines = []
+    deps = dependences(result)
+    for c in CLAIMS:
+        name = result.variants[next(iter(result.variants))].claims[c].criteria[0].name
+        moved = [d for d in deps if d["claim"] == c and d["resolved"]]
+        rest = [d["part"] for d in deps if d["claim"] == c and not d["resolved"]]
+        said = "; ".join(f"{d['part']} moves it from {_interval(d, 0)} (`{d['without']}`) to {_interval(d, 1)} (`{d['with']}`)"
+                         for d in moved)
+        lines.append(f"- **Claim {c}** ({name}): " + (said + ". " if said else "no part separates the intervals. ")
+                     + (f"Not resolved at this budget: {', '.join(rest)}." if rest else ""))
+    return "\n".join(lines)
+
+
+def _interval(dep: dict, k: int) -> str:
+    lo, hi = dep["interval"][k]
+    fmt = (lambda v: f"{100 * v:.0f}%") if dep["unit"] == "%" else (lambda v: f"{v:.3g}")
+    return f"{fmt(dep['statistic'][k])} [{fmt(lo)}, {fmt(hi)}]"
 
 
 def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
@@ -127,13 +201,15 @@ def _values(walk, fronts, free, incline) -> dict[int, str]:
     bo = walk.best_so_far("bo")
     learned = [g for k, g in enumerate(walk.gaits) if np.median(bo[k, :, -1]) >= (1 - bo_walk.LEARNED_WITHIN) * bo[k].max()
                and np.median(bo[k, :, -1]) >= (1 + bo_walk.BEATS_RANDOM_BY) * np.median(walk.best_so_far("random")[k, :, -1])]
-    rank = walk.ranking()
-    top = " > ".join(f"{g} {1e3 * walk.best(g)['objective_m_s']:.1f}" for g in rank[:2])
+    medians = np.median(walk.final_best(), axis=1)
+    top = " > ".join(f"{g} {1e3 * medians[walk.gaits.index(g)]:.1f}" for g in walk.median_ranking()[:2])
     c = crossover(*fronts.dominance())
     cross = "no crossover" if c is None else (f"crossover at {100 * c.ratio:.0f}% of {1e3 * c.top_m_s:.1f} mm/s; "
                                               f"tripod {100 * c.low_share:.0f}% below, ripple {100 * c.high_share:.0f}% above")
-    f, (g, named) = free.fastest(), free.fastest_named()
-    gain = f["speed_m_s"] / named["speed_m_s"] - 1 if named["speed_m_s"] > 0 else np.inf
+    free_med = float(np.median(free.rep_fastest()))
+    g = max(free.named_reps, key=lambda k: np.median(free.named_reps[k]))
+    named_med = float(np.median(free.named_reps[g]))
+    gain = free_med / named_med - 1 if named_med > 0 else np.inf
     ratios = incline_cbo._ratios(incline)
     lo, hi = min(incline_cbo.TRAIN_ANGLES_DEG), max(incline_cbo.TRAIN_ANGLES_DEG)
     inside = ", ".join(f"{a:g}° {100 * r:.0f}%" for a, r in sorted(ratios.items()) if lo <= a <= hi) or "not measured"
@@ -141,28 +217,34 @@ def _values(walk, fronts, free, incline) -> dict[int, str]:
     reach = {a: incline.evaluations_to_reach(a)[1] for a in incline_cbo.TRANSFER_ANGLES_DEG}
     transfer = "; ".join(f"{a:g}°: cBO {n['cBO (warm start)'] or 'never'} vs BO {n['BO (scratch)'] or 'never'}"
                          for a, n in reach.items())
-    return {1: f"{len(learned)}/{len(walk.gaits)} gaits learned", 2: f"{top} mm/s", 3: cross,
-            4: f"free {1e3 * f['speed_m_s']:.1f} vs {g} {1e3 * named['speed_m_s']:.1f} mm/s ({100 * gain:+.0f}%)",
+    return {1: f"{len(learned)}/{len(walk.gaits)} gaits learned", 2: f"median best {top} mm/s", 3: cross,
+            4: f"free {1e3 * free_med:.1f} vs {g} {1e3 * named_med:.1f} mm/s ({100 * gain:+.0f}%)",
             5: f"recommendation vs BO alone: between the training inclines {inside}; outside {outside}; "
                f"evaluations to 90%: {transfer}"}
 
 
 def summary(result: AblationResult) -> dict:
-    """The table, per variant, with each claim's full measured text."""
+    """The table, per variant, with each claim's verdict, interval and full measured text, and the dependences."""
     return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
             "variants": {name: {"profile": VARIANTS[name].as_dict() if name in VARIANTS else None,
                                 "best_omega_rad_s": {r.gait: r.best_omega for r in v.landscapes},
-                                "claims": {str(c): {"holds": v.claims[c].holds, "value": v.values[c],
-                                                    "measured": v.claims[c].measured} for c in CLAIMS}}
-                         for name, v in result.variants.items()}}
+                                "claims": {str(c): {"value": v.values[c], "primary": _primary_text(v.claims[c]),
+                                                    **v.claims[c].as_dict()} for c in CLAIMS}}
+                         for name, v in result.variants.items()},
+            "dependences": [{**d, "statistic": list(d["statistic"]), "interval": [list(i) for i in d["interval"]],
+                             "verdicts": list(d["verdicts"])} for d in dependences(result)],
+            "findings": findings_markdown(result)}
+
+
+MARKS = {"holds": "**holds**", "fails": "fails", "undecided": "*undecided*"}
 
 
 def table_markdown(result: AblationResult) -> str:
-    """claim × variant → holds or not, with the measured value (Markdown)."""
+    """claim × variant → the verdict, with the measured value and the primary statistic's interval (Markdown)."""
     names = list(result.variants)
     lines = ["| claim | " + " | ".join(f"`{n}`" for n in names) + " |", "|---|" + "---|" * len(names)]
     for c, row in result.table().items():
-        cells = [f"{'**yes**' if holds else 'no'} — {value}" for holds, value in (row[n] for n in names)]
+        cells = [f"{MARKS[verdict]} — {value}" for verdict, value in (row[n] for n in names)]
         lines.append(f"| {c} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -171,9 +253,8 @@ def table_text(result: AblationResult) -> str:
     """The table as plain text, one block per claim."""
     lines = []
     for c, row in result.table().items():
-        paper = Claim.of(c, "", False).paper
-        lines.append(f"Claim {c}: {paper}")
-        lines += [f"  {name:22s} {'holds' if holds else 'no':6s} {value}" for name, (holds, value) in row.items()]
+        lines.append(f"Claim {c}: {PAPER_CLAIMS[c][0]}")
+        lines += [f"  {name:22s} {verdict:9s} {value}" for name, (verdict, value) in row.items()]
     return "\n".join(lines)
 
 
@@ -189,7 +270,8 @@ def plot_landscapes(result: AblationResult):
         ax.set_xlabel("ω (rad/s); X default, R = 1")
         ax.axhline(0, color="k", lw=0.5)
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("speed (mm/s, 1 s trial)")
+    lengths = sorted({r.trial_s for v in result.variants.values() for r in v.landscapes})
+    axes[0].set_ylabel(f"speed (mm/s; {' or '.join(f'{T:g} s' for T in lengths)} trials)")
     axes[-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.tight_layout()
     return fig

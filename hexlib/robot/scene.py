@@ -24,7 +24,6 @@ if TYPE_CHECKING:
 
 SCENES = ("flat", "incline", "maze")
 INCLINE_RANGE_DEG = (0.0, 30.0)
-DATA_DIR = Path(__file__).resolve().parents[2] / "data"
 DEFAULT_MAZE = Path(__file__).resolve().parent / "mazes" / "paper.json"  # package data: installed with hexlib
 
 

@@ -20,8 +20,9 @@ def test_every_evaluation_is_kept(result):
     r, _ = result
     assert r.data["bo"]["X"].shape == (4, 2, 6, 4)
     assert r.data["random"]["objective"].shape == (4, 2, 6)
+    assert r.trial_s == 1.0  # the smoke budget caps the authors' 20 s trials
     np.testing.assert_allclose(r.data["bo"]["objective"],
-                               r.data["bo"]["speed_m_s"] - 0.1 * np.abs(r.data["bo"]["dy_m"]))
+                               r.data["bo"]["speed_m_s"] - 0.1 * np.abs(r.data["bo"]["dy_m"]) / r.trial_s)
     assert np.all(np.diff(r.best_so_far("bo"), axis=2) >= 0)
 
 
@@ -38,12 +39,30 @@ def test_resume_after_an_interruption_gives_the_uninterrupted_result(result, tmp
 def test_the_summary_holds_provenance_and_claims_computed_from_data(result):
     r, root = result
     doc = json.loads((root / "results" / "authors" / bo_walk.NAME / "summary.json").read_text())
-    assert {"hexlib", "mujoco", "numpy", "code", "git_commits", "compute_s", "seed", "budget"} <= set(doc["provenance"])
-    assert doc["profile"] == "authors"
+    assert {"hexlib", "mujoco", "numpy", "code", "git_commits", "compute_s", "seed", "budget", "machine"} <= set(doc["provenance"])
+    assert doc["profile"] == "authors" and doc["trial_s"] == 1.0
     assert [c["number"] for c in doc["claims"]] == [1, 2]
     best = {g: r.best(g)["objective_m_s"] for g in r.gaits}
     assert doc["ranking"] == sorted(best, key=lambda g: -best[g])
-    claim2 = bo_walk.claims(r)[1]
-    assert claim2.holds == (set(doc["ranking"][:2]) == {"wave", "ripple"})
+    medians = dict(zip(r.gaits, np.median(r.final_best(), axis=1)))
+    assert doc["median_ranking"] == sorted(medians, key=lambda g: -medians[g])
+    claim1, claim2 = bo_walk.claims(r)
+    ranking = claim2.criteria[0]
+    others = max(medians[g] for g in ("tripod", "four-two"))
+    assert np.isclose(ranking.statistic, min(medians["wave"], medians["ripple"]) / others)
+    assert ranking.interval[0] <= ranking.statistic <= ranking.interval[1] and ranking.n == 2
     for gait in r.gaits:
-        assert f"{gait} {1e3 * best[gait]:.1f} mm/s" in claim2.measured
+        assert f"{gait} {1e3 * best[gait]:.1f}" in claim2.measured
+    assert doc["claims"][0]["verdict"] == claim1.verdict and doc["claims"][0]["level"] == 0.9
+
+
+def test_random_search_in_blocks_draws_what_each_repetition_would_draw_alone(result):
+    from hexlib.experiments.tasks import task_seed
+    from hexlib.gaits import param_bounds
+
+    r, _ = result
+    for g, gait in enumerate(r.gaits):
+        b = param_bounds(gait)
+        for rep in range(2):
+            alone = np.random.default_rng(task_seed(0, f"random_{gait}_rep{rep:02d}")).uniform(b[:, 0], b[:, 1], (6, 4))
+            assert np.array_equal(r.data["random"]["X"][g, rep], alone)

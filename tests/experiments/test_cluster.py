@@ -6,7 +6,7 @@ import pytest
 
 from hexlib.budget import BUDGETS
 from hexlib.experiments import bo_walk
-from hexlib.experiments.common import DASK_ENV
+from hexlib.experiments.tasks import DASK_ENV
 
 distributed = pytest.importorskip("distributed", reason="the cluster extra is part of environment.lock")
 

@@ -18,8 +18,9 @@ def test_free_gait_run_compares_with_the_named_gaits(tmp_path):
     s, _, _ = r.points()
     assert fastest["speed_m_s"] == s.max()
     claim = free_gait.claims(r)[0]
-    gain = fastest["speed_m_s"] / r.fastest_named()[1]["speed_m_s"] - 1
-    assert claim.holds == (gain >= free_gait.CLAIM_MARGIN)
+    named = max(np.median(v) for v in r.named_reps.values())
+    gain = np.median(r.rep_fastest()) / named - 1
+    assert np.isclose(claim.criteria[0].statistic, gain) and claim.verdict == "undecided"  # one repetition: no interval
     assert (tmp_path / "results" / "authors" / free_gait.NAME / "summary.json").exists()
 
 

@@ -28,7 +28,8 @@ def test_recommendation_at_an_unseen_incline_is_inside_the_bounds_and_beats_rand
     r, _ = run
     assert np.all((r.rec_X >= ic.BOUNDS[:, 0]) & (r.rec_X <= ic.BOUNDS[:, 1]))
     rng = np.random.default_rng(1)
-    random_speed = np.mean([ic.uphill_speed(rng.uniform(ic.BOUNDS[:, 0], ic.BOUNDS[:, 1]), 8.0)[0] for _ in range(16)])
+    random_speed = np.mean([ic.uphill_speed(rng.uniform(ic.BOUNDS[:, 0], ic.BOUNDS[:, 1]), 8.0, r.trial_s)[0]
+                            for _ in range(16)])
     assert np.median(r.rec_objective[:, 0]) > random_speed  # 8 degrees: between training inclines, never tried
 
 
@@ -53,6 +54,9 @@ def test_claim_is_computed_from_the_data(run):
     r, _ = run
     claim = ic.claims(r)[0]
     assert f"{100 * r.rec_median(12.0) / r.bo_best(12.0):.0f}%" in claim.measured
+    inter = claim.criteria[0]
+    assert np.isclose(inter.statistic, r.rec_median(12.0) / r.bo_best(12.0)) and inter.region[0] == ic.INTERPOLATION_RATIO
+    assert [t.name.split(":")[0] for t in claim.criteria[-2:]] == ["12°", "20°"]  # transfer, per new incline
 
 
 def test_claim_5_cannot_hold_without_a_comparison_between_the_training_inclines(run):
@@ -61,4 +65,4 @@ def test_claim_5_cannot_hold_without_a_comparison_between_the_training_inclines(
     only_outside = dataclasses.replace(r, angles_deg=r.angles_deg[keep], rec_objective=r.rec_objective[:, keep],
                                        rec_X=r.rec_X[:, keep], bo={12.0: r.bo[12.0], 20.0: r.bo[12.0]})
     (claim,) = ic.claims(only_outside)
-    assert not claim.holds and "no comparison between 5° and 15°" in claim.measured
+    assert claim.verdict != "holds" and "no comparison between 5° and 15°" in claim.measured

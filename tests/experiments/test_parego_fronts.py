@@ -35,7 +35,9 @@ def test_claim_3_is_computed_from_the_winners(result):
     levels, winners = result.dominance()
     c = pf.crossover(levels, winners)
     claim = pf.claims(result)[0]
-    assert claim.holds == (c is not None and c.holds)
+    assert claim.verdict == "undecided"  # one repetition per gait: no interval
+    if c is not None:
+        assert [t.statistic for t in claim.criteria] == [c.ratio, c.low_share, c.high_share]
     assert all(v > 0 for v in result.hypervolumes().values())
 
 

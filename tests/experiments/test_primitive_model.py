@@ -22,14 +22,19 @@ def test_the_comparison_uses_each_repetitions_own_data(root):
     assert np.all(r.cv["std"] > 0)
     claim = pm.claims(r)[0]
     ratio = np.median(r.errors("prim")) / np.median(r.errors("cbo"))
-    assert f"ratio {ratio:.2f}" in claim.measured and claim.holds == (ratio < 1)
+    assert f"ratio {ratio:.2f}" in claim.measured and np.isclose(claim.criteria[0].statistic, ratio)
+    low, high = claim.criteria[0].interval
+    assert low <= ratio <= high and claim.verdict == ("holds" if high < 1 else "fails" if low > 1 else "undecided")
 
 
 def test_maze_experiment_runs_and_reports_both_executions(root):
     r = maze.run(TINY, seed=0, root=root)
-    assert set(r.mazes) == {"paper", "gen00"}
+    assert set(r.mazes) == {"paper", "paper_rep00", "paper_rep01", "gen00"}  # a realisation per repetition of 05
     for m in r.mazes.values():
         assert m["open_poses"].shape[0] == len(m["plan_params"]) + 1
         assert m["closed_path"].shape[1] == 2
+        assert str(m["closed_why"]) and str(m["plan_why"])  # every plan and walk says why it stopped
     assert 0.0 <= r.success_rate("closed") <= 1.0
-    assert maze.claims(r)[0].holds == bool(r.mazes["paper"]["open_success"])
+    (test,) = maze.claims(r)[0].criteria
+    k = sum(bool(r.mazes[m]["open_success"]) for m in ("paper_rep00", "paper_rep01"))
+    assert test.n == 2 and test.statistic == k / 2 and "exact binomial" in test.method

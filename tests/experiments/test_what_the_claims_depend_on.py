@@ -3,14 +3,14 @@ import pytest
 
 from hexlib import sim
 from hexlib.experiments import what_the_claims_depend_on as ex
-from hexlib.experiments.common import Claim
+from hexlib.experiments.claims import Claim, Criterion
 from hexlib.gaits import NAMED_GAITS, check_params
 from hexlib.profiles import AUTHORS, ROBOT, PROFILES
 
 
 def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
     names = list(ex.VARIANTS)
-    assert names[0] == "robot-0.1" and names[-3] == "authors"
+    assert names[0] == "robot-0.1" and names[-4] == "authors" and names[-1] == "authors-1s"
     assert ex.VARIANTS["robot"] is ROBOT and ex.VARIANTS["authors"] is AUTHORS
     for name, prof in ex.VARIANTS.items():
         assert prof.name == name and (name in PROFILES or name not in ("robot", "authors"))
@@ -19,6 +19,11 @@ def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
                          ("robot+encode", {"mapping"})):
         diff = {k for k, v in ex.VARIANTS[name].as_dict().items() if v != ROBOT.as_dict()[k] and k != "name"}
         assert diff == fields, name
+    # ... and every part's pair of variants differs in that part alone
+    for part, (a, b) in ex.PARTS.items():
+        assert a in ex.VARIANTS and b in ex.VARIANTS, part
+    diff = {k for k, v in ex.VARIANTS["authors-1s"].as_dict().items() if v != AUTHORS.as_dict()[k] and k != "name"}
+    assert diff == {"trials"} and ex.VARIANTS["authors-1s"].trials.walk_s == 1.0 and AUTHORS.trials.walk_s == 20.0
 
 
 @pytest.mark.parametrize("gait", NAMED_GAITS)
@@ -37,11 +42,29 @@ def test_r_as_multipliers_alone_gives_the_robots_commands(gait):
     assert not np.allclose(c, d)
 
 
-def test_the_table_shows_every_claim_and_variant():
-    claims = {n: Claim.of(n, f"measured {n}", n % 2 == 0) for n in ex.CLAIMS}
-    variants = {name: ex.VariantResult(name, [], claims, {n: f"v{n}" for n in ex.CLAIMS}) for name in ("a", "b")}
+def _claims(low: float) -> dict:
+    """Claims whose one test has the interval [low, low + 0.2] against a threshold of 1."""
+    return {n: Claim.of(n, f"measured {n}", [Criterion(f"stat {n}", low + 0.1, (low, low + 0.2), (1.0, np.inf), 5, "m")])
+            for n in ex.CLAIMS}
+
+
+def test_the_table_shows_every_claim_and_variant_with_its_interval():
+    variants = {"a": ex.VariantResult("a", [], _claims(1.1), {n: f"v{n}" for n in ex.CLAIMS}),
+                "b": ex.VariantResult("b", [], _claims(0.5), {n: f"v{n}" for n in ex.CLAIMS})}
     result = ex.AblationResult(variants, "ablation", 0, 1.0)
     table = ex.table_markdown(result)
     assert table.splitlines()[0] == "| claim | `a` | `b` |"
-    assert "| 2 | **yes** — v2 | **yes** — v2 |" in table and "| 1 | no — v1 | no — v1 |" in table
+    assert "| 2 | **holds** — v2; 1.2 [1.1, 1.3] | fails — v2; 0.6 [0.5, 0.7] |" in table
     assert "Claim 5:" in ex.table_text(result)
+
+
+def test_a_part_changes_a_claim_only_where_the_intervals_separate(monkeypatch):
+    monkeypatch.setattr(ex, "PARTS", {"the hold": ("a", "b"), "the law": ("a", "c")})
+    variants = {"a": ex.VariantResult("a", [], _claims(1.1), {}), "b": ex.VariantResult("b", [], _claims(0.5), {}),
+                "c": ex.VariantResult("c", [], _claims(1.2), {})}  # [1.2, 1.4] overlaps a's [1.1, 1.3]
+    result = ex.AblationResult(variants, "ablation", 0, 1.0)
+    deps = {(d["part"], d["claim"]): d["resolved"] for d in ex.dependences(result)}
+    assert deps[("the hold", 1)] and not deps[("the law", 1)]
+    text = ex.findings_markdown(result)
+    assert "the hold moves it from 1.2 [1.1, 1.3] (`a`) to 0.6 [0.5, 0.7] (`b`)" in text
+    assert "Not resolved at this budget: the law." in text
