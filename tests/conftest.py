@@ -24,3 +24,24 @@ def smoke_reproduce(tmp_path_factory):
     code = "import sys; from hexlib.reproduce import reproduce; sys.exit(reproduce('smoke', build_dir=sys.argv[1]))"
     proc = subprocess.run([sys.executable, "-c", code, str(build)], capture_output=True, text=True)
     return SimpleNamespace(build=build, returncode=proc.returncode, stdout=proc.stdout, stderr=proc.stderr)
+
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _data_status() -> str:
+    """What git says of the committed results (data/), or "" outside a git checkout."""
+    try:
+        return subprocess.run(["git", "status", "--porcelain", "--", "data"], cwd=REPO, capture_output=True,
+                              text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+@pytest.fixture(scope="session", autouse=True)
+def the_committed_results_are_left_alone():
+    """No test writes into data/: the session fails at its end if git sees data/ change."""
+    before = _data_status()
+    yield
+    after = _data_status()
+    assert after == before, f"a test changed the committed results:\n{after}"

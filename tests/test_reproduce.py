@@ -141,10 +141,9 @@ def test_a_smoke_run_leaves_the_paper_report_as_it_was(tmp_path, monkeypatch):
 
     import papermill
 
-    from hexlib.budget import resolve_budget
-    from hexlib.experiments import common
+    from hexlib.experiments import paths
 
-    monkeypatch.setattr(common, "output_root", lambda budget, root=None: tmp_path / "results" / resolve_budget(budget).name)
+    monkeypatch.setenv(paths.HOME_ENV, str(tmp_path / "home"))  # results and claims away from the clone's data/
     monkeypatch.setattr(papermill, "execute_notebook", lambda src, dst, **_: shutil.copy(src, dst))  # no kernel
     nbs, build = tmp_path / "notebooks", tmp_path / "build"
     nbs.mkdir()
