@@ -104,12 +104,13 @@ BUDGETS["decisive"] = dataclasses.replace(
 
 
 #: Notebook 08 runs experiments 01–04 once per simulator variant; at the paper budget it uses these
-#: smaller numbers (stated in the notebook): 5 × 30 BO evaluations per gait, 2 × 30 ParEGO, 1 × 150
-#: free-gait, and 4 repetitions of a 30-evaluation incline training (20 on each new incline). The
+#: smaller numbers (stated in the notebook): 5 × 30 BO evaluations per gait, 2 × 30 ParEGO, 2 × 150
+#: free-gait (two, so that claim 4 has an interval), and 4 repetitions of a 30-evaluation incline training
+#: (20 on each new incline). The
 #: recommendation is evaluated where BO alone runs (0°, 12° between the training inclines, 20°, 25°), so
 #: claim 5's interpolation and generalisation are both measured, and on a 5° grid.
 ABLATION = dataclasses.replace(
-    BUDGETS["paper"], name="ablation", walk_reps=5, walk_iters=30, parego_reps=2, parego_iters=30, free_reps=1,
+    BUDGETS["paper"], name="ablation", walk_reps=5, walk_iters=30, parego_reps=2, parego_iters=30, free_reps=2,
     free_iters=150, incline_reps=4, incline_train_iters=30, incline_transfer_iters=20,
     incline_angles_deg=(0.0, 5.0, 10.0, 12.0, 15.0, 20.0, 25.0), incline_bo_angles_deg=(0.0, 12.0, 20.0, 25.0))
 

@@ -26,6 +26,7 @@ import functools
 import hashlib
 import json
 import math
+import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -468,7 +469,7 @@ def explain(result: MazeResult) -> str:
     whys = {}
     for m in v:
         if not bool(m["plan_reaches_goal"]):
-            why = str(m["plan_why"]).split(" after step")[0].split(" of ")[0]
+            why = re.sub(r"after step \d+", "after some step", str(m["plan_why"]))
             whys[why] = whys.get(why, 0) + 1
     radius = 1e3 * float(v[0]["goal_radius_m"])
     lines = [f"{reach} of {n} plans end inside the {radius:.0f} mm goal radius as the model predicts (median planned end "
