@@ -17,7 +17,7 @@ variant                     what it is
 ``authors``                 all of them, and R as multipliers (the ``authors`` profile)
 ``authors-R-amplitudes``    ``authors`` with R as oscillator amplitudes instead of multipliers
 ``authors-0.1-contact``     ``authors`` with hexlib 0.1's contact (no slope fix)
-``authors-1s``              ``authors`` with the paper's 1 s trials instead of the authors' lengths
+``authors-own-trials``      ``authors`` with the trial lengths of the authors' code (20 s, 5 s) instead of 1 s
 ==========================  ==================================================================
 
 R as multipliers is not switched on alone: with the robot's saturated mapping, which is symmetric
@@ -46,7 +46,7 @@ from hexlib.experiments.common import save_json_if_changed
 from hexlib.experiments.parego_fronts import crossover
 from hexlib.experiments.paths import output_root
 from hexlib.gaits import NAMED_GAITS
-from hexlib.profiles import AUTHORS, LEGACY_CONTACT, PAPER_TRIALS, ROBOT, JointLaw, Profile
+from hexlib.profiles import AUTHORS, AUTHORS_OWN_TRIALS, LEGACY_CONTACT, ROBOT, JointLaw, Profile
 
 NAME = "08_what_the_claims_depend_on"
 #: The variants, in the order the parts are switched on (module docstring).
@@ -59,7 +59,7 @@ VARIANTS: dict[str, Profile] = {
     "authors": AUTHORS,
     "authors-R-amplitudes": AUTHORS.replace(name="authors-R-amplitudes", amplitude="cpg"),
     "authors-0.1-contact": AUTHORS.replace(name="authors-0.1-contact", contact=LEGACY_CONTACT),
-    "authors-1s": AUTHORS.replace(name="authors-1s", trials=PAPER_TRIALS),
+    "authors-own-trials": AUTHORS_OWN_TRIALS,
 }
 #: The parts of the simulator, each as the pair of variants that differ in it alone: (without, with).
 PARTS = {
@@ -69,8 +69,8 @@ PARTS = {
     "encode()": ("robot", "robot+encode"),
     "R as multipliers": ("authors-R-amplitudes", "authors"),
     "the slope fix, under the authors' loop": ("authors-0.1-contact", "authors"),
-    "the authors' trial lengths": ("authors-1s", "authors"),
-    "the whole authors' loop": ("robot", "authors-1s"),
+    "the authors' trial lengths": ("authors", "authors-own-trials"),
+    "the whole authors' loop": ("robot", "authors"),
 }
 #: The experiments each variant reruns (their results folders, for ``reproduce --fresh``).
 EXPERIMENTS = [robot_and_cpg.NAME, bo_walk.NAME, parego_fronts.NAME, free_gait.NAME, incline_cbo.NAME]

@@ -10,7 +10,7 @@ from hexlib.profiles import AUTHORS, ROBOT, PROFILES
 
 def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
     names = list(ex.VARIANTS)
-    assert names[0] == "robot-0.1" and names[-4] == "authors" and names[-1] == "authors-1s"
+    assert names[0] == "robot-0.1" and names[-4] == "authors" and names[-1] == "authors-own-trials"
     assert ex.VARIANTS["robot"] is ROBOT and ex.VARIANTS["authors"] is AUTHORS
     for name, prof in ex.VARIANTS.items():
         assert prof.name == name and (name in PROFILES or name not in ("robot", "authors"))
@@ -22,8 +22,8 @@ def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
     # ... and every part's pair of variants differs in that part alone
     for part, (a, b) in ex.PARTS.items():
         assert a in ex.VARIANTS and b in ex.VARIANTS, part
-    diff = {k for k, v in ex.VARIANTS["authors-1s"].as_dict().items() if v != AUTHORS.as_dict()[k] and k != "name"}
-    assert diff == {"trials"} and ex.VARIANTS["authors-1s"].trials.walk_s == 1.0 and AUTHORS.trials.walk_s == 20.0
+    diff = {k for k, v in ex.VARIANTS["authors-own-trials"].as_dict().items() if v != AUTHORS.as_dict()[k] and k != "name"}
+    assert diff == {"trials"} and ex.VARIANTS["authors-own-trials"].trials.walk_s == 20.0 and AUTHORS.trials.walk_s == 1.0
 
 
 @pytest.mark.parametrize("gait", NAMED_GAITS)
