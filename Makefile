@@ -27,7 +27,7 @@ reproduce: $(VENV)/.installed
 	$(PY) -m hexlib reproduce --budget $(BUDGET) $(ARGS)
 
 test: $(VENV)/.installed
-	HEXLIB_BUDGET=smoke $(PY) -m pytest -q --nbval-lax -p no:cacheprovider
+	HEXLIB_BUDGET=smoke $(PY) -m pytest -q --durations=25 --nbval-lax -p no:cacheprovider
 
 # The BO benchmark's peers (scikit-optimize, BoTorch) are the `bench` extra, not in the lock;
 # torch==2.13.0 takes the CPU build that lies on these machines.

@@ -1,84 +1,141 @@
-"""What a reader of the README sees is what the committed results say."""
+"""What a reader of the README and docs/ sees is what the committed results say, and every link resolves."""
 import re
 from pathlib import Path
 
 import pytest
 
-from hexlib.report import claims_markdown
-from hexlib.storage import code_fingerprint, load_json
+from hexlib.experiments import what_the_claims_depend_on as wcd
+from hexlib.profiles import PROFILES
+from hexlib.report import claims_markdown, compare, verdict_grid
+from hexlib.storage import load_json, module_fingerprint
 
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text()
+DOCS = {p.name: p.read_text() for p in sorted((REPO / "docs").glob("*.md"))}
+CLAIMS = load_json(REPO / "data" / "claims.json")
+DECISIVE = REPO / "data" / "decisive" / "claims.json"
+ABLATION = REPO / "data" / "ablation" / "results" / "08_what_the_claims_depend_on" / "summary.json"
 
 
-def _block(name: str) -> str:
-    found = re.search(rf"<!-- {name}:begin -->\n(.*?)\n<!-- {name}:end -->", README, re.S)
-    assert found, f"README has no {name} block"
-    return found.group(1)
+def _block(text: str, name: str) -> str:
+    found = re.search(rf"<!-- {name}:begin -->\n(.*?)\n?<!-- {name}:end -->", text, re.S)
+    assert found, f"no {name} block"
+    return found.group(1).strip("\n")
 
 
-def test_the_claims_table_is_the_committed_claims():
-    claims = load_json(REPO / "data" / "claims.json")
-    assert claims["profiles"] == ["authors", "robot"]
-    assert _block("claims") == claims_markdown(claims["claims"])
+def test_the_readme_is_a_front_door():
+    assert len(README) <= 25_000, len(README)
+
+
+@pytest.mark.parametrize("name", ["README.md", *DOCS])
+def test_every_relative_link_resolves(name):
+    path = REPO / name if name == "README.md" else REPO / "docs" / name
+    text = path.read_text()
+    links = re.findall(r"\]\(([^)\s]+)\)", text) + re.findall(r'(?:src|href)="([^"]+)"', text)
+    assert links or name != "README.md"
+    for link in links:
+        if re.match(r"[a-z]+://|mailto:|#", link):
+            continue
+        target = (path.parent / link.split("#")[0]).resolve()
+        assert target.exists(), f"{name}: {link}"
+        anchor = link.split("#")[1] if "#" in link else None
+        if anchor and target.suffix == ".md":
+            headings = {re.sub(r"[^\w\- ]", "", h.lower()).strip().replace(" ", "-")
+                        for h in re.findall(r"^#+ (.+)$", target.read_text(), re.M)}
+            assert anchor in headings, f"{name}: {link}"
+
+
+def test_the_grid_is_the_committed_claims():
+    decisive = load_json(DECISIVE)["claims"] if DECISIVE.exists() else None
+    assert CLAIMS["profiles"] == ["authors", "robot"] and CLAIMS["budget"] == "paper"
+    assert _block(README, "grid") == verdict_grid(CLAIMS["claims"], decisive)
+
+
+def test_the_claims_in_full_are_the_committed_claims():
+    assert _block(DOCS["reproduction.md"], "claims") == claims_markdown(CLAIMS["claims"]).strip("\n")
+    if DECISIVE.exists():
+        run = [c for c in load_json(DECISIVE)["claims"] if any(p.get("verdict") != "not measured"
+                                                               for p in c["profiles"].values())]
+        assert _block(DOCS["reproduction.md"], "decisive") == claims_markdown(run).strip("\n")
+
+
+def test_every_number_the_readme_gives_for_a_claim_is_in_the_claims():
+    """The sentence on each claim: its figures appear in that claim's committed measured texts."""
+    measured = {c["number"]: " ".join(p.get("measured", "") + " " + str(p.get("statistic")) for p in c["profiles"].values())
+                for c in CLAIMS["claims"]}
+    if DECISIVE.exists():
+        for c in load_json(DECISIVE)["claims"]:
+            measured[c["number"]] += " " + " ".join(p.get("measured", "") for p in c["profiles"].values())
+    for line in _block(README, "why").splitlines():
+        found = re.match(r"- \*\*(\d)\b", line)
+        if not found:
+            continue
+        n = int(found.group(1))
+        for number in re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?= ?(?:mm|%|°|of))", line):
+            assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", measured[n]), (n, number)
+
+
+#: What docs/reproduction.md says while notebook 08 has no committed results computed by this code.
+NO_ABLATION = ("Notebook 08 has no committed results of this code yet (`data/ablation/` is empty): "
+               "`make reproduce ARGS='--profile all'` computes them.")
+
+
+def test_the_ablation_table_and_findings_are_notebook_08s():
+    if not ABLATION.exists():
+        assert _block(DOCS["reproduction.md"], "depends") == NO_ABLATION
+        assert _block(DOCS["reproduction.md"], "findings") == NO_ABLATION
+        return
+    summary = load_json(ABLATION)
+    names = list(summary["variants"])
+    rows = [line for line in _block(DOCS["reproduction.md"], "depends").splitlines()[2:]]
+    assert _block(DOCS["reproduction.md"], "depends").splitlines()[0] == \
+        "| claim | " + " | ".join(f"`{n}`" for n in names) + " |"
+    for row in rows:
+        cells = [c.strip() for c in row.strip().strip("|").split("|")]
+        for name, cell in zip(names, cells[1:]):
+            v = summary["variants"][name]["claims"][cells[0]]
+            assert cell.startswith(wcd.MARKS[v["verdict"]]) and v["primary"] in cell, (cells[0], name)
+    assert _block(DOCS["reproduction.md"], "findings") == summary["findings"]
+
+
+#: What docs/reproduction.md says while data/recompute/ holds no second realisation of this code.
+NO_RECOMPUTE = "No second realisation of this code is committed yet (`data/recompute/` is empty)."
+
+
+def test_the_recompute_comparison_is_the_committed_one():
+    path = REPO / "data" / "recompute" / "claims.json"
+    if not path.exists():
+        assert _block(DOCS["reproduction.md"], "compare") == NO_RECOMPUTE
+        return
+    text, _ = compare(CLAIMS, load_json(path))
+    assert _block(DOCS["reproduction.md"], "compare") == f"```\n{text}\n```"
 
 
 def test_every_figure_and_video_the_readme_shows_is_committed():
-    paths = re.findall(r"\]\(((?:data|build)/[^)\s]+)\)", README)
+    paths = re.findall(r"\]\(((?:data|build)/[^)\s]+)\)", README) + re.findall(r'src="((?:data|build)/[^"]+)"', README)
     assert paths
     for path in paths:
         assert (REPO / path).is_file(), path
 
 
-def test_the_ablation_table_says_what_notebook_08_measured():
-    summary = load_json(REPO / "data" / "ablation" / "results" / "08_what_the_claims_depend_on" / "summary.json")
-    variants = summary["variants"]
-    rows = [line for line in _block("depends").splitlines() if line.startswith("| ") and not line.startswith("| claim")]
-    header = [c.strip(" `") for c in _block("depends").splitlines()[0].strip("|").split("|")][1:]
-    assert header == list(variants)
-    assert [r.split("|")[1].strip() for r in rows] == list(summary["variants"][header[0]]["claims"])
-    for row in rows:
-        cells = [c.strip() for c in row.strip().strip("|").split("|")]
-        claim = cells[0]
-        for name, cell in zip(header, cells[1:]):
-            verdict = variants[name]["claims"][claim]
-            assert cell.startswith("**yes**" if verdict["holds"] else "no"), (claim, name)
-            assert verdict["value"].replace("|", "\\|") in cell, (claim, name)
+#: Each notebook's trial length in hexlib.profiles.TrialLengths.
+TRIALS = {"01_bo_walk": "walk_s", "02_parego_fronts": "fronts_s", "03_free_gait": "free_s", "04_incline_cbo": "incline_s",
+          "05_curving_cbo": "curve_s", "06_primitive_model": "curve_s", "07_maze": "curve_s"}
+#: The module each notebook's tasks live in: what its results are keyed on.
+TASKS = {"00_robot_and_cpg": "robot_and_cpg", "01_bo_walk": "bo_walk", "02_parego_fronts": "mo_search",
+         "03_free_gait": "mo_search", "04_incline_cbo": "incline_cbo", "05_curving_cbo": "curving_cbo",
+         "06_primitive_model": "primitive_model", "07_maze": "maze"}
 
 
 @pytest.mark.parametrize("profile", ["authors", "robot"])
 def test_each_profile_has_its_committed_results_computed_by_this_code(profile):
-    for nb in ("00_robot_and_cpg", "01_bo_walk", "02_parego_fronts", "03_free_gait", "04_incline_cbo",
-               "05_curving_cbo", "06_primitive_model", "07_maze"):
+    for nb, module in TASKS.items():
         folder = REPO / "data" / "results" / profile / nb
         assert list(folder.glob("*.npz")), folder
         if nb == "00_robot_and_cpg":  # landscapes only: no summary
             continue
         summary = load_json(folder / "summary.json")
         assert (summary["profile"], summary["budget"]) == (profile, "paper"), nb
-        assert summary["provenance"]["code"] == code_fingerprint(), f"{nb}: computed by other code; recompute it"
-
-
-def test_the_recompute_table_says_what_the_two_realisations_found():
-    """README's "how firm" table: each cell's verdicts and figures are the committed claims' and the recomputed ones'."""
-    committed = {c["number"]: c["profiles"] for c in load_json(REPO / "data" / "claims.json")["claims"]}
-    again = {c["number"]: c["profiles"] for c in load_json(REPO / "data" / "recompute" / "claims.json")["claims"]}
-    word = {"holds": True, "no": False, "does not hold": False}
-    rows = [r for r in _block("recompute").splitlines() if re.match(r"\| \d ", r)]
-    assert [int(r.split("|")[1]) for r in rows] == sorted(committed)
-    for row in rows:
-        cells = [c.strip() for c in row.strip().strip("|").split("|")]
-        n = int(cells[0])
-        for profile, cell in zip(("authors", "robot"), cells[2:]):
-            figures, verdicts = cell.replace("−", "-").rsplit(": ", 1)
-            before, after = (w.strip(" *") for w in verdicts.split("→"))
-            holds = committed[n][profile]["holds"], again[n][profile]["holds"]
-            assert (word[before], word[after]) == holds, (n, profile)
-            assert verdicts.startswith("**") == (holds[0] != holds[1]), (n, profile)  # bold: the verdict changed
-            parts = figures.split("→")  # "old → new", or one text for both
-            old_figs, new_figs = parts[0], parts[-1]
-            for text, measured in ((old_figs, committed[n][profile]["measured"]),
-                                   (new_figs, again[n][profile]["measured"])):
-                for number in re.findall(r"[+-]?\d+(?:\.\d+)?", text):
-                    assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", measured.replace("−", "-")), \
-                        (n, profile, number)
+        code = module_fingerprint(f"hexlib.experiments.{module}")
+        assert summary["provenance"]["code"] == code, f"{nb}: computed by other code; recompute it"
+        assert summary["trial_s"] == getattr(PROFILES[profile].trials, TRIALS[nb]), nb  # the profile's own length

@@ -3,11 +3,19 @@
 import json
 import warnings
 
+import sys
+
+import cloudpickle  # joblib's own pickler for its workers (a dependency of joblib)
 import numpy as np
 import pytest
+from joblib import Parallel, delayed
 
 from hexlib.bo import BayesOpt, Trace
 from hexlib.bo.testfunctions import Branin, Hartmann6
+
+# The independent runs below go to worker processes; they get this module's helpers by value, as
+# pytest imports test files under names the workers cannot import.
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
 
 SEEDS = range(5)
 
@@ -26,9 +34,12 @@ def test_branin_median_regret_after_40_evaluations():
 
 
 def test_hartmann6_median_best_after_80_evaluations():
-    f = Hartmann6()
-    bests = [_run(f, 80, s).best[1] for s in SEEDS]
+    bests = Parallel(n_jobs=-1)(delayed(_hartmann6_best)(s) for s in SEEDS)  # independent runs, one per core
     assert np.median(bests) <= -3.0, bests
+
+
+def _hartmann6_best(seed: int) -> float:
+    return float(_run(Hartmann6(), 80, seed).best[1])
 
 
 def test_ucb_makes_progress_on_branin():

@@ -1,11 +1,19 @@
 """ParEGO: ZDT1 hypervolume, scalarisation, weights, resume, bad input."""
 
+import sys
+
+import cloudpickle  # joblib's own pickler for its workers (a dependency of joblib)
 import numpy as np
 import pytest
+from joblib import Parallel, delayed
 
 from hexlib.bo import ParEGO, hypervolume, pareto_front
 from hexlib.bo.parego import simplex_lattice, simplex_sobol
 from hexlib.bo.testfunctions import ZDT1
+
+# The independent runs below go to worker processes; they get this module's helpers by value, as
+# pytest imports test files under names the workers cannot import.
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
 
 REF = np.array([1.1, 1.1])
 
@@ -17,14 +25,17 @@ def test_zdt1_reaches_90_percent_of_the_true_front_hypervolume_in_80_evaluations
     0.95, 0.98, 0.98 and 0.97 of the front's hypervolume; seed 2 passed 0.90 on the machine this test
     was written on. The runs below 0.9 miss the end of the front where objective 2 is smallest.
     """
-    f = ZDT1(3)
-    ratios = []
-    for seed in range(5):
-        mo = ParEGO(f.bounds, n_objectives=2, seed=seed)
-        X, Y = mo.minimize(f, 80)
-        assert mo.n_observations == 80
-        ratios.append(hypervolume(Y, REF) / ZDT1.front_hypervolume(REF))
+    # The five runs are independent: one per core (each run's result does not depend on where it runs).
+    ratios = Parallel(n_jobs=-1)(delayed(_zdt1_ratio)(seed) for seed in range(5))
     assert np.median(ratios) >= 0.90, ratios
+
+
+def _zdt1_ratio(seed: int) -> float:
+    f = ZDT1(3)
+    mo = ParEGO(f.bounds, n_objectives=2, seed=seed)
+    X, Y = mo.minimize(f, 80)
+    assert mo.n_observations == 80
+    return hypervolume(Y, REF) / ZDT1.front_hypervolume(REF)
 
 
 def test_simplex_lattice():
@@ -148,18 +159,19 @@ def test_objective_models_converge_closer_to_an_interior_front_than_one_scalaris
     """DTLZ2's front lies inside the box (x_2.. = 0.5). Modelling each smooth objective and
     scalarising their posterior gets the evaluated front nearer to it than modelling the kinked
     scalarisation itself (median over 3 seeds of the front's mean distance term)."""
+    models = ("objectives", "scalarized")
+    d = Parallel(n_jobs=-1)(delayed(_dtlz2_distance)(model, seed) for model in models for seed in range(3))
+    dist = {model: np.median(d[3 * k:3 * k + 3]) for k, model in enumerate(models)}
+    assert dist["objectives"] < 0.7 * dist["scalarized"], dist
+
+
+def _dtlz2_distance(model: str, seed: int) -> float:
     from hexlib.bo.testfunctions import DTLZ2
 
     f = DTLZ2(4)
-    dist = {}
-    for model in ("objectives", "scalarized"):
-        d = []
-        for seed in range(3):
-            mo = ParEGO(f.bounds, n_objectives=2, seed=seed, model=model)
-            X, _ = mo.minimize(f, 40)
-            d.append(np.mean(f.distance(X)))
-        dist[model] = np.median(d)
-    assert dist["objectives"] < 0.7 * dist["scalarized"], dist
+    mo = ParEGO(f.bounds, n_objectives=2, seed=seed, model=model)
+    X, _ = mo.minimize(f, 40)
+    return float(np.mean(f.distance(X)))
 
 
 def test_scalarised_ei_gradient_matches_finite_differences():

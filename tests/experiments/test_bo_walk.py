@@ -20,7 +20,7 @@ def test_every_evaluation_is_kept(result):
     r, _ = result
     assert r.data["bo"]["X"].shape == (4, 2, 6, 4)
     assert r.data["random"]["objective"].shape == (4, 2, 6)
-    assert r.trial_s == 1.0  # the smoke budget caps the authors' 20 s trials
+    assert r.trial_s == 1.0  # the paper's 1 s (the smoke budget caps any longer trial at 1 s)
     np.testing.assert_allclose(r.data["bo"]["objective"],
                                r.data["bo"]["speed_m_s"] - 0.1 * np.abs(r.data["bo"]["dy_m"]) / r.trial_s)
     assert np.all(np.diff(r.best_so_far("bo"), axis=2) >= 0)

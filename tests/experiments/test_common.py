@@ -29,6 +29,6 @@ def test_summaries_come_from_the_tasks_and_loading_them_rewrites_nothing(tmp_pat
     assert prov["git_commits"] == sorted({m["provenance"]["git_commit"] for m in tasks})
     assert prov["compute_s"] == round(sum(m["wall_time_s"] for m in tasks), 1) and prov["budget"] == "smoke"
     assert prov["code"] == module_fingerprint("hexlib.experiments.mo_search") and prov["machine"] == machine()
-    assert doc["trial_s"] == 1.0  # the smoke budget caps the authors' 20 s
+    assert doc["trial_s"] == 1.0  # the paper's 1 s (the smoke budget caps any longer trial at 1 s)
     parego_fronts.run(tiny, seed=0, root=tmp_path)  # everything cached
     assert path.read_text() == first and path.stat().st_mtime_ns == mtime
