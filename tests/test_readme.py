@@ -75,16 +75,7 @@ def test_every_number_the_readme_gives_for_a_claim_is_in_the_claims():
             assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", measured[n]), (n, number)
 
 
-#: What docs/reproduction.md says while notebook 08 has no committed results computed by this code.
-NO_ABLATION = ("Notebook 08 has no committed results of this code yet (`data/ablation/` is empty): "
-               "`make reproduce ARGS='--profile all'` computes them.")
-
-
 def test_the_ablation_table_and_findings_are_notebook_08s():
-    if not ABLATION.exists():
-        assert _block(DOCS["reproduction.md"], "depends") == NO_ABLATION
-        assert _block(DOCS["reproduction.md"], "findings") == NO_ABLATION
-        return
     summary = load_json(ABLATION)
     names = list(summary["variants"])
     rows = [line for line in _block(DOCS["reproduction.md"], "depends").splitlines()[2:]]
