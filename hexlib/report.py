@@ -8,11 +8,15 @@
   A claim whose notebook did not produce it is listed as not measured.
 * ``python -m hexlib.report [claims.json]`` prints the verdict grid and each claim's deciding test;
   ``--compare OTHER/claims.json`` judges a recompute against it (exit 1 when two decided verdicts disagree).
+* ``python -m hexlib.report --fill-docs`` rewrites the generated blocks of ``README.md`` and
+  ``docs/reproduction.md`` (between ``<!-- name:begin -->`` and ``<!-- name:end -->``) from the committed
+  results, after a recompute; ``tests/test_readme.py`` checks that they equal what this writes.
 
 The HTML report of the executed notebooks is :mod:`hexlib.site`.
 """
 from __future__ import annotations
 
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -197,8 +201,87 @@ def _inside(a: dict, b: dict) -> str:
     return "yes" if lo <= stat <= hi else "no"
 
 
+#: What docs/reproduction.md says while data/recompute/ holds no second realisation of this code.
+NO_RECOMPUTE = "No second realisation of this code is committed yet (`data/recompute/` is empty)."
+#: What it says while the decisive budget has not been run at this code.
+NO_DECISIVE = ("Not run at this code yet: `make reproduce BUDGET=decisive ARGS='--profile all'` reruns the "
+               "notebooks of the claims above that are undecided.")
+
+
+def decisive_run(decisive: list[dict]) -> list[dict]:
+    """The claims the decisive budget reran (those measured under some profile)."""
+    return [c for c in decisive if any(verdict_of(p) != NOT_MEASURED_VERDICT for p in c["profiles"].values())]
+
+
+def doc_blocks(repo: Path) -> dict[tuple[str, str], str]:
+    """(file, block) → the text the committed results give it: the README's verdict grid, and
+    docs/reproduction.md's claims in full, decisive claims and recompute comparison, from the claims files
+    under ``repo/data``; notebook 07's planned-against-walked account and notebook 08's table and findings,
+    from their results when those are current (else left out)."""
+    data = Path(repo) / "data"
+    claims = load_json(data / "claims.json")
+    decisive = load_json(data / "decisive" / "claims.json")["claims"] if (data / "decisive" / "claims.json").exists() \
+        else None
+    recompute = data / "recompute" / "claims.json"
+    blocks = {("README.md", "grid"): verdict_grid(claims["claims"], decisive),
+              ("docs/reproduction.md", "claims"): claims_markdown(claims["claims"]),
+              ("docs/reproduction.md", "decisive"): claims_markdown(decisive_run(decisive)) if decisive else NO_DECISIVE,
+              ("docs/reproduction.md", "compare"): f"```\n{compare(claims, load_json(recompute))[0]}\n```"
+              if recompute.exists() else NO_RECOMPUTE}
+    blocks.update(_experiment_blocks(data))
+    return {k: v.strip("\n") for k, v in blocks.items()}
+
+
+def _experiment_blocks(data: Path) -> dict[tuple[str, str], str]:
+    from hexlib.budget import ablation_budget, resolve_budget
+    from hexlib.experiments import maze
+    from hexlib.experiments import what_the_claims_depend_on as wcd
+    from hexlib.storage import module_fingerprint
+
+    def current(summary: Path, module: str) -> bool:
+        try:
+            return load_json(summary)["provenance"]["code"] == module_fingerprint(module)
+        except (ResultFileError, KeyError, TypeError):
+            return False
+
+    out = {}
+    paper = resolve_budget("paper")
+    if all(current(data / "results" / p / maze.NAME / "summary.json", maze.__name__) for p in PROFILES):
+        parts = []
+        for prof in PROFILES:
+            r = maze.run(paper, seed=0, profile=prof)
+            parts.append(f"**`{prof}`** — {maze.explain(r)}\n\n```\n{maze.stop_table(r)}\n```")
+        out[("docs/reproduction.md", "maze")] = "\n\n".join(parts)
+    summary = data / "ablation" / "results" / wcd.NAME / "summary.json"
+    if current(summary, wcd.__name__):
+        r = wcd.run(paper, seed=0)
+        out[("docs/reproduction.md", "depends")] = wcd.table_markdown(r)
+        out[("docs/reproduction.md", "findings")] = load_json(summary)["findings"]
+    return out
+
+
+def fill_docs(repo: Path) -> list[str]:
+    """Rewrite the generated blocks (:func:`doc_blocks`) in place; returns the ones that changed.
+
+    Raises:
+        ValueError: a file lacks one of its blocks' markers.
+    """
+    changed = []
+    for (name, block), text in doc_blocks(repo).items():
+        path = Path(repo) / name
+        old = path.read_text()
+        new, n = re.subn(rf"(<!-- {block}:begin -->\n).*?(<!-- {block}:end -->)",
+                         lambda m: m.group(1) + text + "\n" + m.group(2), old, flags=re.S)
+        if n != 1:
+            raise ValueError(f"{name} must hold one '<!-- {block}:begin -->' … '<!-- {block}:end -->' block; found {n}")
+        if new != old:
+            path.write_text(new)
+            changed.append(f"{name}: {block}")
+    return changed
+
+
 def main(argv: list[str] | None = None) -> int:
-    """``python -m hexlib.report [claims.json] [--compare OTHER] [--full]``."""
+    """``python -m hexlib.report [claims.json] [--compare OTHER] [--full] [--fill-docs]``."""
     import argparse
 
     from hexlib.experiments.paths import data_dir
@@ -212,7 +295,15 @@ def main(argv: list[str] | None = None) -> int:
                         help="another claims.json (e.g. data/recompute/claims.json): print both verdicts and whether "
                              "each value lies in the other's interval; exit 1 if two decided verdicts disagree")
     parser.add_argument("--full", action="store_true", help="every claim in full (the measured texts)")
+    parser.add_argument("--fill-docs", action="store_true",
+                        help="rewrite the generated blocks of README.md and docs/reproduction.md from data/ "
+                             "(after a recompute)")
     args = parser.parse_args(argv)
+    if args.fill_docs:
+        repo = data_dir().parent
+        changed = fill_docs(repo)
+        print("\n".join(f"rewrote {c}" for c in changed) or "every generated block already says what data/ says")
+        return 0
     try:
         doc = load_json(args.claims)
         claims = doc["claims"]

@@ -6,7 +6,7 @@ import pytest
 
 from hexlib.experiments import what_the_claims_depend_on as wcd
 from hexlib.profiles import PROFILES
-from hexlib.report import claims_markdown, compare, verdict_grid
+from hexlib.report import NO_RECOMPUTE, claims_markdown, compare, verdict_grid
 from hexlib.storage import load_json, module_fingerprint
 
 REPO = Path(__file__).resolve().parents[1]
@@ -87,10 +87,6 @@ def test_the_ablation_table_and_findings_are_notebook_08s():
             v = summary["variants"][name]["claims"][cells[0]]
             assert cell.startswith(wcd.MARKS[v["verdict"]]) and v["primary"] in cell, (cells[0], name)
     assert _block(DOCS["reproduction.md"], "findings") == summary["findings"]
-
-
-#: What docs/reproduction.md says while data/recompute/ holds no second realisation of this code.
-NO_RECOMPUTE = "No second realisation of this code is committed yet (`data/recompute/` is empty)."
 
 
 def test_the_recompute_comparison_is_the_committed_one():

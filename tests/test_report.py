@@ -71,3 +71,26 @@ def test_a_recompute_is_judged_by_its_decided_verdicts_and_intervals(tmp_path, c
     with pytest.raises(SystemExit) as stop:
         main([str(tmp_path / "missing.json")])
     assert stop.value.code == 2
+
+
+def test_fill_docs_rewrites_each_generated_block_from_the_claims_and_refuses_a_missing_marker(tmp_path):
+    from hexlib.report import NO_DECISIVE, NO_RECOMPUTE, fill_docs
+
+    save_json(tmp_path / "data" / "results" / "authors" / "01_bo_walk" / "summary.json",
+              {"budget": "paper", "trial_s": 20.0, "claims": [_claim(1, "fails", 0.8, 0.7, 0.9)]})
+    from hexlib.report import write_claims
+
+    write_claims(tmp_path / "data", "paper")
+    (tmp_path / "docs").mkdir()
+    blocks = lambda *names: "".join(f"<!-- {n}:begin -->\nstale\n<!-- {n}:end -->\n" for n in names)
+    (tmp_path / "README.md").write_text("# r\n" + blocks("grid"))
+    (tmp_path / "docs" / "reproduction.md").write_text(blocks("claims", "decisive", "compare"))
+    assert sorted(fill_docs(tmp_path)) == ["README.md: grid", "docs/reproduction.md: claims",
+                                          "docs/reproduction.md: compare", "docs/reproduction.md: decisive"]
+    text = (tmp_path / "docs" / "reproduction.md").read_text()
+    assert "stale" not in text and NO_DECISIVE in text and NO_RECOMPUTE in text
+    assert "❌ fails 0.80 [0.70, 0.90]" in (tmp_path / "README.md").read_text()
+    assert fill_docs(tmp_path) == []  # a second pass changes nothing
+    (tmp_path / "README.md").write_text("# r, no grid\n")
+    with pytest.raises(ValueError, match="README.md must hold one '<!-- grid:begin -->'"):
+        fill_docs(tmp_path)

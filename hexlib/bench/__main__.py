@@ -1,14 +1,16 @@
 import sys
 
-USAGE = "usage: python -m hexlib.bench {sim,bo} [options]"
+USAGE = "usage: python -m hexlib.bench {sim,bo,cluster} [options]"
 
 
 def main(argv: list[str]) -> int:
-    if not argv or argv[0] not in ("sim", "bo"):
+    if not argv or argv[0] not in ("sim", "bo", "cluster"):
         print(USAGE, file=sys.stderr)
         return 2
     if argv[0] == "sim":
         from hexlib.bench.sim import main as run
+    elif argv[0] == "cluster":
+        from hexlib.bench.cluster import main as run
     else:
         from hexlib.bench.bo import main as run
     return run(argv[1:])
