@@ -194,9 +194,13 @@ def compare(claims: dict, other: dict) -> tuple[str, int]:
 
 
 def _inside(a: dict, b: dict) -> str:
-    """Whether ``a``'s statistic lies inside ``b``'s interval: "yes", "no" or "–" (no number or interval)."""
-    stat, (lo, hi) = a.get("statistic"), (b.get("interval") or [None, None])
-    if stat is None or lo is None or hi is None or a.get("statistic_name") != b.get("statistic_name"):
+    """Whether ``a``'s statistic lies inside ``b``'s interval for the same statistic — ``b``'s deciding one, or
+    else the test of ``b`` with that name (a claim of several tests may be decided by another test in each
+    realisation): "yes", "no" or "–" (no number, no interval, or no such test in ``b``)."""
+    stat, name = a.get("statistic"), a.get("statistic_name")
+    same = b if b.get("statistic_name") == name else next((t for t in b.get("criteria") or [] if t.get("name") == name), {})
+    lo, hi = same.get("interval") or [None, None]
+    if stat is None or lo is None or hi is None:
         return "–"
     return "yes" if lo <= stat <= hi else "no"
 

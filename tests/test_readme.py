@@ -98,6 +98,19 @@ def test_the_recompute_comparison_is_the_committed_one():
     assert _block(DOCS["reproduction.md"], "compare") == f"```\n{text}\n```"
 
 
+def test_the_verdicts_the_recompute_moves_are_the_ones_named():
+    path = REPO / "data" / "recompute" / "claims.json"
+    if not path.exists():
+        return
+    other = {c["number"]: c["profiles"] for c in load_json(path)["claims"]}
+    moved = [f"`{p}` claim {c['number']}" for c in CLAIMS["claims"] for p in PROFILES
+             if (c["profiles"][p]["verdict"] == "undecided") != (other[c["number"]][p]["verdict"] == "undecided")]
+    named = re.search(r"<!-- moved -->(.*?)<!-- /moved -->", DOCS["reproduction.md"], re.S).group(1)
+    assert sorted(moved) == sorted(re.split(r"\s+and\s+|,\s*", named.strip())), (moved, named)
+    words = ["no", "one", "two", "three", "four", "five", "six", "seven", "eight"]
+    assert f"moves {words[len(moved)]} between decided and undecided" in README
+
+
 def test_every_figure_and_video_the_readme_shows_is_committed():
     paths = re.findall(r"\]\(((?:data|build)/[^)\s]+)\)", README) + re.findall(r'src="((?:data|build)/[^"]+)"', README)
     assert paths

@@ -73,6 +73,21 @@ def test_a_recompute_is_judged_by_its_decided_verdicts_and_intervals(tmp_path, c
     assert stop.value.code == 2
 
 
+def test_a_claim_decided_by_another_test_in_the_recompute_is_judged_on_the_same_test():
+    mine = _claim(3, "holds", 0.53, 0.52, 0.72)
+    mine.update(statistic_name="crossover", criteria=[{"name": "crossover", "statistic": 0.53, "interval": [0.52, 0.72]},
+                                                      {"name": "share", "statistic": 0.92, "interval": [0.78, 0.99]}])
+    theirs = _claim(3, "holds", 0.84, 0.73, 0.97)
+    theirs.update(statistic_name="share", criteria=[{"name": "crossover", "statistic": 0.64, "interval": [0.60, 0.70]},
+                                                    {"name": "share", "statistic": 0.84, "interval": [0.73, 0.97]}])
+    text, _ = compare(_doc(mine), _doc(theirs))
+    # 0.53 (crossover) is outside their crossover's [0.60, 0.70]; their 0.84 (share) is inside my share's [0.78, 0.99]
+    assert next(line for line in text.splitlines() if line.startswith("1 ")).rstrip().endswith("no / yes")
+    theirs["criteria"] = []
+    text, _ = compare(_doc(mine), _doc(theirs))
+    assert next(line for line in text.splitlines() if line.startswith("1 ")).rstrip().endswith("– / yes")
+
+
 def test_fill_docs_rewrites_each_generated_block_from_the_claims_and_refuses_a_missing_marker(tmp_path):
     from hexlib.report import NO_DECISIVE, NO_RECOMPUTE, fill_docs
 
