@@ -279,15 +279,15 @@ def _change_label(field: str, value) -> str:
     return field.replace("_", "-")
 
 
-#: The authors' experiment (module docstring): 20 Hz hold, encode(), R as multipliers, V-REP's joint law.
+#: The authors' experiment (module docstring): 20 Hz hold, encode(), R as multipliers, V-REP's joint law, and
+#: the trial lengths of their code (:data:`AUTHORS_TRIALS`: 20 s for 01–03, 5 s for 04–07).
 AUTHORS = Profile(name="authors", cpg_dt_s=0.05, hold=True, coupling=20.0 * 0.04, amplitude_from_rest=False,
                   transient_updates=1000, mapping="encode", amplitude="multiplier", joint_law=JointLaw(),
-                  trials=PAPER_TRIALS)
-#: The authors' control loop with their code's trial lengths (:data:`AUTHORS_TRIALS`) rather than the
-#: paper's stated 1 s. At the paper budget its curriculum costs about 3.5 hours on two cores (a 20 s trial
-#: took 1.1 s of a worker, 18 times a 1 s trial), so it runs in notebook 08 at the ablation budget
-#: (``authors-own-trials``), and the ``authors`` profile keeps the paper's 1 s.
-AUTHORS_OWN_TRIALS = AUTHORS.replace(name="authors-own-trials", trials=AUTHORS_TRIALS)
+                  trials=AUTHORS_TRIALS)
+#: The authors' control loop at the paper's stated 1 s trials (:data:`PAPER_TRIALS`), as the ``robot``
+#: profile walks: notebook 08 measures each part of the loop at 1 s, and the trial lengths as a part of
+#: their own (``authors-1s`` against ``authors``).
+AUTHORS_1S = AUTHORS.replace(name="authors-1s", trials=PAPER_TRIALS)
 #: The physical robot: 100 Hz CPG sampled at the physics rate, R as amplitudes, saturated mapping, ms servos,
 #: and the paper's 1 s trials (nothing about the physical robot asks for another length).
 ROBOT = Profile(name="robot", cpg_dt_s=0.01, hold=False, coupling=20.0, amplitude_from_rest=True,

@@ -1,8 +1,9 @@
 """Experiment 1 (notebook 01): BO learns to walk straight, for each of the four gaits.
 
 For each gait, Bayesian optimisation of θ = [ω, X, R_l, R_r] within the paper's bounds maximises
-forward speed over one trial (the profile's ``walk_s``: 1 s, the paper's text; the authors'
-``normal.py`` ran 20 s, which notebook 08's ``authors-own-trials`` variant measures). As in the original
+forward speed over one trial (the profile's ``walk_s``: 20 s under ``authors``, as the authors'
+``normal.py`` ran; 1 s under ``robot``, the paper's text; notebook 08's ``authors-1s`` measures the
+difference). As in the original
 code, sideways drift is penalised lightly:
 
     objective = speed_m_s − 0.1 · |Δy| / duration       (m/s; BO minimises its negative)

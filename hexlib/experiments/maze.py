@@ -38,6 +38,7 @@ import numpy as np
 from hexlib import progress, render, timing
 from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import curving_cbo, primitive_model
+from hexlib.experiments.primitive_model import digest
 from hexlib.experiments.claims import Claim, binomial_interval, binomial_criterion, count
 from hexlib.experiments.common import write_summary
 from hexlib.experiments.paths import portable, resolve, results_dir
@@ -134,7 +135,7 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     mujoco.mj_forward(model, data)
-    walls = {g for g in range(model.ngeom) if model.geom(g).name.startswith("wall")}
+    is_wall = np.array([model.geom(g).name.startswith("wall") for g in range(model.ngeom)], dtype=bool)
     dt = model.opt.timestep
     n_blend = int(round(BLEND_S / dt))
     pose = _pose(data)
@@ -155,7 +156,7 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
         for u in seq:
             data.ctrl[:] = u
             mujoco.mj_step(model, data)
-            contact |= any(data.contact[i].geom1 in walls or data.contact[i].geom2 in walls for i in range(data.ncon))
+            contact = contact or bool(is_wall[data.contact.geom].any())  # data.contact.geom: (ncon, 2) pairs
             if step % 10 == 0:
                 path.append(data.qpos[:2].copy())
             if renderer and step % every == 0:
@@ -196,15 +197,6 @@ def library(model, n: int, seed: int) -> Library:
     mean, std = model.predict(theta, return_std=True)
     keep = (np.hypot(mean[:, 0], mean[:, 1]) >= MIN_STEP_M) & (np.hypot(std[:, 0], std[:, 1]) <= MAX_STD_M)
     return Library(theta[keep], mean[keep], std[keep])
-
-
-def digest(*arrays: np.ndarray) -> str:
-    """16 hex digits of a SHA-256 over arrays' shapes and bytes: what a task's library was built from."""
-    h = hashlib.sha256()
-    for a in arrays:
-        a = np.ascontiguousarray(a, dtype=float)
-        h.update(str(a.shape).encode() + a.tobytes())
-    return h.hexdigest()[:16]
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,8 @@
 """Experiment 2 (notebook 02): ParEGO speed–energy fronts of the four gaits.
 
 For each gait, ParEGO searches θ = [ω, X, R_l, R_r] for fast walking (speed − 0.1|Δy|/T, as notebook 01)
-at low motor energy (∫Σ|τ·q̇| dt over the trial: the profile's ``fronts_s``, 1 s; 20 s in the authors'
-code and notebook 08's ``authors-own-trials``). The paper ran one 50-iteration search per gait
+at low motor energy (∫Σ|τ·q̇| dt over the trial: the profile's ``fronts_s``, 20 s under ``authors`` as
+the authors' ``discovery.py``, 1 s under ``robot``). The paper ran one 50-iteration search per gait
 (Fig. 3); we repeat it to show the spread, and pool each gait's repetitions for its front.
 
 Which gait is preferable at which speed: for a speed v, the gait whose evaluations reach v with the

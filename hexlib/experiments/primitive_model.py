@@ -12,6 +12,8 @@ so both use exactly the same trials (Fig. 7, claim 7).
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import time
 from dataclasses import dataclass
 
@@ -47,8 +49,18 @@ def _clean(samples: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
     return samples["X"][ok], samples["C"][ok], samples["distance_m"][ok], Y[ok]
 
 
-def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
-    X, Y = np.array(config["X"]), np.array(config["Y"])
+def digest(*arrays: np.ndarray) -> str:
+    """16 hex digits of a SHA-256 over arrays' shapes and bytes: what a task's data were (its config carries
+    this, not the data, so a result file's metadata stays small)."""
+    h = hashlib.sha256()
+    for a in arrays:
+        a = np.ascontiguousarray(a, dtype=float)
+        h.update(str(a.shape).encode() + a.tobytes())
+    return h.hexdigest()[:16]
+
+
+def _cv_task(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
+    X, Y = data["X"], data["Y"]
     folds = np.random.default_rng(seed).permutation(len(X)) % N_FOLDS
     mean, std = np.empty_like(Y), np.empty_like(Y)
     for k in range(N_FOLDS):
@@ -59,8 +71,8 @@ def _cv_task(config: dict, seed: int, checkpoint=None) -> dict:
     return {"observed": Y, "mean": mean, "std": std}
 
 
-def _compare_task(config: dict, seed: int, checkpoint=None) -> dict:
-    X, C, d, Y = (np.array(config[k]) for k in ("X", "C", "distance", "Y"))
+def _compare_task(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
+    X, C, d, Y = (data[k] for k in ("X", "C", "distance", "Y"))
     targets = np.array(config["targets"])
     cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed, kernel=CBO_KERNEL,
                        periodic=curving_cbo.PERIODIC)
@@ -126,17 +138,21 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     grid = grid_targets(curving.radius_m)
     reps = curving.data["X"].shape[0]
     n_shooting, max_fit = b.n_shooting, b.model_fit_points
-    per_rep = {}
+    per_rep, data = {}, {}
     for r in range(reps):
         s = {k: v[r] for k, v in curving.data.items()}
         X, C, d, Y = _clean({"X": s["X"], "C": s["C"], "distance_m": s["distance_m"], "diverged": s["diverged"],
                               **{k: s[k] for k in OUTPUTS}})
-        per_rep[f"compare_rep{r:02d}"] = {"X": X.tolist(), "C": C.tolist(), "distance": d.tolist(), "Y": Y.tolist(),
-                                          "n_shooting": n_shooting, "max_fit_points": max_fit, "targets": grid.tolist(),
-                                          "context_bounds": curving.context_bounds_m.tolist(), "trial_s": curving.trial_s}
+        key = f"compare_rep{r:02d}"
+        data[key] = {"X": X, "C": C, "distance": d, "Y": Y}
+        per_rep[key] = {"data": digest(X, C, d, Y), "n_shooting": n_shooting, "max_fit_points": max_fit,
+                        "targets": grid.tolist(), "context_bounds": curving.context_bounds_m.tolist(),
+                        "trial_s": curving.trial_s}
     X, _, _, Y = _clean(curving.samples())
-    tasks = {"cv": {"X": X.tolist(), "Y": Y.tolist(), "max_fit_points": max_fit}, **per_rep}
-    out = run_tasks(NAME, tasks, _dispatch, b, seed, units=1, desc=NAME, n_jobs=n_jobs, root=root, profile=prof)
+    data["cv"] = {"X": X, "Y": Y}
+    tasks = {"cv": {"data": digest(X, Y), "max_fit_points": max_fit}, **per_rep}
+    out = run_tasks(NAME, tasks, functools.partial(_dispatch, data=data), b, seed, units=1, desc=NAME, n_jobs=n_jobs,
+                    root=root, profile=prof)
     keys = list(per_rep)
     trained = np.isclose(grid[:, None, :], curving.targets[None], rtol=0, atol=1e-9).all(axis=2).any(axis=1)
     result = PrimitivesResult(
@@ -149,8 +165,10 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     return result
 
 
-def _dispatch(config: dict, seed: int, checkpoint=None) -> dict:
-    return _compare_task(config, seed) if "C" in config else _cv_task(config, seed)
+def _dispatch(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
+    """A task of :func:`run`: its config names its data by digest; ``data`` holds them, by task key."""
+    mine = next(v for v in data.values() if digest(*v.values()) == config["data"])
+    return _compare_task(config, seed, data=mine) if "C" in mine else _cv_task(config, seed, data=mine)
 
 
 def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None,

@@ -4,7 +4,9 @@ The ``authors`` profile differs from the ``robot`` profile in four parts of the 
 20 Hz hold, V-REP's joint law, the authors' ``encode()`` mapping and R as command multipliers — and
 both differ from hexlib 0.1 in the contact that holds a robot on a slope. This ablation switches the
 parts on one at a time, from hexlib 0.1's robot to the authors' experiment, and reruns experiments
-01–04 under each variant at a stated budget (:data:`hexlib.budget.ABLATION` for the paper budget):
+01–04 under each variant at a stated budget (:data:`hexlib.budget.ABLATION` for the paper budget). Every
+variant walks the paper's 1 s trials, as ``robot`` does, except the last, which adds the authors' trial
+lengths; so each part is measured at one trial length, and the lengths as a part of their own:
 
 ==========================  ==================================================================
 variant                     what it is
@@ -14,10 +16,11 @@ variant                     what it is
 ``robot+hold``              + the 20 Hz CPG update with held commands
 ``robot+joint-law``         + V-REP's joint law (50 ms lag, 12.5 strokes/s)
 ``robot+encode``            + the authors' ``encode()`` quadrant mapping
-``authors``                 all of them, and R as multipliers (the ``authors`` profile)
-``authors-R-amplitudes``    ``authors`` with R as oscillator amplitudes instead of multipliers
-``authors-0.1-contact``     ``authors`` with hexlib 0.1's contact (no slope fix)
-``authors-own-trials``      ``authors`` with the trial lengths of the authors' code (20 s, 5 s) instead of 1 s
+``authors-1s``              all of them, and R as multipliers: the authors' loop at the paper's 1 s trials
+``authors-R-amplitudes``    ``authors-1s`` with R as oscillator amplitudes instead of multipliers
+``authors-0.1-contact``     ``authors-1s`` with hexlib 0.1's contact (no slope fix)
+``authors``                 ``authors-1s`` with the trial lengths of the authors' code (20 s, 5 s): the
+                            ``authors`` profile
 ==========================  ==================================================================
 
 R as multipliers is not switched on alone: with the robot's saturated mapping, which is symmetric
@@ -46,7 +49,7 @@ from hexlib.experiments.common import save_json_if_changed
 from hexlib.experiments.parego_fronts import crossover
 from hexlib.experiments.paths import output_root
 from hexlib.gaits import NAMED_GAITS
-from hexlib.profiles import AUTHORS, AUTHORS_OWN_TRIALS, LEGACY_CONTACT, ROBOT, JointLaw, Profile
+from hexlib.profiles import AUTHORS, AUTHORS_1S, LEGACY_CONTACT, ROBOT, JointLaw, Profile
 
 NAME = "08_what_the_claims_depend_on"
 #: The variants, in the order the parts are switched on (module docstring).
@@ -56,10 +59,10 @@ VARIANTS: dict[str, Profile] = {
     "robot+hold": ROBOT.replace(name="robot+hold", cpg_dt_s=AUTHORS.cpg_dt_s, hold=True),
     "robot+joint-law": ROBOT.replace(name="robot+joint-law", joint_law=JointLaw()),
     "robot+encode": ROBOT.replace(name="robot+encode", mapping="encode"),
+    "authors-1s": AUTHORS_1S,
+    "authors-R-amplitudes": AUTHORS_1S.replace(name="authors-R-amplitudes", amplitude="cpg"),
+    "authors-0.1-contact": AUTHORS_1S.replace(name="authors-0.1-contact", contact=LEGACY_CONTACT),
     "authors": AUTHORS,
-    "authors-R-amplitudes": AUTHORS.replace(name="authors-R-amplitudes", amplitude="cpg"),
-    "authors-0.1-contact": AUTHORS.replace(name="authors-0.1-contact", contact=LEGACY_CONTACT),
-    "authors-own-trials": AUTHORS_OWN_TRIALS,
 }
 #: The parts of the simulator, each as the pair of variants that differ in it alone: (without, with).
 PARTS = {
@@ -67,10 +70,10 @@ PARTS = {
     "the 20 Hz hold": ("robot", "robot+hold"),
     "V-REP's joint law": ("robot", "robot+joint-law"),
     "encode()": ("robot", "robot+encode"),
-    "R as multipliers": ("authors-R-amplitudes", "authors"),
-    "the slope fix, under the authors' loop": ("authors-0.1-contact", "authors"),
-    "the authors' trial lengths": ("authors", "authors-own-trials"),
-    "the whole authors' loop": ("robot", "authors"),
+    "R as multipliers": ("authors-R-amplitudes", "authors-1s"),
+    "the slope fix, under the authors' loop": ("authors-0.1-contact", "authors-1s"),
+    "the authors' trial lengths": ("authors-1s", "authors"),
+    "the whole authors' loop": ("robot", "authors-1s"),
 }
 #: The experiments each variant reruns (their results folders, for ``reproduce --fresh``).
 EXPERIMENTS = [robot_and_cpg.NAME, bo_walk.NAME, parego_fronts.NAME, free_gait.NAME, incline_cbo.NAME]

@@ -10,7 +10,7 @@ from hexlib.profiles import AUTHORS, ROBOT, PROFILES
 
 def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
     names = list(ex.VARIANTS)
-    assert names[0] == "robot-0.1" and names[-4] == "authors" and names[-1] == "authors-own-trials"
+    assert names[0] == "robot-0.1" and names[-4] == "authors-1s" and names[-1] == "authors"
     assert ex.VARIANTS["robot"] is ROBOT and ex.VARIANTS["authors"] is AUTHORS
     for name, prof in ex.VARIANTS.items():
         assert prof.name == name and (name in PROFILES or name not in ("robot", "authors"))
@@ -20,10 +20,16 @@ def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
         diff = {k for k, v in ex.VARIANTS[name].as_dict().items() if v != ROBOT.as_dict()[k] and k != "name"}
         assert diff == fields, name
     # ... and every part's pair of variants differs in that part alone
+    fields = {"the slope fix": {"contact"}, "the 20 Hz hold": {"cpg_dt_s", "hold"}, "V-REP's joint law": {"joint_law"},
+              "encode()": {"mapping"}, "R as multipliers": {"amplitude"},
+              "the slope fix, under the authors' loop": {"contact"}, "the authors' trial lengths": {"trials"}}
     for part, (a, b) in ex.PARTS.items():
-        assert a in ex.VARIANTS and b in ex.VARIANTS, part
-    diff = {k for k, v in ex.VARIANTS["authors-own-trials"].as_dict().items() if v != AUTHORS.as_dict()[k] and k != "name"}
-    assert diff == {"trials"} and ex.VARIANTS["authors-own-trials"].trials.walk_s == 20.0 and AUTHORS.trials.walk_s == 1.0
+        da, db = ex.VARIANTS[a].as_dict(), ex.VARIANTS[b].as_dict()
+        diff = {k for k in da if da[k] != db[k] and k != "name"}
+        assert diff == fields[part] if part in fields else len(diff) > 1, (part, diff)
+    # every variant but the authors' own walks the paper's 1 s trials
+    assert all(v.trials.walk_s == 1.0 for n, v in ex.VARIANTS.items() if n != "authors")
+    assert AUTHORS.trials.walk_s == 20.0 and AUTHORS.trials.curve_s == 5.0
 
 
 @pytest.mark.parametrize("gait", NAMED_GAITS)
