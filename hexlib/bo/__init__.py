@@ -11,7 +11,8 @@ own for any small, expensive black box::
     opt.best, opt.recommend(), opt.trace  # best seen, argmin of the GP mean, every evaluation
 
 Under strong observation noise pass ``acquisition="nei"`` (noisy EI) and
-use ``recommend()`` rather than ``best``.
+use ``recommend()`` rather than ``best`` (which then warns,
+:class:`NoisyBestWarning`).
 
 Modules: :mod:`~hexlib.bo.gp` (GP surrogate), :mod:`~hexlib.bo.acquisition`
 (log EI, noisy EI, UCB), :mod:`~hexlib.bo.optimize` (Sobol sweep + L-BFGS-B),
@@ -23,7 +24,7 @@ Modules: :mod:`~hexlib.bo.gp` (GP surrogate), :mod:`~hexlib.bo.acquisition`
 
 from .contextual import ContextualBO
 from .gp import GPSurrogate, NumericalWarning
-from .optimizer import BayesOpt, Trace
+from .optimizer import BayesOpt, NoisyBestWarning, Trace
 from .parego import ParEGO
 from .pareto import hypervolume, pareto_front
 
@@ -31,6 +32,7 @@ __all__ = [
     "BayesOpt",
     "ContextualBO",
     "GPSurrogate",
+    "NoisyBestWarning",
     "NumericalWarning",
     "ParEGO",
     "Trace",

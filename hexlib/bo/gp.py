@@ -8,7 +8,7 @@ standardised outputs. Its model is
 with a constant mean m profiled out (its generalised-least-squares value,
 ordinary kriging) and the hyperparameters fitted by maximum a posteriori
 under the log-normal priors of :class:`HyperPrior` (length scales scaled
-with the dimension as in Hvarfner et al. 2024, noise ``LogNormal(-4, 1)``,
+with the dimension as in Hvarfner et al. 2024, noise ``LogNormal(-8, 2)``,
 signal variance ``LogNormal(0, 0.75)`` around the unit variance of the
 standardised outputs). :class:`MarginalLikelihood` evaluates that objective
 and its gradient fast; the fitted kernel is then handed to
@@ -58,6 +58,13 @@ _SQRT5 = np.sqrt(5.0)
 #: Diagonal jitter levels tried in turn when the kernel matrix is not
 #: numerically positive definite (in units of the standardised variance).
 JITTERS = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
+#: The noise prior and bounds for an objective known to be noisy (``BayesOpt(acquisition="nei")``) or
+#: rough (ParEGO's scalarisation, a max over objectives, with kinks): Hvarfner et al.'s LogNormal(-4, 1),
+#: floor 1e-6. On the benchmark's noisy problems and on ZDT1 the noise-free default (LogNormal(-8, 2),
+#: floor 1e-8) lost: noisy EI's recommendation 0.4474 against 0.4192 on Branin+noise 0.5 and -3.198
+#: against -3.268 on Hartmann-6+noise 0.1 (30 seeds), ParEGO's hypervolume on ZDT1 0.656 against 0.803 (10 seeds).
+NOISY_PRIOR = (-4.0, 1.0)
+NOISY_BOUNDS = (1e-6, 1.0)
 
 
 class NumericalWarning(RuntimeWarning):
@@ -107,7 +114,17 @@ class HyperPrior:
     Optimization Performs Great in High Dimensions": length scales
     ``LogNormal(sqrt(2) + log(d) / 2, sqrt(3))``, which grows with the
     dimension so that the prior function class does not get rougher as d
-    grows, and noise ``LogNormal(-4, 1)``. The signal variance (of
+    grows. The noise variance (of standardised outputs) gets
+    ``LogNormal(-8, 2)`` rather than their ``LogNormal(-4, 1)``: that one
+    peaks at a noise sd of 0.08 output sd and holds a noise-free
+    objective's fit off the floor, so expected improvement kept sampling
+    within 1e-3 (unit cube) of the incumbent to average that noise away:
+    11% of hexlib's model-based proposals on the benchmark's noise-free
+    problems (26% on Hartmann-6) were such near-repeats (issue 20).
+    ``LogNormal(-8, 2)`` peaks at a noise sd of 2.5e-3 output sd and puts
+    the noise of the benchmark's noisy problems (log variance ratios -9.2
+    to -1.8 over their boxes; Shekel-10+noise 0.5 is above the bound 1)
+    within 3.1 prior sd. The signal variance (of
     standardised outputs) gets ``LogNormal(0, signal_scale)``, or is held at 1
     when ``signal_scale`` is 0.
 
@@ -117,8 +134,8 @@ class HyperPrior:
         noise_loc, noise_scale: Log-location and log-scale of the noise prior.
     """
 
-    def __init__(self, d: int, signal_scale: float | None = 0.0, noise_loc: float = -4.0,
-                 noise_scale: float = 1.0) -> None:
+    def __init__(self, d: int, signal_scale: float | None = 0.0, noise_loc: float = -8.0,
+                 noise_scale: float = 2.0) -> None:
         self.d = int(d)
         self.ls_loc = np.sqrt(2.0) + 0.5 * np.log(d)
         self.ls_scale = np.sqrt(3.0)
@@ -378,7 +395,11 @@ class GPSurrogate:
             (False disables); all other fits only polish the warm start.
         length_scale_bounds: Bounds of each ARD length scale (unit cube).
         constant_bounds: Bounds of the signal variance (standardised units).
-        noise_bounds: Bounds of the learned WhiteKernel noise variance.
+        noise_bounds: Bounds of the learned WhiteKernel noise variance
+            (standardised units); the floor 1e-8 (a noise sd of 1e-4
+            output sd) lets a noise-free fit resolve differences of 1e-5
+            of the output's range, the refinement the benchmark's
+            deterministic problems reach.
         maxiter: Maximum L-BFGS-B iterations per optimiser start.
         neutral_until: Up to this many observations every fit also starts
             from the neutral hyperparameters (the prior mode; 0 disables).
@@ -388,6 +409,10 @@ class GPSurrogate:
             (``kernel_``); other fits polish that one.
         priors: Fit by maximum a posteriori under :class:`HyperPrior`
             (True) or by plain maximum likelihood (False).
+        noise_prior: Log-location and log-scale of the noise-variance prior
+            (see :class:`HyperPrior`). :data:`NOISY_PRIOR` with noise
+            bounds :data:`NOISY_BOUNDS` is the fit for an objective known to
+            be noisy or rough.
         signal_scale: Log-scale of the signal-variance prior; 0 holds the
             signal variance of the standardised outputs at 1.
         fit_mean: Profile a constant prior mean (True) or use the sample
@@ -417,12 +442,13 @@ class GPSurrogate:
         restart_doubling: bool = True,
         length_scale_bounds: tuple[float, float] = (2.5e-2, 1e2),
         constant_bounds: tuple[float, float] = (1e-3, 1e3),
-        noise_bounds: tuple[float, float] = (1e-6, 1.0),
+        noise_bounds: tuple[float, float] = (1e-8, 1.0),
         maxiter: int = 200,
         neutral_until: int = 100,
         kernel: str = "matern52",
         priors: bool = True,
         signal_scale: float | None = 0.75,
+        noise_prior: tuple[float, float] = (-8.0, 2.0),
         fit_mean: bool = True,
         periodic: tuple[int, ...] = (),
     ) -> None:
@@ -440,6 +466,7 @@ class GPSurrogate:
         self.kernel_ = "matern52" if kernel == "auto" else kernel
         self.priors = bool(priors)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
+        self.noise_prior = (float(noise_prior[0]), float(noise_prior[1]))
         self.fit_mean = bool(fit_mean)
         self.periodic = tuple(periodic)
         self.theta_: np.ndarray | None = None
@@ -451,7 +478,7 @@ class GPSurrogate:
     # ------------------------------------------------------------------ fit
     def prior(self, d: int) -> HyperPrior | None:
         """The :class:`HyperPrior` for d inputs, or None for maximum likelihood."""
-        return HyperPrior(d, self.signal_scale) if self.priors else None
+        return HyperPrior(d, self.signal_scale, *self.noise_prior) if self.priors else None
 
     def _fixed_signal(self) -> bool:
         return self.priors and self.signal_scale == 0.0

@@ -93,9 +93,9 @@ def maximize(
     exclude: np.ndarray | None = None,
     radius: float = 0.0,
     periodic: tuple[int, ...] = (),
-    metric: Callable | None = None,
+    novelty: Callable | None = None,
 ) -> tuple[np.ndarray, float]:
-    """Maximise ``fun`` over [0, 1]^d, away from the points in ``exclude``.
+    """Maximise ``fun`` over [0, 1]^d, away from the points in ``exclude`` (or where ``novelty`` allows).
 
     Args:
         fun: ``fun(U)`` -> values (m,) for U (m x d); ``fun(U, grad=True)``
@@ -108,13 +108,15 @@ def maximize(
         maxiter: L-BFGS-B iteration limit per start.
         exclude: Points (k x d) the result must keep away from (points
             already evaluated or pending).
-        radius: Minimum distance of the result from every excluded point;
-            candidates and polished points closer are discarded (if every
-            candidate is, the one farthest from them is returned).
+        radius: Minimum distance (:func:`unit_distance`) of the result from
+            every excluded point.
         periodic: Inputs periodic over [0, 1]: the polish may cross the
             seam, and results are wrapped back onto [0, 1).
-        metric: ``metric(A, B)`` -> distances (m x n) for the exclusion;
-            default :func:`unit_distance`.
+        novelty: ``novelty(U)`` -> scores (m,), below 1 where a point is too
+            close to what is known (instead of ``exclude`` and ``radius``,
+            whose score is the distance over the radius). Candidates and
+            polished points scoring below 1 are discarded; if every
+            candidate does, the most novel one is returned.
 
     Returns:
         ``(u, value)``: the best point found, shape (d,), and its value.
@@ -124,17 +126,18 @@ def maximize(
         cands = np.vstack([cands, wrap(extra, periodic)])
     vals = np.asarray(fun(cands), dtype=float)
     vals = np.where(np.isfinite(vals), vals, -np.inf)
-    if metric is None:
-        def metric(A, B):
-            return unit_distance(A, B, periodic)
-    too_close = _near(exclude, radius, metric)
-    if too_close is not None:
-        near = too_close(cands)
-        if np.all(near):
-            gap = np.min(metric(cands, np.atleast_2d(exclude)), axis=1)
-            i = int(np.argmax(gap))
+    if novelty is None and exclude is not None and radius > 0 and len(exclude):
+        E = np.atleast_2d(np.asarray(exclude, dtype=float))
+
+        def novelty(U: np.ndarray) -> np.ndarray:
+            return np.min(unit_distance(U, E, periodic), axis=1) / radius
+
+    if novelty is not None:
+        score = np.asarray(novelty(cands), dtype=float)
+        if not np.any(score >= 1.0):
+            i = int(np.argmax(score))
             return cands[i].copy(), float(vals[i])
-        vals = np.where(near, -np.inf, vals)
+        vals = np.where(score >= 1.0, vals, -np.inf)
     order = np.argsort(-vals, kind="stable")
     best_i = int(order[0])
     best_u, best_v = cands[best_i].copy(), float(vals[best_i])
@@ -157,21 +160,9 @@ def maximize(
     for u0 in starts:
         res = minimize(neg, u0, jac=True, method="L-BFGS-B", bounds=box, options={"maxiter": maxiter})
         u = wrap(res.x[None, :], periodic)[0]
-        if too_close is not None and too_close(u[None, :])[0]:
+        if novelty is not None and not novelty(u[None, :])[0] >= 1.0:
             continue
         v = float(np.asarray(fun(u[None, :]))[0])
         if np.isfinite(v) and v > best_v:
             best_u, best_v = u, v
     return best_u, best_v
-
-
-def _near(exclude: np.ndarray | None, radius: float, metric: Callable):
-    """``U (m x d) -> mask (m,)`` of points within ``radius`` of an excluded point, or None."""
-    if exclude is None or radius <= 0 or len(exclude) == 0:
-        return None
-    E = np.atleast_2d(np.asarray(exclude, dtype=float))
-
-    def near(U: np.ndarray) -> np.ndarray:
-        return np.min(metric(U, E), axis=1) < radius
-
-    return near

@@ -23,6 +23,7 @@ import inspect
 import json
 import os
 import time
+import warnings
 import zipfile
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -43,10 +44,10 @@ from ._utils import (
     to_unit,
 )
 from .acquisition import ACQUISITIONS, make_acquisition
-from .gp import GPSurrogate, Hyperparameters, check_periodic
+from .gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate, Hyperparameters, check_periodic
 from .optimize import local_candidates, maximize, sobol, unit_distance
 
-__all__ = ["BaseOptimizer", "BayesOpt", "Trace"]
+__all__ = ["BaseOptimizer", "BayesOpt", "NoisyBestWarning", "Trace"]
 
 _FORMAT = "hexlib.bo"
 _VERSION = 1
@@ -56,8 +57,36 @@ _VERSION = 1
 #: a noisy one a point this close is as good as a repeat.
 MIN_DISTANCE = 1e-4
 #: On top of that, a proposal keeps at least this distance, in units of the
-#: GP's fitted length scales, from every point evaluated or pending.
-NEAR_RADIUS = 0.0
+#: GP's fitted length scales (:meth:`~hexlib.bo.gp.GPSurrogate.distance`),
+#: from every point evaluated or pending: there the kernel's correlation with
+#: the known point is above 1 - 5/6 * 0.01^2 (Matern-5/2), so the point tells
+#: the model what it knows already (on a deterministic objective; under
+#: noise a point just outside the radius tells the same as one inside).
+#: Over 10 seeds of 8 noise-free problems (Hartmann-3 and -6, Branin,
+#: Shekel-10, Michalewicz-5, Wells-3, Cauchy-wells-4, Wells-5; with the
+#: noise prior of :class:`~hexlib.bo.gp.HyperPrior`, without
+#: :data:`NEAR_CAP`) radii 0.002, 0.005 and 0.01 left 12%, 2.7% and 1.1% of
+#: the model-based proposals within 1e-3 (unit cube) of an evaluated point;
+#: on the benchmark's full suite 0.01 with the cap leaves 0.4%.
+NEAR_RADIUS = 0.01
+#: ... but no farther than this Euclidean distance (unit cube): a point
+#: twice the issue's near-repeat measure (1e-3) from every known point is
+#: no near-repeat by it, and on a smooth objective (length scales above 0.2
+#: of the box) the radius alone would keep proposals 0.02 apart and stall
+#: the refinement (a 3-d bowl, length scales 2.3: regret 1.6e-5 to 3.8e-5
+#: after 40 evaluations, against 2e-8 to 6e-7 without the guard). With
+#: length scales of 0.1 or more, points within 1e-3 stay excluded.
+NEAR_CAP = 2e-3
+
+
+class NoisyBestWarning(UserWarning):
+    """:attr:`BayesOpt.best` read on an optimiser told that its objective is noisy.
+
+    Under noise the lowest observation is optimistic by about one noise
+    standard deviation (it is the luckiest draw), and the point behind it
+    is often not the best one: :meth:`BayesOpt.recommend` is the point to
+    report.
+    """
 
 
 @dataclass(frozen=True)
@@ -158,7 +187,7 @@ class BaseOptimizer:
     def _reset(self) -> None:
         self.rng_ = as_generator(self.seed)
         self.gp_ = GPSurrogate(n_restarts=self.gp_restarts, kernel=getattr(self, "kernel", "matern52"),
-                               periodic=self.periodic)
+                               periodic=self.periodic, **self._noise_model())
         self.design_ = sobol(self.n_initial, self.dim, self.rng_)
         self.n_design_asked_ = 0
         self.n_asks_ = 0
@@ -206,11 +235,23 @@ class BaseOptimizer:
 
     @property
     def best(self) -> tuple[np.ndarray, Any]:
-        """``(x, y)`` of the best successful evaluation (x of shape (d,)).
+        """``(x, y)`` of the best successful evaluation (x of shape (d,)): the lowest observed value.
+
+        On a noisy objective that is the luckiest draw, not the best point:
+        an optimiser told that its objective is noisy (``acquisition="nei"``)
+        warns with :class:`NoisyBestWarning` here; report
+        :meth:`~BayesOpt.recommend` instead.
 
         Raises:
             RuntimeError: If no evaluation has succeeded yet.
         """
+        if getattr(self, "acquisition", None) == "nei":
+            warnings.warn("acquisition='nei' says the objective is noisy: best is the lowest noisy observation, "
+                          "optimistic by about the noise; report recommend(), the argmin of the posterior mean",
+                          NoisyBestWarning, stacklevel=2)
+        return self._best_observed()
+
+    def _best_observed(self) -> tuple[np.ndarray, Any]:
         ok = np.flatnonzero(~self.failed_)
         if ok.size == 0:
             raise RuntimeError("no successful evaluation yet: tell() a finite value first")
@@ -342,6 +383,17 @@ class BaseOptimizer:
         self._shadow = (key, gp, rng, rng_state)
         return gp
 
+    def _noise_model(self) -> dict:
+        """GP noise prior and bounds: :data:`~hexlib.bo.gp.NOISY_PRIOR` when told the objective is noisy.
+
+        ``acquisition="nei"`` is the user's word that the objective is
+        noisy; otherwise the GP's default prior expects a deterministic one
+        (:class:`~hexlib.bo.gp.HyperPrior`).
+        """
+        if self.acquisition == "nei":
+            return {"noise_prior": NOISY_PRIOR, "noise_bounds": NOISY_BOUNDS}
+        return {}
+
     def _in_design(self) -> bool:
         return self.n_design_asked_ < self.n_initial and self.n_observations < self.n_initial
 
@@ -377,31 +429,34 @@ class BaseOptimizer:
 
         top = U_obs[np.argsort(rank, kind="stable")[:3]]
         extra = local_candidates(top, 32, self.rng_, periodic=self.periodic)
-        seen = np.vstack([full(U_obs) if len(U_obs) else np.empty((0, d + self._context_dim)),
-                          np.hstack([U_pend, C_pend])])
+        seen = np.vstack([full(U_obs), np.hstack([U_pend, C_pend])])
         u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra,
-                        exclude=seen, radius=1.0, periodic=self.periodic, metric=self._near_metric(full))
+                        periodic=self.periodic, novelty=self._novelty(full, seen))
         return u
 
-    def _near_metric(self, full: Callable) -> Callable:
-        """``metric(U, E)``: distances (m x n) from candidates U (m x d) to seen points E (n x (d + d_c)), < 1: a repeat.
+    def _novelty(self, full: Callable, seen: np.ndarray) -> Callable:
+        """``novelty(U)`` (m,) of candidates U (m x d): below 1 where a proposal would repeat what is known.
 
-        In units of the guard: the kernel distance (in fitted length scales,
-        the largest over the optimiser's GPs) over :data:`NEAR_RADIUS`, or
-        the unit-cube distance over :data:`MIN_DISTANCE`, whichever is
-        smaller.
+        The smaller of the unit-cube distance to the nearest point in
+        ``seen`` (evaluated or pending, in the GP's inputs) over
+        :data:`MIN_DISTANCE` and, with :data:`NEAR_RADIUS` > 0, the smallest
+        over the seen points of the larger of the kernel distance (in fitted
+        length scales, the largest over the optimiser's GPs) over
+        :data:`NEAR_RADIUS` and the unit-cube distance over :data:`NEAR_CAP`.
         """
         gps = self._metric_gps()
         periodic = self.periodic
 
-        def metric(U: np.ndarray, E: np.ndarray) -> np.ndarray:
+        def novelty(U: np.ndarray) -> np.ndarray:
             F = full(np.atleast_2d(U))
-            out = unit_distance(F, E, periodic) / MIN_DISTANCE
+            out = np.min(unit_distance(F, seen, periodic), axis=1) / MIN_DISTANCE
             if NEAR_RADIUS > 0:
-                out = np.minimum(out, np.max([gp.distance(F, E) for gp in gps], axis=0) / NEAR_RADIUS)
+                kernel = np.max([gp.distance(F, seen) for gp in gps], axis=0) / NEAR_RADIUS
+                unit = unit_distance(F, seen, periodic) / NEAR_CAP
+                out = np.minimum(out, np.min(np.maximum(kernel, unit), axis=1))
             return out
 
-        return metric
+        return novelty
 
     def _metric_gps(self) -> list[GPSurrogate]:
         """The fitted GPs whose length scales judge a near-repeat."""
@@ -649,7 +704,9 @@ class BayesOpt(BaseOptimizer):
     ones before it had been observed at the model's prediction), and
     ``tell_many`` takes them back; points asked and not told are believed
     the same way by every later ask. No proposal lies within
-    :data:`MIN_DISTANCE` (unit cube) of a point evaluated or pending.
+    :data:`MIN_DISTANCE` (unit cube) or :data:`NEAR_RADIUS` fitted length
+    scales of a point evaluated or pending: on a deterministic objective
+    such a point would cost a trial and tell the model nothing new.
 
     Example:
         >>> opt = BayesOpt([[-5, 10], [0, 15]], seed=0)
@@ -736,7 +793,9 @@ class BayesOpt(BaseOptimizer):
                 ``save`` a checkpoint); returning True stops the run there.
 
         Returns:
-            :attr:`best`, the ``(x, y)`` best observed.
+            :attr:`best`, the ``(x, y)`` best observed (under noise, as
+            there, report :meth:`recommend`; with ``acquisition="nei"`` this
+            warns with :class:`NoisyBestWarning`).
         """
         self._ask_tell_loop(f, n_iter, progress, callback)
         return self.best

@@ -66,7 +66,7 @@ from ._utils import (
     generator_state,
     single_threaded_blas,
 )
-from .gp import GPSurrogate
+from .gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate
 from .optimize import sobol
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
@@ -208,6 +208,10 @@ class ParEGO(BaseOptimizer):
         self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
         self._reset()
 
+    def _noise_model(self) -> dict:
+        """The noisy-objective GP prior (:data:`~hexlib.bo.gp.NOISY_PRIOR`): the scalarisation has kinks."""
+        return {"noise_prior": NOISY_PRIOR, "noise_bounds": NOISY_BOUNDS}
+
     def _reset(self) -> None:
         super()._reset()
         s = self.n_divisions or _default_divisions(self.n_objectives)
@@ -216,7 +220,8 @@ class ParEGO(BaseOptimizer):
         self.n_weights_ = 0
         # scrambling of the weight sequence (drawn only when used, so the lattice keeps its stream)
         self._weight_seed = int(self.rng_.integers(2**63 - 1)) if self.weights == "sobol" else 0
-        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts, periodic=self.periodic) for _ in range(self.n_objectives)]
+        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts, periodic=self.periodic, **self._noise_model())
+                     for _ in range(self.n_objectives)]
         self._gps_fit_n: int | None = None  # number of observations the objective GPs are fitted on
 
     # -------------------------------------------------------------- ask/tell
