@@ -18,7 +18,8 @@ missing from the record are run live (``--record`` writes them back).
 
 ``ablation`` measures which part of the model fixed the losses on Levy-4
 and Styblinski-Tang-6; ``batch`` and ``hexapod`` benchmark ``ask(n=q)``
-(:mod:`hexlib.bench.bo_batch`).
+(:mod:`hexlib.bench.bo_batch`); ``noise`` compares ``acquisition="ei"`` with
+``"nei"`` on eight noisy problems (:mod:`hexlib.bench.bo_noise`).
 
 Returns 1 if a requirement of the full suite fails.
 """
@@ -38,7 +39,7 @@ from tqdm.auto import tqdm
 from hexlib.bo import BayesOpt
 from hexlib.bo.testfunctions import Hartmann6
 
-from .bo_peers import N_INITIAL, BoTorchLoop
+from .bo_peers import N_INITIAL, NEAR_REPEAT, BoTorchLoop
 from .bo_suite import SUITES, PeerRecord, Problem, problem, run_job
 
 PEERS = ("botorch", "skopt", "random")
@@ -48,6 +49,7 @@ BENCH_HINT = "needs the `bench` extra: pip install 'hexlib[bench]'"
 KEEP_WINS = ("Ackley-5", "Rosenbrock-4", "Michalewicz-5", "ZDT1-3", "ZDT2-3")
 MAX_LOSSES = 7  # of 10 seeds, against BoTorch
 SPEED_RATIO = 0.5  # hexlib's s/iter at most this fraction of BoTorch's at n = 300, d = 6
+MAX_NEAR_REPEATS = 0.02  # share of hexlib's model-based proposals on the deterministic problems (issue 20)
 TIMING_N = (100, 300)
 TIMING_SEEDS = 3
 
@@ -257,7 +259,7 @@ def _hexlib_method(p: Problem) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m hexlib.bench bo", description=__doc__.split("\n")[0])
-    parser.add_argument("--suite", choices=("full", "quick", "ablation", "batch", "hexapod"), default="full")
+    parser.add_argument("--suite", choices=("full", "quick", "ablation", "batch", "hexapod", "noise"), default="full")
     parser.add_argument("--quick", action="store_true", help="same as --suite quick")
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds (default: the suite's)")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
@@ -276,6 +278,10 @@ def main(argv: list[str] | None = None) -> int:
         from . import bo_batch
 
         return bo_batch.main(suite, args.seeds, args.jobs)
+    if suite == "noise":
+        from . import bo_noise
+
+        return bo_noise.main(args.seeds, args.jobs)
     problems, n_seeds = SUITES[suite]
     if args.problems:
         problems = [problem(name.strip()) for name in args.problems.split(",")]
@@ -380,6 +386,9 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
                 if any(dist):
                     print(f"{'':<26}distance term: " + ", ".join(x for x in dist if x))
 
+    _near_table(problems, seeds, scores)
+    _side_table(problems, seeds, cols, runs)
+
     if secs:
         print()
         print("Seconds per iteration (ask + evaluation + tell) on Hartmann-6 (d = 6) with n observations known;"
@@ -396,6 +405,63 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
             print(row)
 
     return _requirements(problems, seeds, scores, secs, runs, suite)
+
+
+def _near(problems, seeds, scores) -> dict[str, tuple[int, int]]:
+    """hexlib's (near-repeats, model-based proposals) summed over seeds, per deterministic problem."""
+    out = {}
+    for p in problems:
+        if p.noise_sd:
+            continue
+        v = [r for s, r in scores.get((p.name, "hexlib"), {}).items() if s in seeds[p.name] and isinstance(r, list)]
+        if v:
+            out[p.name] = (sum(int(r[-2]) for r in v), sum(int(r[-1]) for r in v))
+    return out
+
+
+def _near_table(problems, seeds, scores) -> None:
+    near = _near(problems, seeds, scores)
+    if not near:
+        return
+    print()
+    print(f"Near-repeats: hexlib's model-based proposals within {NEAR_REPEAT:g} (unit cube) of a point evaluated "
+          f"before, summed over the seeds")
+    for name, (k, n) in near.items():
+        print(f"{name:<22}{k:>6} of {n:<6}{k / max(n, 1):>7.1%}")
+    k, n = (sum(v[i] for v in near.values()) for i in (0, 1))
+    print(f"{'all deterministic':<22}{k:>6} of {n:<6}{k / max(n, 1):>7.1%}")
+
+
+def _side_problems(problems) -> list:
+    """The noise-free single-objective problems whose side basins are known (their ``side_value``)."""
+    return [p for p in problems if p.kind == "single" and not p.noise_sd and np.isfinite(getattr(p.make(), "side_value",
+                                                                                                   np.nan))]
+
+
+def _side_counts(p, cols, runs) -> dict[str, tuple[int, int]]:
+    """method -> (seeds whose best is no better than the side basins' floor, seeds) on problem p."""
+    side = p.make().side_value
+    return {m: (sum(v >= side for v in runs(p.name, m).values()), len(runs(p.name, m))) for m in cols
+            if runs(p.name, m)}
+
+
+def _side_table(problems, seeds, cols, runs) -> None:
+    rows = _side_problems(problems)
+    if not rows:
+        return
+    print()
+    print("Side basins: seeds whose best value is no better than the second-deepest local minimum "
+          "(the run has not reached the global basin's floor below the side basins)")
+    print(f"{'problem':<22}" + "".join(f"{TITLES[m]:>12}" for m in cols))
+    total: dict[str, list[int]] = {}
+    for p in rows:
+        counts = _side_counts(p, cols, runs)
+        print(f"{p.name:<22}" + "".join(f"{f'{counts[m][0]}/{counts[m][1]}' if m in counts else '-':>12}" for m in cols))
+        for m, (k, n) in counts.items():
+            total.setdefault(m, [0, 0])
+            total[m][0] += k
+            total[m][1] += n
+    print(f"{'all':<22}" + "".join(f"{f'{total[m][0]}/{total[m][1]}' if m in total else '-':>12}" for m in cols))
 
 
 def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
@@ -461,6 +527,22 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
                     else f" (seeds {first[0]}-{first[-1]} alone: runs missing)")
         line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
              f"{_fmt(bm)} over {len(h)} seeds{also}", bool(hm <= bm))
+    near = _near(problems, seeds, scores)
+    if near:
+        k, m = (sum(v[i] for v in near.values()) for i in (0, 1))
+        line(f"near-repeats: {k} of {m} model-based proposals ({k / max(m, 1):.1%}) within {NEAR_REPEAT:g} of an "
+             f"evaluated point, at most {MAX_NEAR_REPEATS:.0%}", k <= MAX_NEAR_REPEATS * m)
+    rows = [p for p in _side_problems(problems) if runs(p.name, "hexlib") and runs(p.name, "botorch")]
+    if rows:
+        h_side = b_side = n_side = 0
+        for p in rows:
+            common = set(runs(p.name, "hexlib")) & set(runs(p.name, "botorch"))
+            side = p.make().side_value
+            h_side += sum(runs(p.name, "hexlib")[s] >= side for s in common)
+            b_side += sum(runs(p.name, "botorch")[s] >= side for s in common)
+            n_side += len(common)
+        line(f"side basins over {len(rows)} multimodal problems: hexlib {h_side} of {n_side} runs < BoTorch {b_side}",
+             h_side < b_side)
     n = TIMING_N[-1]
     h, b = secs.get((n, "hexlib")), secs.get((n, "botorch"))
     if h and b:

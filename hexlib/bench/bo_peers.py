@@ -30,12 +30,15 @@ import warnings
 
 import numpy as np
 
-from hexlib.bo import BayesOpt, ContextualBO, ParEGO, hypervolume, pareto_front
+from hexlib.bo import BayesOpt, ContextualBO, NoisyBestWarning, ParEGO, hypervolume, pareto_front
 
-__all__ = ["N_INITIAL", "MO_REF", "RUNNERS"]
+__all__ = ["MO_REF", "NEAR_REPEAT", "N_INITIAL", "RUNNERS", "near_repeats"]
 
 N_INITIAL = 10
 MO_REF = np.array([1.1, 1.1])
+#: A model-based proposal within this Euclidean distance (unit cube) of a point evaluated before it
+#: is counted as a near-repeat (the measure of issue 20).
+NEAR_REPEAT = 1e-3
 #: BoTorch's acquisition optimiser settings (as in the issue that set up this benchmark).
 BOTORCH_RESTARTS, BOTORCH_RAW = 10, 512
 
@@ -54,17 +57,32 @@ def _mo_score(f, Y: np.ndarray, X: np.ndarray) -> tuple[float, float]:
     return -hypervolume(Y, MO_REF), dist
 
 
+def near_repeats(U: np.ndarray, n_initial: int = N_INITIAL) -> tuple[int, int]:
+    """(near-repeats, model-based proposals) of a run whose evaluated points are U (n x d, unit cube).
+
+    A proposal after the initial design is a near-repeat when it lies within
+    :data:`NEAR_REPEAT` of a point evaluated before it.
+    """
+    U = np.asarray(U, dtype=float)
+    near = sum(bool(np.min(np.linalg.norm(U[:i] - U[i], axis=1)) < NEAR_REPEAT) for i in range(n_initial, len(U)))
+    return int(near), max(len(U) - n_initial, 0)
+
+
 # ------------------------------------------------------------------ hexlib
+# hexlib's runners return [score..., near-repeats, model-based proposals]: the bench reports the share.
 def hexlib_single(f, n, seed, noisy=False, **kw):
     opt = BayesOpt(f.bounds, seed=seed, n_initial=N_INITIAL, **kw)
-    opt.minimize(lambda x: float(f(x)), n)
-    return float(_true(f)(opt.recommend())) if noisy else float(opt.best[1])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NoisyBestWarning)  # under noise the score is at recommend()
+        opt.minimize(lambda x: float(f(x)), n)
+    score = float(_true(f)(opt.recommend())) if noisy else float(opt.best[1])
+    return [score, *near_repeats(opt._inputs())]
 
 
 def hexlib_mo(f, n, seed, **kw):
     mo = ParEGO(f.bounds, n_objectives=2, seed=seed, n_initial=N_INITIAL, **kw)
     mo.minimize(f, n)
-    return _mo_score(f, mo.Y_, mo.X_)
+    return [*_mo_score(f, mo.Y_, mo.X_), *near_repeats(mo._inputs())]
 
 
 def hexlib_contextual(f, n, seed, contexts, test_contexts, optimum, **kw):
@@ -72,7 +90,8 @@ def hexlib_contextual(f, n, seed, contexts, test_contexts, optimum, **kw):
     for c in contexts[:n]:
         x = cbo.ask(context=c)
         cbo.tell(x, c, float(f(x, c)))
-    return float(np.mean([f(cbo.recommend(c), c) - optimum(c) for c in test_contexts]))
+    regret = float(np.mean([f(cbo.recommend(c), c) - optimum(c) for c in test_contexts]))
+    return [regret, *near_repeats(cbo._inputs())]
 
 
 # ------------------------------------------------------------------ random

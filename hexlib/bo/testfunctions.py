@@ -43,10 +43,11 @@ class Branin:
 
 
 class Hartmann6:
-    """Hartmann 6-D on [0, 1]^6; global minimum f* = -3.32237."""
+    """Hartmann 6-D on [0, 1]^6; global minimum f* = -3.32237, a side basin's floor at -3.20316."""
 
     bounds = np.array([[0.0, 1.0]] * 6)
     optimum_value = -3.32236801141551
+    side_value = -3.2031619183962157  # the second-deepest local minimum, near (0.405, 0.882, 0.846, 0.574, 0.139, 0.038)
     optimizer = np.array([0.20168952, 0.15001069, 0.47687398, 0.27533243, 0.31165162, 0.65730054])
     _alpha = np.array([1.0, 1.2, 3.0, 3.2])
     _A = np.array([
@@ -178,7 +179,10 @@ class Noisy:
 
 
 class Shekel:
-    """Shekel-m (m = 5, 7 or 10) on [0, 10]^4; f* = -10.5364 near (4, 4, 4, 4) for m = 10."""
+    """Shekel-m (m = 5, 7 or 10) on [0, 10]^4; f* = -10.5364 near (4, 4, 4, 4) for m = 10.
+
+    For m = 10, ``side_value`` is the second-deepest local minimum, -5.17565 near (8, 8, 8, 8).
+    """
 
     bounds = np.array([[0.0, 10.0]] * 4)
     _beta = 0.1 * np.array([1, 2, 2, 4, 4, 6, 3, 7, 5, 5], dtype=float)
@@ -195,6 +199,7 @@ class Shekel:
             raise ValueError(f"m must be 5, 7 or 10; got {m!r}")
         self.m = m
         self.optimum_value = self._optimum_values[m]
+        self.side_value = -5.175646763018194 if m == 10 else float("nan")
         self.optimizer = np.array([4.00074686, 3.99950947, 4.00074686, 3.99950947])  # m = 10
 
     def __call__(self, x):

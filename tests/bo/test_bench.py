@@ -13,8 +13,12 @@ def test_bench_runs_and_reports_missing_peers(monkeypatch, capsys):
     assert "skopt: skipped, needs the `bench` extra" in out
     for title in ("Single objective, noise-free", "Multi-objective", "Contextual", "Seconds per iteration"):
         assert title in out
-    rows = {ln.split()[0]: ln for ln in out.splitlines() if ln.startswith(("Levy-4", "ZDT1-3", "MovingOptimum"))}
+    rows = {}
+    for ln in out.splitlines():  # the first row of each problem: its score table's (the near-repeat table follows)
+        if ln.startswith(("Levy-4", "ZDT1-3", "MovingOptimum")):
+            rows.setdefault(ln.split()[0], ln)
     assert set(rows) == {"Levy-4", "ZDT1-3", "MovingOptimum"}
+    assert "Near-repeats: hexlib's model-based proposals" in out and "all deterministic" in out
     assert "1-0" in rows["Levy-4"]  # hexlib beats random search on Levy-4 with seed 0
     assert "within the IQR of the better peer: MISSING" in out  # no peer ran: said, not hidden
 
