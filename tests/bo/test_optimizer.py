@@ -400,16 +400,12 @@ def _bowl_run(seed: int, n: int = 40):
 
 def test_no_near_repeats_on_a_deterministic_bowl():
     """On a noise-free bowl, no model-based proposal lies within 1e-3 (unit cube) of a point
-    evaluated before it (the issue's measure of a wasted evaluation), over 3 seeds; and each
-    keeps at least NEAR_RADIUS length scales from the points before it under the final fit."""
-    from hexlib.bo.optimizer import NEAR_RADIUS
-
+    evaluated before it (the issue's measure of a wasted evaluation), over 3 seeds."""
     for seed in range(3):
         opt, _ = _bowl_run(seed)
         U = opt.X_
         gaps = [np.min(np.linalg.norm(U[:i] - U[i], axis=1)) for i in range(10, len(U))]
         assert min(gaps) >= 1e-3, (seed, min(gaps))
-        assert NEAR_RADIUS > 0
 
 
 def test_the_near_repeat_guard_keeps_the_refinement():
