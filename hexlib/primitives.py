@@ -22,7 +22,7 @@ import warnings
 import numpy as np
 from scipy.stats import qmc
 
-from hexlib.bo.gp import GPSurrogate
+from hexlib.bo.gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate
 from hexlib.gaits import PARAM_BOUNDS
 
 OUTPUTS = ("dx_m", "dy_m", "heading_change_rad")
@@ -99,7 +99,10 @@ class LocomotionPrimitives:
         subset = np.sort(rng.choice(len(X), self.max_fit_points, replace=False)) if len(X) > self.max_fit_points else None
         self.gps_ = []
         for k in range(len(OUTPUTS)):
-            gp = GPSurrogate(n_restarts=self.n_restarts, periodic=tuple(self.periodic))
+            # a trial is deterministic, but neighbouring θ scatter (the landscape is rough): the model's std
+            # carries that scatter as noise, so it keeps the noisy prior, not the noise-free default
+            gp = GPSurrogate(n_restarts=self.n_restarts, periodic=tuple(self.periodic), noise_prior=NOISY_PRIOR,
+                             noise_bounds=NOISY_BOUNDS)
             if subset is None:
                 gp.fit(U, Y[:, k], rng)
             else:

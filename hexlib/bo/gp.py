@@ -466,6 +466,11 @@ class GPSurrogate:
         self.kernel_ = "matern52" if kernel == "auto" else kernel
         self.priors = bool(priors)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
+        if len(noise_prior) != 2 or not np.isfinite(noise_prior[0]) or not (np.isfinite(noise_prior[1])
+                                                                            and noise_prior[1] > 0):
+            raise ValueError(f"noise_prior must be (log-location, log-scale > 0), both finite; got {noise_prior!r}")
+        if len(noise_bounds) != 2 or not 0 < noise_bounds[0] < noise_bounds[1] < np.inf:
+            raise ValueError(f"noise_bounds must be (low, high) with 0 < low < high; got {noise_bounds!r}")
         self.noise_prior = (float(noise_prior[0]), float(noise_prior[1]))
         self.fit_mean = bool(fit_mean)
         self.periodic = tuple(periodic)

@@ -429,7 +429,8 @@ class BaseOptimizer:
 
         top = U_obs[np.argsort(rank, kind="stable")[:3]]
         extra = local_candidates(top, 32, self.rng_, periodic=self.periodic)
-        seen = np.vstack([full(U_obs), np.hstack([U_pend, C_pend])])
+        # every point known, at its own context: a θ tried at one context is news at another
+        seen = np.vstack([self._inputs(), np.hstack([U_pend, C_pend])])
         u, _ = maximize(fun, d, self.rng_, n_candidates=self.n_candidates, n_polish=self.n_polish, extra=extra,
                         periodic=self.periodic, novelty=self._novelty(full, seen))
         return u
@@ -586,6 +587,8 @@ class BaseOptimizer:
                 "n_fits": gp.n_fits_,
                 "jitter": gp.jitter_,
                 "kernel": gp.kernel_,
+                "noise_prior": list(gp.noise_prior),
+                "noise_bounds": [float(v) for v in gp.noise_bounds],
                 "fit_key": self._fit_key if (
                     gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None,
             },
@@ -665,6 +668,9 @@ class BaseOptimizer:
         obj.gp_.n_fits_ = int(gmeta["n_fits"])
         obj.gp_.jitter_ = float(gmeta["jitter"])
         obj.gp_.kernel_ = str(gmeta.get("kernel", "matern52"))
+        # the noise model it was fitted under; a save from before issue 20 had one prior for every objective
+        obj.gp_.noise_prior = tuple(float(v) for v in gmeta.get("noise_prior", NOISY_PRIOR))
+        obj.gp_.noise_bounds = tuple(float(v) for v in gmeta.get("noise_bounds", NOISY_BOUNDS))
         obj.gp_.theta_ = theta
         if gmeta["fit_key"] is not None:
             # The saved GP was fitted on exactly this data: rebuild it without
@@ -793,12 +799,17 @@ class BayesOpt(BaseOptimizer):
                 ``save`` a checkpoint); returning True stops the run there.
 
         Returns:
-            :attr:`best`, the ``(x, y)`` best observed (under noise, as
-            there, report :meth:`recommend`; with ``acquisition="nei"`` this
-            warns with :class:`NoisyBestWarning`).
+            ``(x, y)``: on an objective the optimiser treats as deterministic,
+            :attr:`best`, the best observed; with ``acquisition="nei"`` (a noisy
+            objective) the recommendation instead — :meth:`recommend` and the
+            posterior mean there — since the lowest noisy observation is the
+            luckiest draw, not the best point.
         """
         self._ask_tell_loop(f, n_iter, progress, callback)
-        return self.best
+        if self.acquisition == "nei":
+            x = self.recommend()
+            return x, float(self.predict(x[None])[0][0])
+        return self._best_observed()
 
     def recommend(self) -> np.ndarray:
         """argmin over the box of the GP posterior mean, shape (d,).

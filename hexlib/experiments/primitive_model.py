@@ -151,8 +151,9 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     X, _, _, Y = _clean(curving.samples())
     data["cv"] = {"X": X, "Y": Y}
     tasks = {"cv": {"data": digest(X, Y), "max_fit_points": max_fit}, **per_rep}
-    out = run_tasks(NAME, tasks, functools.partial(_dispatch, data=data), b, seed, units=1, desc=NAME, n_jobs=n_jobs,
-                    root=root, profile=prof)
+    by_digest = {tasks[key]["data"]: arrays for key, arrays in data.items()}
+    out = run_tasks(NAME, tasks, functools.partial(_dispatch, data=by_digest), b, seed, units=1, desc=NAME,
+                    n_jobs=n_jobs, root=root, profile=prof)
     keys = list(per_rep)
     trained = np.isclose(grid[:, None, :], curving.targets[None], rtol=0, atol=1e-9).all(axis=2).any(axis=1)
     result = PrimitivesResult(
@@ -166,8 +167,11 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
 
 
 def _dispatch(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
-    """A task of :func:`run`: its config names its data by digest; ``data`` holds them, by task key."""
-    mine = next(v for v in data.values() if digest(*v.values()) == config["data"])
+    """A task of :func:`run`: its config names its data by digest (:func:`digest`); ``data`` maps digests to
+    the arrays."""
+    if not data or config["data"] not in data:
+        raise ValueError(f"no data with digest {config['data']!r} for this task; have {sorted(data or {})}")
+    mine = data[config["data"]]
     return _compare_task(config, seed, data=mine) if "C" in mine else _cv_task(config, seed, data=mine)
 
 

@@ -18,8 +18,10 @@ def test_under_noise_the_model_learns_the_noise_and_recommend_finds_the_optimum(
         f = Noisy(Branin(), 0.5, seed=seed)
         opt = BayesOpt(f.bounds, seed=seed, acquisition=acquisition)
         told_noisy = pytest.warns(NoisyBestWarning) if acquisition == "nei" else contextlib.nullcontext()
-        with told_noisy:
-            opt.minimize(f, 40)
+        x, y = opt.minimize(f, 40)
+        if acquisition == "nei":  # minimize returns the recommendation, without a warning
+            np.testing.assert_array_equal(x, opt.recommend())
+            assert y == pytest.approx(opt.predict(x[None])[0][0])
         noise_sd = np.sqrt(opt.gp_.noise_) * opt.gp_.y_std_
         assert 0.25 < noise_sd < 1.0, noise_sd
         with told_noisy:
@@ -32,8 +34,7 @@ def test_noisy_ei_runs_are_deterministic():
     for _ in range(2):
         f = Noisy(Branin(), 0.5, seed=0)
         opt = BayesOpt(f.bounds, seed=1, acquisition="nei")
-        with pytest.warns(NoisyBestWarning):  # minimize returns best
-            opt.minimize(f, 16)
+        opt.minimize(f, 16)
         runs.append(opt.X_)
     np.testing.assert_array_equal(*runs)
 
@@ -47,9 +48,10 @@ def test_best_warns_when_the_optimiser_is_told_the_objective_is_noisy():
 
     f = Noisy(Branin(), 0.5, seed=0)
     opt = BayesOpt(f.bounds, seed=0, acquisition="nei", n_initial=5)
-    with pytest.warns(NoisyBestWarning, match=r"recommend\(\)"):
-        opt.minimize(f, 8)
-    with pytest.warns(NoisyBestWarning, match="lowest noisy observation"):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", NoisyBestWarning)
+        opt.minimize(f, 8)  # returns the recommendation: nothing to warn about
+    with pytest.warns(NoisyBestWarning, match=r"lowest noisy observation.*recommend\(\)"):
         x, y = opt.best
     assert y == float(np.min(opt.Y_)) and x.shape == (2,)
     plain = BayesOpt(f.bounds, seed=0, n_initial=5)
@@ -74,3 +76,38 @@ def test_nei_fits_the_noisy_prior_and_ei_the_noise_free_one():
     buf = io.BytesIO()
     nei.save(buf)
     assert BayesOpt.load(io.BytesIO(buf.getvalue())).gp_.noise_prior == NOISY_PRIOR
+    buf = io.BytesIO()
+    ei.save(buf)
+    back = BayesOpt.load(io.BytesIO(buf.getvalue())).gp_
+    assert back.noise_prior == (-8.0, 2.0) and back.noise_bounds == (1e-8, 1.0)
+
+
+def test_a_save_from_before_the_noise_free_prior_continues_under_the_prior_it_had():
+    """A save without the noise model (hexlib before issue 20, when every GP had LogNormal(-4, 1) and
+    floor 1e-6) loads with that prior, so the run continues as it would have."""
+    import io
+    import json
+
+    from hexlib.bo.gp import NOISY_BOUNDS, NOISY_PRIOR
+
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0)
+    opt.minimize(lambda x: float(np.sum((x - 0.3) ** 2)), 12)
+    buf = io.BytesIO()
+    opt.save(buf)
+    arrays = dict(np.load(io.BytesIO(buf.getvalue()), allow_pickle=False))
+    meta = json.loads(str(arrays["meta"]))
+    del meta["gp"]["noise_prior"], meta["gp"]["noise_bounds"]
+    arrays["meta"] = np.array(json.dumps(meta))
+    old = io.BytesIO()
+    np.savez(old, **arrays)
+    back = BayesOpt.load(io.BytesIO(old.getvalue()))
+    assert back.gp_.noise_prior == NOISY_PRIOR and back.gp_.noise_bounds == NOISY_BOUNDS
+
+
+@pytest.mark.parametrize("bad", [{"noise_prior": (-8.0, 0.0)}, {"noise_prior": (np.nan, 1.0)}, {"noise_prior": (1.0,)},
+                                 {"noise_bounds": (0.0, 1.0)}, {"noise_bounds": (1.0, 1e-3)}])
+def test_a_noise_model_out_of_range_is_refused_where_it_arrives(bad):
+    from hexlib.bo.gp import GPSurrogate
+
+    with pytest.raises(ValueError, match="noise_prior|noise_bounds"):
+        GPSurrogate(**bad)

@@ -5,7 +5,7 @@ from hexlib import sim
 from hexlib.experiments import what_the_claims_depend_on as ex
 from hexlib.experiments.claims import Claim, Criterion
 from hexlib.gaits import NAMED_GAITS, check_params
-from hexlib.profiles import AUTHORS, ROBOT, PROFILES
+from hexlib.profiles import AUTHORS, PAPER_TRIALS, ROBOT, PROFILES
 
 
 def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
@@ -28,7 +28,7 @@ def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
         diff = {k for k in da if da[k] != db[k] and k != "name"}
         assert diff == fields[part] if part in fields else len(diff) > 1, (part, diff)
     # every variant but the authors' own walks the paper's 1 s trials
-    assert all(v.trials.walk_s == 1.0 for n, v in ex.VARIANTS.items() if n != "authors")
+    assert all(v.trials == PAPER_TRIALS for n, v in ex.VARIANTS.items() if n != "authors")
     assert AUTHORS.trials.walk_s == 20.0 and AUTHORS.trials.curve_s == 5.0
 
 
