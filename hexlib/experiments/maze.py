@@ -156,7 +156,8 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
         for u in seq:
             data.ctrl[:] = u
             mujoco.mj_step(model, data)
-            contact = contact or bool(is_wall[data.contact.geom].any())  # data.contact.geom: (ncon, 2) pairs
+            # data.contact.geom: (ncon, 2) geom ids, -1 for a flex (none in this model, and none is a wall)
+            contact = contact or bool(is_wall[data.contact.geom[data.contact.geom >= 0]].any())
             if step % 10 == 0:
                 path.append(data.qpos[:2].copy())
             if renderer and step % every == 0:
