@@ -132,3 +132,29 @@ def test_saves_from_before_the_kernel_option_resume_with_matern(tmp_path, save_f
     cbo = _train(1, n=12)
     assert ContextualBO.load(save_from_before(cbo, "kernel")).kernel == "matern52"
     assert ContextualBO.load(tmp_path / "new.npz").kernel == "auto"
+
+
+def test_the_near_repeat_guard_judges_a_known_theta_at_its_own_context(monkeypatch):
+    """A θ evaluated at one context is news at a far one: the guard scores it novel there (≥ 1), and a
+    near-repeat (< 1) only at the context it was evaluated at."""
+    import hexlib.bo.optimizer as optimizer
+
+    rng = np.random.default_rng(0)
+    opt = ContextualBO([[0, 1], [0, 1]], [[0, 1]], seed=0, n_initial=4)
+    for _ in range(12):
+        x = rng.random(2)
+        c = rng.random(1) * 0.2  # every evaluation at contexts near 0
+        opt.tell(x, c, float(np.sum((x - 0.5) ** 2) + c[0]))
+    seen = {}
+    real = optimizer.maximize
+
+    def spy(*args, **kw):
+        seen["novelty"] = kw["novelty"]
+        return real(*args, **kw)
+
+    monkeypatch.setattr(optimizer, "maximize", spy)
+    known = (opt.X_[-1] - opt.bounds[:, 0]) / (opt.bounds[:, 1] - opt.bounds[:, 0])
+    opt.ask(np.array([1.0]))  # far from every evaluated context
+    assert seen["novelty"](known[None])[0] >= 1.0
+    opt.ask(opt.C_[-1])  # the context the last θ was evaluated at
+    assert seen["novelty"](known[None])[0] < 1.0
