@@ -274,6 +274,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--problems", default=None, help="comma-separated subset of the suite's problems")
     args = parser.parse_args(argv)
     suite = "quick" if args.quick else args.suite
+    if args.seeds is not None and args.seeds < 1:
+        parser.error(f"--seeds must be >= 1; got {args.seeds}")
     if suite in ("ablation", "batch", "hexapod"):
         from . import bo_batch
 

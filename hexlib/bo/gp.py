@@ -58,9 +58,9 @@ _SQRT5 = np.sqrt(5.0)
 #: Diagonal jitter levels tried in turn when the kernel matrix is not
 #: numerically positive definite (in units of the standardised variance).
 JITTERS = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
-#: The noise prior and bounds for an objective known to be noisy (``BayesOpt(acquisition="nei")``) or
-#: rough (ParEGO's scalarisation, a max over objectives, with kinks): Hvarfner et al.'s LogNormal(-4, 1),
-#: floor 1e-6. On the benchmark's noisy problems and on ZDT1 the noise-free default (LogNormal(-8, 2),
+#: The noise prior and bounds for an objective known to be noisy (``BayesOpt(acquisition="nei")``), for
+#: ParEGO (measured below, whichever of its models), and for a model whose std carries the scatter of
+#: neighbouring inputs (:mod:`hexlib.primitives`): Hvarfner et al.'s LogNormal(-4, 1), floor 1e-6. On the benchmark's noisy problems and on ZDT1 the noise-free default (LogNormal(-8, 2),
 #: floor 1e-8) lost: noisy EI's recommendation 0.4474 against 0.4192 on Branin+noise 0.5 and -3.198
 #: against -3.268 on Hartmann-6+noise 0.1 (30 seeds), ParEGO's hypervolume on ZDT1 0.656 against 0.803 (10 seeds).
 NOISY_PRIOR = (-4.0, 1.0)
