@@ -440,10 +440,21 @@ def _side_problems(problems) -> list:
                                                                                                    np.nan))]
 
 
+#: A run is in a side basin while its best value lies above the side minimum less this fraction of the gap
+#: between the side minimum and the optimum: the stored side minima are local-optimiser results, exact to
+#: about 1e-14, and a run refining a side basin must not count as an escape by beating their last digit.
+SIDE_TOL = 1e-6
+
+
+def _in_side(p, v: float) -> bool:
+    """Whether a run whose best is ``v`` ended in a side basin of problem ``p`` (see :data:`SIDE_TOL`)."""
+    f = p.make()
+    return bool(v >= f.side_value - SIDE_TOL * (f.side_value - f.optimum_value))
+
+
 def _side_counts(p, cols, runs) -> dict[str, tuple[int, int]]:
     """method -> (seeds whose best is no better than the side basins' floor, seeds) on problem p."""
-    side = p.make().side_value
-    return {m: (sum(v >= side for v in runs(p.name, m).values()), len(runs(p.name, m))) for m in cols
+    return {m: (sum(_in_side(p, v) for v in runs(p.name, m).values()), len(runs(p.name, m))) for m in cols
             if runs(p.name, m)}
 
 
@@ -539,9 +550,8 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         h_side = b_side = n_side = 0
         for p in rows:
             common = set(runs(p.name, "hexlib")) & set(runs(p.name, "botorch"))
-            side = p.make().side_value
-            h_side += sum(runs(p.name, "hexlib")[s] >= side for s in common)
-            b_side += sum(runs(p.name, "botorch")[s] >= side for s in common)
+            h_side += sum(_in_side(p, runs(p.name, "hexlib")[s]) for s in common)
+            b_side += sum(_in_side(p, runs(p.name, "botorch")[s]) for s in common)
             n_side += len(common)
         line(f"side basins over {len(rows)} multimodal problems: hexlib {h_side} of {n_side} runs < BoTorch {b_side}",
              h_side < b_side)

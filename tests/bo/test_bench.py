@@ -39,3 +39,14 @@ def test_noisy_problems_run_more_seeds_in_the_full_suite_only():
 def test_block_medians_say_when_runs_are_missing():
     v = {s: float(s) for s in range(10)} | {10: 10.0, 11: 12.0}
     assert bench._block_medians(v, bench._blocks(list(range(20)), 10)) == "4.5 / 11 n=2"
+
+
+def test_a_run_that_refines_a_side_basin_past_its_stored_last_digit_is_still_in_it():
+    from hexlib.bench.bo import SIDE_TOL, _in_side
+    from hexlib.bench.bo_suite import problem
+
+    p = problem("Hartmann-6")
+    f = p.make()
+    gap = f.side_value - f.optimum_value
+    assert _in_side(p, f.side_value) and _in_side(p, f.side_value - 1e-14)
+    assert not _in_side(p, f.side_value - 10 * SIDE_TOL * gap) and not _in_side(p, f.optimum_value)
