@@ -54,12 +54,22 @@ def save_bytes(path: "str | Path", data: bytes) -> Path:
 
 
 def save_npz(path: "str | Path", meta: dict, durable: bool = True, **arrays) -> Path:
-    """Write ``arrays`` and the JSON-able ``meta`` to ``path`` atomically (see ``_atomic_write``)."""
+    """Write ``arrays`` and the JSON-able ``meta`` to ``path`` atomically (see ``_atomic_write``).
+
+    Compressed (``np.savez_compressed``), with ``meta`` as its UTF-8 bytes (a uint8 array): as a numpy
+    string it took four bytes a character, and metadata was most of what ``data/`` held.
+    """
     for key, value in arrays.items():
         if np.asarray(value).dtype == object:
             raise ValueError(f"array {key!r} has dtype object; results must be plain numeric or string arrays")
-    payload = {META_KEY: np.array(json.dumps(meta, sort_keys=True)), **{k: np.asarray(v) for k, v in arrays.items()}}
-    return _atomic_write(path, lambda f: np.savez(f, **payload), durable)
+    text = json.dumps(meta, sort_keys=True).encode("utf-8")
+    payload = {META_KEY: np.frombuffer(text, dtype=np.uint8), **{k: np.asarray(v) for k, v in arrays.items()}}
+    return _atomic_write(path, lambda f: np.savez_compressed(f, **payload), durable)
+
+
+def _meta_text(entry: np.ndarray) -> str:
+    """The JSON of a file's metadata entry: UTF-8 bytes, or a numpy string in files written before."""
+    return entry.tobytes().decode("utf-8") if entry.dtype == np.uint8 else str(entry)
 
 
 def load_npz(path: "str | Path") -> tuple[dict, dict[str, np.ndarray]]:
@@ -82,8 +92,8 @@ def load_npz(path: "str | Path") -> tuple[dict, dict[str, np.ndarray]]:
     if META_KEY not in arrays:
         raise ResultFileError(f"result file {path} has no {META_KEY} entry: not written by hexlib.storage")
     try:
-        meta = json.loads(str(arrays.pop(META_KEY)))
-    except json.JSONDecodeError as err:
+        meta = json.loads(_meta_text(arrays.pop(META_KEY)))
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
         raise ResultFileError(f"result file {path} has unreadable metadata: {err}") from None
     return meta, arrays
 

@@ -139,3 +139,10 @@ def test_each_profile_has_its_committed_results_computed_by_this_code(profile):
         code = module_fingerprint(f"hexlib.experiments.{module}")
         assert summary["provenance"]["code"] == code, f"{nb}: computed by other code; recompute it"
         assert summary["trial_s"] == getattr(PROFILES[profile].trials, TRIALS[nb]), nb  # the profile's own length
+
+
+def test_data_holds_results_not_raw_dumps():
+    """Every committed result file is small: a task names the data it ran on by digest, and metadata is
+    compressed UTF-8 (the largest, notebook 06's cross-validation, holds 5000 × 3 × 3 numbers)."""
+    big = {str(p.relative_to(REPO)): p.stat().st_size for p in (REPO / "data").rglob("*.npz") if p.stat().st_size > 500_000}
+    assert not big, big

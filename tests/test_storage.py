@@ -17,6 +17,20 @@ def test_round_trip_without_pickle(tmp_path):
     assert list(arrays["names"]) == ["a", "b"]
 
 
+def test_metadata_is_stored_as_utf8_and_files_written_before_still_read(tmp_path):
+    """Four bytes a character as a numpy string, one as UTF-8 (compressed too): a results file with a long
+    configuration stays small; a file of the old layout (metadata a numpy string, uncompressed) still loads."""
+    meta = {"config": {"note": "θ → Δx " * 5000}, "seed": 3}
+    save_npz(tmp_path / "new.npz", meta, x=np.arange(4.0))
+    with np.load(tmp_path / "new.npz", allow_pickle=False) as z:
+        assert z["__meta__"].dtype == np.uint8
+    np.savez(tmp_path / "old.npz", __meta__=np.array(__import__("json").dumps(meta, sort_keys=True)), x=np.arange(4.0))
+    for name in ("new.npz", "old.npz"):
+        back, arrays = load_npz(tmp_path / name)
+        assert back == meta and np.array_equal(arrays["x"], np.arange(4.0))
+    assert (tmp_path / "new.npz").stat().st_size < (tmp_path / "old.npz").stat().st_size / 20
+
+
 def test_object_arrays_are_refused(tmp_path):
     with pytest.raises(ValueError, match="dtype object"):
         save_npz(tmp_path / "r.npz", {}, bad=np.array([{"a": 1}], dtype=object))
