@@ -218,10 +218,15 @@ def decisive_run(decisive: list[dict]) -> list[dict]:
 
 
 def doc_blocks(repo: Path) -> dict[tuple[str, str], str]:
-    """(file, block) → the text the committed results give it: the README's verdict grid, and
-    docs/reproduction.md's claims in full, decisive claims and recompute comparison, from the claims files
-    under ``repo/data``; notebook 07's planned-against-walked account and notebook 08's table and findings,
-    from their results when those are current (else left out)."""
+    """(file, block) → the text the committed results give it: :func:`claims_blocks`, and notebook 07's
+    planned-against-walked account and notebook 08's table and findings, from their results when those are
+    current (else left out)."""
+    return {**claims_blocks(repo), **{k: v.strip("\n") for k, v in _experiment_blocks(Path(repo) / "data").items()}}
+
+
+def claims_blocks(repo: Path) -> dict[tuple[str, str], str]:
+    """The blocks the claims files under ``repo/data`` give: the README's verdict grid, and
+    docs/reproduction.md's claims in full, decisive claims and recompute comparison."""
     data = Path(repo) / "data"
     claims = load_json(data / "claims.json")
     decisive = load_json(data / "decisive" / "claims.json")["claims"] if (data / "decisive" / "claims.json").exists() \
@@ -232,12 +237,11 @@ def doc_blocks(repo: Path) -> dict[tuple[str, str], str]:
               ("docs/reproduction.md", "decisive"): claims_markdown(decisive_run(decisive)) if decisive else NO_DECISIVE,
               ("docs/reproduction.md", "compare"): f"```\n{compare(claims, load_json(recompute))[0]}\n```"
               if recompute.exists() else NO_RECOMPUTE}
-    blocks.update(_experiment_blocks(data))
     return {k: v.strip("\n") for k, v in blocks.items()}
 
 
 def _experiment_blocks(data: Path) -> dict[tuple[str, str], str]:
-    from hexlib.budget import ablation_budget, resolve_budget
+    from hexlib.budget import resolve_budget
     from hexlib.experiments import maze
     from hexlib.experiments import what_the_claims_depend_on as wcd
     from hexlib.storage import module_fingerprint

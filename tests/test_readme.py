@@ -6,7 +6,7 @@ import pytest
 
 from hexlib.experiments import what_the_claims_depend_on as wcd
 from hexlib.profiles import PROFILES
-from hexlib.report import NO_RECOMPUTE, claims_markdown, compare, verdict_grid
+from hexlib.report import claims_blocks
 from hexlib.storage import load_json, module_fingerprint
 
 REPO = Path(__file__).resolve().parents[1]
@@ -15,6 +15,8 @@ DOCS = {p.name: p.read_text() for p in sorted((REPO / "docs").glob("*.md"))}
 CLAIMS = load_json(REPO / "data" / "claims.json")
 DECISIVE = REPO / "data" / "decisive" / "claims.json"
 ABLATION = REPO / "data" / "ablation" / "results" / "08_what_the_claims_depend_on" / "summary.json"
+#: What the claims files give each generated block (hexlib.report --fill-docs writes the same).
+BLOCKS = claims_blocks(REPO)
 
 
 def _block(text: str, name: str) -> str:
@@ -46,17 +48,13 @@ def test_every_relative_link_resolves(name):
 
 
 def test_the_grid_is_the_committed_claims():
-    decisive = load_json(DECISIVE)["claims"] if DECISIVE.exists() else None
     assert CLAIMS["profiles"] == ["authors", "robot"] and CLAIMS["budget"] == "paper"
-    assert _block(README, "grid") == verdict_grid(CLAIMS["claims"], decisive)
+    assert _block(README, "grid") == BLOCKS[("README.md", "grid")]
 
 
 def test_the_claims_in_full_are_the_committed_claims():
-    assert _block(DOCS["reproduction.md"], "claims") == claims_markdown(CLAIMS["claims"]).strip("\n")
-    if DECISIVE.exists():
-        run = [c for c in load_json(DECISIVE)["claims"] if any(p.get("verdict") != "not measured"
-                                                               for p in c["profiles"].values())]
-        assert _block(DOCS["reproduction.md"], "decisive") == claims_markdown(run).strip("\n")
+    assert _block(DOCS["reproduction.md"], "claims") == BLOCKS[("docs/reproduction.md", "claims")]
+    assert _block(DOCS["reproduction.md"], "decisive") == BLOCKS[("docs/reproduction.md", "decisive")]
 
 
 def test_every_number_the_readme_gives_for_a_claim_is_in_the_claims():
@@ -90,12 +88,7 @@ def test_the_ablation_table_and_findings_are_notebook_08s():
 
 
 def test_the_recompute_comparison_is_the_committed_one():
-    path = REPO / "data" / "recompute" / "claims.json"
-    if not path.exists():
-        assert _block(DOCS["reproduction.md"], "compare") == NO_RECOMPUTE
-        return
-    text, _ = compare(CLAIMS, load_json(path))
-    assert _block(DOCS["reproduction.md"], "compare") == f"```\n{text}\n```"
+    assert _block(DOCS["reproduction.md"], "compare") == BLOCKS[("docs/reproduction.md", "compare")]
 
 
 def test_the_verdicts_the_recompute_moves_are_the_ones_named():
