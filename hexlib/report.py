@@ -186,8 +186,10 @@ def compare(claims: dict, other: dict) -> tuple[str, int]:
             clash = va in decided and vb in decided and va != vb
             contradictions += clash
             inside = f"{_inside(a, b)} / {_inside(b, a)}"
+            lengths = (f"   TRIALS DIFFER ({a.get('trial_s')} s / {b.get('trial_s')} s)"
+                       if a.get("trial_s") != b.get("trial_s") else "")
             lines.append(f"{n:<5d} {p:8s} {va:10s} {vb:10s} {number_text(a):34s} {number_text(b):34s} {inside}"
-                         + ("   CONTRADICTS" if clash else ""))
+                         + ("   CONTRADICTS" if clash else "") + lengths)
     verdict = (f"{contradictions} decided verdict(s) contradict" if contradictions
                else "no decided verdict contradicts the other's")
     return "\n".join(lines + [verdict]), int(contradictions > 0)
@@ -207,9 +209,38 @@ def _inside(a: dict, b: dict) -> str:
 
 #: What docs/reproduction.md says while data/recompute/ holds no second realisation of this code.
 NO_RECOMPUTE = "No second realisation of this code is committed yet (`data/recompute/` is empty)."
+#: What it says while data/recompute/ holds a realisation computed by other experiment code (its summaries'
+#: code fingerprints differ from data/results/'s): the comparison would judge two different experiments.
+STALE_RECOMPUTE = ("`data/recompute/` holds a realisation of other code (commit {commit}; the code fingerprint differs "
+                   "in {n} of {m} experiments: {which}); the comparison is withheld until it is recomputed at this code.")
+
+
+def stale_realisation(data: Path) -> list[str]:
+    """The ``profile/notebook`` summaries of ``data/recompute/results`` computed by other code than
+    ``data/results``'s (their provenance's code fingerprints differ, or one of the pair is missing)."""
+    data = Path(data)
+    mine = {s.relative_to(data / "results").parent.as_posix(): s for s in (data / "results").glob("*/*/summary.json")}
+    theirs = {s.relative_to(data / "recompute" / "results").parent.as_posix(): s
+              for s in (data / "recompute" / "results").glob("*/*/summary.json")}
+    code = lambda path: load_json(path).get("provenance", {}).get("code")  # noqa: E731
+    return sorted(k for k in set(mine) | set(theirs) if k not in mine or k not in theirs or code(mine[k]) != code(theirs[k]))
+
+
 #: What it says while the decisive budget has not been run at this code.
 NO_DECISIVE = ("Not run at this code yet: `make reproduce BUDGET=decisive ARGS='--profile all'` reruns the "
                "notebooks of the claims above that are undecided.")
+
+
+def _compare_block(data: Path) -> str:
+    stale = stale_realisation(data)
+    if stale:
+        commits = sorted({c for s in (data / "recompute" / "results").glob("*/*/summary.json")
+                          for c in load_json(s).get("provenance", {}).get("git_commits", [])})
+        total = len({*stale, *(s.relative_to(data / "results").parent.as_posix()
+                               for s in (data / "results").glob("*/*/summary.json"))})
+        return STALE_RECOMPUTE.format(commit=", ".join(c[:7] for c in commits) or "unknown", n=len(stale), m=total,
+                                      which=", ".join(stale))
+    return f"```\n{compare(load_json(data / 'claims.json'), load_json(data / 'recompute' / 'claims.json'))[0]}\n```"
 
 
 def decisive_run(decisive: list[dict]) -> list[dict]:
@@ -235,8 +266,7 @@ def claims_blocks(repo: Path) -> dict[tuple[str, str], str]:
     blocks = {("README.md", "grid"): verdict_grid(claims["claims"], decisive),
               ("docs/reproduction.md", "claims"): claims_markdown(claims["claims"]),
               ("docs/reproduction.md", "decisive"): claims_markdown(decisive_run(decisive)) if decisive else NO_DECISIVE,
-              ("docs/reproduction.md", "compare"): f"```\n{compare(claims, load_json(recompute))[0]}\n```"
-              if recompute.exists() else NO_RECOMPUTE}
+              ("docs/reproduction.md", "compare"): _compare_block(data) if recompute.exists() else NO_RECOMPUTE}
     return {k: v.strip("\n") for k, v in blocks.items()}
 
 

@@ -109,3 +109,31 @@ def test_fill_docs_rewrites_each_generated_block_from_the_claims_and_refuses_a_m
     (tmp_path / "README.md").write_text("# r, no grid\n")
     with pytest.raises(ValueError, match="README.md must hold one '<!-- grid:begin -->'"):
         fill_docs(tmp_path)
+
+
+def test_a_recompute_of_other_trial_lengths_is_marked_on_its_row():
+    mine, theirs = _claim(1, "fails", 0.8, 0.7, 0.9), _claim(1, "fails", 0.6, 0.5, 0.7)
+    mine["trial_s"], theirs["trial_s"] = 20.0, 1.0
+    text, _ = compare(_doc(mine), _doc(theirs))
+    assert next(line for line in text.splitlines() if line.startswith("1 ")).endswith("TRIALS DIFFER (20.0 s / 1.0 s)")
+    theirs["trial_s"] = 20.0
+    assert "TRIALS DIFFER" not in compare(_doc(mine), _doc(theirs))[0]
+
+
+def test_a_realisation_of_other_code_is_named_stale_not_compared(tmp_path):
+    from hexlib.report import claims_blocks, write_claims
+
+    def summary(root, code):
+        save_json(root / "results" / "authors" / "01_bo_walk" / "summary.json",
+                  {"budget": "paper", "trial_s": 20.0, "claims": [_claim(1, "fails", 0.8, 0.7, 0.9)],
+                   "provenance": {"code": code, "git_commits": ["8c7b3f0862f6"]}})
+        write_claims(root, "paper")
+
+    summary(tmp_path / "data", "aaaa")
+    summary(tmp_path / "data" / "recompute", "aaaa")
+    block = claims_blocks(tmp_path)[("docs/reproduction.md", "compare")]
+    assert block.startswith("```") and "no decided verdict contradicts" in block
+    summary(tmp_path / "data" / "recompute", "bbbb")
+    block = claims_blocks(tmp_path)[("docs/reproduction.md", "compare")]
+    assert "other code (commit 8c7b3f0" in block and "differs in 1 of 1 experiments: authors/01_bo_walk" in block
+    assert "```" not in block
