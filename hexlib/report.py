@@ -270,28 +270,53 @@ def claims_blocks(repo: Path) -> dict[tuple[str, str], str]:
     return {k: v.strip("\n") for k, v in blocks.items()}
 
 
+#: The module each notebook's tasks live in: the code its results are keyed on (``provenance.code``).
+TASK_MODULES = {"01_bo_walk": "hexlib.experiments.bo_walk", "02_parego_fronts": "hexlib.experiments.mo_search",
+                "03_free_gait": "hexlib.experiments.mo_search", "04_incline_cbo": "hexlib.experiments.incline_cbo",
+                "05_curving_cbo": "hexlib.experiments.curving_cbo",
+                "06_primitive_model": "hexlib.experiments.primitive_model", "07_maze": "hexlib.experiments.maze"}
+
+
+def _current(summary: Path, module: str) -> bool:
+    """Whether ``summary`` was computed by the code of ``module`` as it is now."""
+    from hexlib.storage import module_fingerprint
+
+    try:
+        return load_json(summary)["provenance"]["code"] == module_fingerprint(module)
+    except (ResultFileError, KeyError, TypeError):
+        return False
+
+
+def ablation_current(data: Path) -> bool:
+    """Whether notebook 08's summary under ``data/ablation`` is this code's: it names today's variants, and each
+    variant's runs of 01–04 were computed by today's code (08's summary has no code of its own)."""
+    from hexlib.experiments import what_the_claims_depend_on as wcd
+
+    summary = Path(data) / "ablation" / "results" / wcd.NAME / "summary.json"
+    try:
+        names = list(load_json(summary)["variants"])
+    except (ResultFileError, KeyError, TypeError):
+        return False
+    runs = [(summary.parents[1] / v / nb / "summary.json", TASK_MODULES[nb])
+            for v in names for nb in wcd.EXPERIMENTS if nb in TASK_MODULES]
+    return names == list(wcd.VARIANTS) and all(_current(path, module) for path, module in runs)
+
+
 def _experiment_blocks(data: Path) -> dict[tuple[str, str], str]:
     from hexlib.budget import resolve_budget
     from hexlib.experiments import maze
     from hexlib.experiments import what_the_claims_depend_on as wcd
-    from hexlib.storage import module_fingerprint
-
-    def current(summary: Path, module: str) -> bool:
-        try:
-            return load_json(summary)["provenance"]["code"] == module_fingerprint(module)
-        except (ResultFileError, KeyError, TypeError):
-            return False
 
     out = {}
     paper = resolve_budget("paper")
-    if all(current(data / "results" / p / maze.NAME / "summary.json", maze.__name__) for p in PROFILES):
+    if all(_current(data / "results" / p / maze.NAME / "summary.json", maze.__name__) for p in PROFILES):
         parts = []
         for prof in PROFILES:
             r = maze.run(paper, seed=0, profile=prof)
             parts.append(f"**`{prof}`** — {maze.explain(r)}\n\n```\n{maze.stop_table(r)}\n```")
         out[("docs/reproduction.md", "maze")] = "\n\n".join(parts)
     summary = data / "ablation" / "results" / wcd.NAME / "summary.json"
-    if current(summary, wcd.__name__):
+    if ablation_current(data):
         r = wcd.run(paper, seed=0)
         out[("docs/reproduction.md", "depends")] = wcd.table_markdown(r)
         out[("docs/reproduction.md", "findings")] = load_json(summary)["findings"]

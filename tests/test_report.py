@@ -137,3 +137,23 @@ def test_a_realisation_of_other_code_is_named_stale_not_compared(tmp_path):
     block = claims_blocks(tmp_path)[("docs/reproduction.md", "compare")]
     assert "other code (commit 8c7b3f0" in block and "differs in 1 of 1 experiments: authors/01_bo_walk" in block
     assert "```" not in block
+
+
+def test_notebook_08_is_current_when_its_variants_are_todays_and_their_runs_this_codes(tmp_path):
+    from hexlib.experiments import what_the_claims_depend_on as wcd
+    from hexlib.report import TASK_MODULES, ablation_current
+    from hexlib.storage import module_fingerprint
+
+    root = tmp_path / "ablation" / "results"
+    save_json(root / wcd.NAME / "summary.json", {"variants": {v: {} for v in wcd.VARIANTS}})
+    for v in wcd.VARIANTS:
+        for nb in wcd.EXPERIMENTS:
+            if nb in TASK_MODULES:
+                save_json(root / v / nb / "summary.json", {"provenance": {"code": module_fingerprint(TASK_MODULES[nb])}})
+    assert ablation_current(tmp_path)
+    save_json(root / "robot" / "04_incline_cbo" / "summary.json", {"provenance": {"code": "0654a95630d07a95"}})
+    assert not ablation_current(tmp_path)  # one run of older code
+    save_json(root / "robot" / "04_incline_cbo" / "summary.json",
+              {"provenance": {"code": module_fingerprint(TASK_MODULES["04_incline_cbo"])}})
+    save_json(root / wcd.NAME / "summary.json", {"variants": {"authors-own-trials": {}, **{v: {} for v in wcd.VARIANTS}}})
+    assert not ablation_current(tmp_path)  # a variant this code no longer builds

@@ -50,3 +50,8 @@ def test_a_run_that_refines_a_side_basin_past_its_stored_last_digit_is_still_in_
     gap = f.side_value - f.optimum_value
     assert _in_side(p, f.side_value) and _in_side(p, f.side_value - 1e-14)
     assert not _in_side(p, f.side_value - 10 * SIDE_TOL * gap) and not _in_side(p, f.optimum_value)
+
+
+def test_the_side_basin_requirement_asks_for_fewer_side_basin_endings_than_botorch_or_none():
+    assert bench.escapes_more(34, 38) and not bench.escapes_more(38, 38) and not bench.escapes_more(5, 2)
+    assert bench.escapes_more(0, 0)  # neither ends a run in a side basin: nothing to escape
