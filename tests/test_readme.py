@@ -6,7 +6,7 @@ import pytest
 
 from hexlib.experiments import what_the_claims_depend_on as wcd
 from hexlib.profiles import PROFILES
-from hexlib.report import claims_blocks
+from hexlib.report import claims_blocks, stale_realisation
 from hexlib.storage import load_json, module_fingerprint
 
 REPO = Path(__file__).resolve().parents[1]
@@ -94,6 +94,9 @@ def test_the_recompute_comparison_is_the_committed_one():
 def test_the_verdicts_the_recompute_moves_are_the_ones_named():
     path = REPO / "data" / "recompute" / "claims.json"
     if not path.exists():
+        return
+    if stale_realisation(REPO / "data"):  # a realisation of other code: nothing it moves may be claimed
+        assert "<!-- moved -->" not in DOCS["reproduction.md"] and "between decided and undecided" not in README
         return
     other = {c["number"]: c["profiles"] for c in load_json(path)["claims"]}
     moved = [f"`{p}` claim {c['number']}" for c in CLAIMS["claims"] for p in PROFILES
