@@ -267,6 +267,9 @@ def claims_blocks(repo: Path) -> dict[tuple[str, str], str]:
               ("docs/reproduction.md", "claims"): claims_markdown(claims["claims"]),
               ("docs/reproduction.md", "decisive"): claims_markdown(decisive_run(decisive)) if decisive else NO_DECISIVE,
               ("docs/reproduction.md", "compare"): _compare_block(data) if recompute.exists() else NO_RECOMPUTE}
+    ablation = data / "ablation" / "results" / "08_what_the_claims_depend_on" / "summary.json"
+    if ablation.exists():
+        blocks[("README.md", "trials")] = trial_lengths_markdown(load_json(ablation))
     return {k: v.strip("\n") for k, v in blocks.items()}
 
 
@@ -275,6 +278,39 @@ TASK_MODULES = {"01_bo_walk": "hexlib.experiments.bo_walk", "02_parego_fronts": 
                 "03_free_gait": "hexlib.experiments.mo_search", "04_incline_cbo": "hexlib.experiments.incline_cbo",
                 "05_curving_cbo": "hexlib.experiments.curving_cbo",
                 "06_primitive_model": "hexlib.experiments.primitive_model", "07_maze": "hexlib.experiments.maze"}
+
+
+#: Notebook 08's part that is the trial lengths alone (the pair of variants of ``PARTS`` that differ in it).
+TRIAL_PART = "the authors' trial lengths"
+#: The field of ``TrialLengths`` each of notebook 08's experiments walks.
+_TRIAL_FIELD = {1: "walk_s", 2: "fronts_s", 3: "free_s", 4: "free_s", 5: "incline_s"}
+
+
+def trial_lengths_markdown(summary: dict) -> str:
+    """What the trial lengths alone do to claims 1–5 (notebook 08's summary): per claim, its statistic under the
+    pair of variants that differ only in them, each with its verdict and 90% interval, and whether the
+    intervals separate (Markdown table)."""
+    deps = [d for d in summary.get("dependences", []) if d["part"] == TRIAL_PART]
+    if not deps:
+        return "Notebook 08's results do not hold the trial-length pair."
+    a, b = deps[0]["without"], deps[0]["with"]
+
+    def length(name: str, claim: int) -> str:
+        trials = (summary["variants"][name].get("profile") or {}).get("trials") or {}
+        value = trials.get(_TRIAL_FIELD[claim])
+        return f"{value:g} s" if value is not None else "?"
+
+    lines = [f"| claim | statistic | `{a}` | `{b}` | |", "|---|---|---|---|---|"]
+    for d in deps:
+        c = d["claim"]
+        cells = []
+        for name in (a, b):
+            cell = summary["variants"][name]["claims"][str(c)]
+            cells.append(f"{cell['verdict']} {cell['primary']} ({length(name, c)} trials)")
+        name = summary["variants"][a]["claims"][str(c)]["statistic_name"]
+        lines.append(f"| {c} | {name} | {cells[0]} | {cells[1]} | "
+                     f"{'**intervals apart**' if d['resolved'] else 'intervals overlap'} |")
+    return "\n".join(lines)
 
 
 def _current(summary: Path, module: str) -> bool:

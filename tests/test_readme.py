@@ -87,6 +87,10 @@ def test_the_ablation_table_and_findings_are_notebook_08s():
     assert _block(DOCS["reproduction.md"], "findings") == summary["findings"]
 
 
+def test_what_the_trial_lengths_do_is_notebook_08s():
+    assert _block(README, "trials") == BLOCKS[("README.md", "trials")]
+
+
 def test_the_recompute_comparison_is_the_committed_one():
     assert _block(DOCS["reproduction.md"], "compare") == BLOCKS[("docs/reproduction.md", "compare")]
 

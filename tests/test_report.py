@@ -157,3 +157,24 @@ def test_notebook_08_is_current_when_its_variants_are_todays_and_their_runs_this
               {"provenance": {"code": module_fingerprint(TASK_MODULES["04_incline_cbo"])}})
     save_json(root / wcd.NAME / "summary.json", {"variants": {"authors-own-trials": {}, **{v: {} for v in wcd.VARIANTS}}})
     assert not ablation_current(tmp_path)  # a variant this code no longer builds
+
+
+def test_the_trial_length_table_pairs_the_variants_that_differ_in_them_alone():
+    from hexlib.report import TRIAL_PART, trial_lengths_markdown
+
+    def variant(walk_s, verdict, primary):
+        return {"profile": {"trials": {"walk_s": walk_s}},
+                "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio"}}}
+
+    summary = {"variants": {"authors-1s": variant(1.0, "fails", "0.78 [0.63, 0.94]"),
+                            "authors": variant(20.0, "undecided", "0.95 [0.90, 1.02]")},
+               "dependences": [{"part": "the 20 Hz hold", "claim": 1, "without": "robot", "with": "robot+hold",
+                                "resolved": True},
+                               {"part": TRIAL_PART, "claim": 1, "without": "authors-1s", "with": "authors",
+                                "resolved": True}]}
+    lines = trial_lengths_markdown(summary).splitlines()
+    assert lines[0] == "| claim | statistic | `authors-1s` | `authors` | |" and len(lines) == 3
+    assert lines[2] == ("| 1 | ratio | fails 0.78 [0.63, 0.94] (1 s trials) | undecided 0.95 [0.90, 1.02] (20 s trials) "
+                        "| **intervals apart** |")
+    summary["dependences"] = summary["dependences"][:1]
+    assert "do not hold the trial-length pair" in trial_lengths_markdown(summary)
