@@ -11,7 +11,9 @@ The radius: the authors' targets lie 4 scene units from the start (``turning.py`
 their scene robot (1.8 m long), which is :data:`AUTHORS_RADIUS_M` at the real robot's 13 mm. The robot
 turns only by walking its sides at different amplitudes, so its reach in one trial shrinks with the
 direction, and it depends on the profile. :func:`reach` measures it — on Sobol θ over the whole box and
-on a scan of the turning corner, where one side's R is weakened and the other's is 1 — and the radius is
+on a scan of the turning corner, where one side's R is weakened and the other's is 1, then by a local search
+in each target direction from the scan's best θ there (:func:`refine_reach`: at ±45° few scan θ turn far
+enough, so the scan alone leaves the reach to chance) — and the radius is
 the authors' where the robot reaches it in every target direction, else the largest whole millimetre it
 reaches in every direction (below a millimetre, the largest tenth: :func:`radius_from_reach`). The
 contexts the model may be asked about scale with it.
@@ -50,6 +52,10 @@ REACHED_FRACTION = 0.1
 AUTHORS_RADIUS_M = 4.0 / 1.8 * 0.013
 #: The turning corner of the reach scan: one side's R in [0, 1], the other's 1, ω and X over their bounds.
 CORNER_SAMPLES_PER_SIDE = 0.25  # × budget.curve_reach_samples per side
+#: The reach's local search (:func:`refine_reach`): starts per target direction, offspring per start and
+#: generation, first step (fraction of each parameter's range, halved after a generation without gain), and
+#: the penalty (m per rad) for ending outside a direction's tolerance, which guides the search there.
+REFINE_STARTS, REFINE_OFFSPRING, REFINE_STEP, ANGLE_PENALTY_M_PER_RAD = 2, 8, 0.05, 0.02
 PERIODIC = PHASE_DIMS[GAIT]
 FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
 
@@ -85,18 +91,86 @@ def reach_samples(n_samples: int, seed: int = 0) -> np.ndarray:
     return np.vstack([box, left, right])
 
 
-def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0),
-          profile: "Profile | str | None" = None, duration: float = 1.0) -> dict[float, float]:
-    """Farthest displacement (m) the θ of :func:`reach_samples` reach within ``tolerance_rad`` of each target angle."""
-    P = reach_samples(n_samples, seed)
+def _displacements(P: np.ndarray, profile, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """(distance (m), direction (rad)) of the final position of each θ in ``P``."""
     D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=duration, profile=profile)])
-    dist, ang = np.hypot(D[:, 0], D[:, 1]), np.arctan2(D[:, 1], D[:, 0])
-    return {float(a): float(dist[np.abs(ang - a) <= tolerance_rad].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
+    return np.hypot(D[:, 0], D[:, 1]), np.arctan2(D[:, 1], D[:, 0])
+
+
+def _miss(ang: np.ndarray, a: float, tolerance_rad: float) -> np.ndarray:
+    """How far (rad) each direction ``ang`` lies outside ``a`` ± ``tolerance_rad`` (0 inside)."""
+    return np.maximum(0.0, np.abs(np.angle(np.exp(1j * (np.asarray(ang) - a)))) - tolerance_rad)
+
+
+def _farthest(dist: np.ndarray, ang: np.ndarray, tolerance_rad: float) -> dict[float, float]:
+    return {float(a): float(dist[_miss(ang, a, tolerance_rad) == 0].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
+
+
+def refine_reach(P: np.ndarray, dist: np.ndarray, ang: np.ndarray, generations: int, seed: int = 0,
+                 tolerance_rad: float = np.radians(5.0), profile: "Profile | str | None" = None,
+                 duration: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A local search for the farthest displacement in each target direction, from the scan's best θ there.
+
+    Each direction's :data:`REFINE_STARTS` best scan θ — by distance less :data:`ANGLE_PENALTY_M_PER_RAD` per
+    rad outside the direction's tolerance — each move to the best of :data:`REFINE_OFFSPRING` Gaussian
+    steps when it scores higher (X wraps, the others are clipped to the box); a start whose generation
+    brings no gain halves its step. All starts of a generation are one batch of trials.
+
+    Returns:
+        (θ, distance, direction) of the scan and every trial of the search: the reach in a direction is the
+        farthest of them that ends within its tolerance, so the search can only add to the scan's.
+    """
+    rng = np.random.default_rng(seed + 2)
+    span = PARAM_BOUNDS[:, 1] - PARAM_BOUNDS[:, 0]
+    score = lambda d, g, a: d - ANGLE_PENALTY_M_PER_RAD * _miss(g, a, tolerance_rad)  # noqa: E731
+    starts = []  # [direction, θ, score, step]
+    for a in TARGET_ANGLES_RAD:
+        s = score(dist, ang, a)
+        starts += [[a, P[i].copy(), s[i], REFINE_STEP] for i in np.argsort(-s, kind="stable")[:REFINE_STARTS]]
+    seen_P, seen_d, seen_g = [P], [dist], [ang]
+    for _ in range(generations):
+        kids = np.concatenate([st[1] + st[3] * span * rng.standard_normal((REFINE_OFFSPRING, len(span))) for st in starts])
+        kids[:, 1] = np.angle(np.exp(1j * kids[:, 1]))  # X is a phase
+        kids = np.clip(kids, PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])
+        d, g = _displacements(kids, profile, duration)
+        seen_P.append(kids), seen_d.append(d), seen_g.append(g)
+        for k, st in enumerate(starts):
+            sl = slice(k * REFINE_OFFSPRING, (k + 1) * REFINE_OFFSPRING)
+            s = score(d[sl], g[sl], st[0])
+            j = int(np.argmax(s))
+            if s[j] > st[2]:
+                st[1], st[2] = kids[sl][j].copy(), s[j]
+            else:
+                st[3] /= 2
+    return np.concatenate(seen_P), np.concatenate(seen_d), np.concatenate(seen_g)
+
+
+def refine_generations(n_samples: int) -> int:
+    """Generations of :func:`refine_reach` for a scan of ``n_samples``: its trials are about half the scan's."""
+    per_generation = len(TARGET_ANGLES_RAD) * REFINE_STARTS * REFINE_OFFSPRING
+    return max(1, int(round(n_samples / 2 / per_generation)))
+
+
+def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0),
+          profile: "Profile | str | None" = None, duration: float = 1.0, refine: bool = True) -> dict[float, float]:
+    """Farthest displacement (m) within ``tolerance_rad`` of each target angle: of the θ of
+    :func:`reach_samples`, and with ``refine`` of :func:`refine_reach`'s search from them."""
+    return _reach(n_samples, seed, tolerance_rad, profile, duration, refine)[0]
+
+
+def _reach(n_samples, seed, tolerance_rad, profile, duration, refine):
+    P = reach_samples(n_samples, seed)
+    dist, ang = _displacements(P, profile, duration)
+    scan = _farthest(dist, ang, tolerance_rad)
+    if refine:
+        _, dist, ang = refine_reach(P, dist, ang, refine_generations(n_samples), seed, tolerance_rad, profile, duration)
+    return _farthest(dist, ang, tolerance_rad), scan, len(dist) - len(P)
 
 
 def _reach_task(config: dict, seed: int, checkpoint=None) -> dict:
-    r = reach(config["n_samples"], seed, profile=task_profile(config), duration=config["trial_s"])
-    return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values()))}
+    r, scan, n_search = _reach(config["n_samples"], seed, np.radians(5.0), task_profile(config), config["trial_s"], True)
+    return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values())),
+            "scan_reach_m": np.array(list(scan.values())), "search_trials": np.array(n_search)}
 
 
 def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
@@ -144,10 +218,11 @@ class CurvingResult:
         data: field → (R, N) arrays (X: (R, N, 4), C: (R, N, 2)) of every cBO evaluation.
         rec: field → (R, K) arrays of ``recommend(target)`` evaluated after training
             (rec_X: (R, K, 4); rec_x_path_m, rec_y_path_m: (R, K, T) trajectories).
-        reach_m: target angle → farthest reach measured (m).
+        reach_m: target angle → farthest reach measured (m), by the scan and its local search.
         random: "X", "C", "distance_m" → (R, N) arrays of random search with the same budget.
         budget, seed, wall_time_s, profile: provenance.
         trial_s: the length of every trial (s).
+        scan_reach_m: target angle → the reach by the scan alone (m), before :func:`refine_reach`.
     """
 
     targets: np.ndarray
@@ -160,6 +235,7 @@ class CurvingResult:
     wall_time_s: float
     profile: str = "authors"
     trial_s: float = 1.0
+    scan_reach_m: dict | None = None
 
     @property
     def radius_m(self) -> float:
@@ -214,7 +290,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     result = CurvingResult(tg, {f: np.stack([out[k][f] for k in keys]) for f in fields},
                            {f: np.stack([out[k][f] for k in keys]) for f in rec_fields}, reach_m,
                            {f: np.stack([rnd[k][f] for k in rnd]) for f in ("X", "C", "distance_m")}, b.name, seed,
-                           time.perf_counter() - start, prof.name, trial_s)
+                           time.perf_counter() - start, prof.name, trial_s,
+                           dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["scan_reach_m"].tolist())))
     if record:  # a later experiment that only needs these results leaves the summary as it was
         write_summary(NAME, summary(result), b, seed, [reached, both], root=root, profile=prof)
     return result
@@ -248,6 +325,7 @@ def summary(result: CurvingResult) -> dict:
             "trial_s": result.trial_s, "radius_m": result.radius_m, "authors_radius_m": AUTHORS_RADIUS_M,
             "targets_m": result.targets.tolist(),
             "reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.reach_m.items()},
+            "scan_reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in (result.scan_reach_m or {}).items()},
             "median_best_distance_m": np.median(result.best_so_far()[:, :, -1], axis=0).tolist(),
             "random_median_best_distance_m": np.median(result.best_so_far("random")[:, :, -1], axis=0).tolist(),
             "median_recommendation_error_m": rec_err.tolist(),

@@ -36,6 +36,35 @@ def test_the_radius_is_the_whole_millimetres_reached_in_every_direction(run):
     np.testing.assert_allclose(r.context_bounds_m, r.radius_m * cc.CONTEXT_BOUNDS_RADII)
 
 
+def test_the_reach_search_only_adds_to_the_scan_and_is_recorded(run):
+    r, _ = run
+    assert set(r.scan_reach_m) == set(r.reach_m)
+    assert all(r.reach_m[a] >= r.scan_reach_m[a] for a in r.reach_m)
+    s = cc.summary(r)
+    assert s["scan_reach_m"].keys() == s["reach_m"].keys()
+
+
+def test_the_reach_search_climbs_to_the_far_end_of_a_direction_the_scan_barely_sampled(monkeypatch):
+    """A made-up robot whose final direction is set by R_l − R_r and distance by ω: the scan's θ are chosen
+    so that none ends within 5° of −45° far out; the search from the nearest ones must get there."""
+    def fake(P, profile, duration):
+        P = np.atleast_2d(P)
+        return 1e-3 * P[:, 0] / 10, np.radians(-60.0) * (P[:, 3] - P[:, 2])
+
+    monkeypatch.setattr(cc, "_displacements", fake)
+    P = np.array([[w, 1.0, 1.0, r] for w in (5.0, 10.0, 20.0) for r in (1.0, 0.6, 0.4)] + [[2.0, 1.0, 0.0, 0.75]])
+    dist, ang = fake(P, None, 1.0)
+    scan = cc._farthest(dist, ang, np.radians(5.0))[-np.pi / 4]
+    assert scan == pytest.approx(2e-4)  # only the slow θ turns that far
+    Q, d2, a2 = cc.refine_reach(P, dist, ang, generations=12, seed=0)
+    assert len(Q) == len(P) + 12 * 5 * cc.REFINE_STARTS * cc.REFINE_OFFSPRING
+    found = cc._farthest(d2, a2, np.radians(5.0))
+    assert found[-np.pi / 4] > 5 * scan and all(found[a] >= v for a, v in cc._farthest(dist, ang, np.radians(5.0)).items())
+    again = cc.refine_reach(P, dist, ang, generations=12, seed=0)
+    np.testing.assert_array_equal(again[0], Q)  # deterministic from its seed
+    assert cc.refine_generations(2048) == 13 and cc.refine_generations(32) == 1
+
+
 def test_random_search_gets_the_same_budget_per_target(run):
     r, _ = run
     assert r.random["distance_m"].shape == r.data["distance_m"].shape
