@@ -53,9 +53,8 @@ AUTHORS_RADIUS_M = 4.0 / 1.8 * 0.013
 #: The turning corner of the reach scan: one side's R in [0, 1], the other's 1, ω and X over their bounds.
 CORNER_SAMPLES_PER_SIDE = 0.25  # × budget.curve_reach_samples per side
 #: The reach's local search (:func:`refine_reach`): starts per target direction, offspring per start and
-#: generation, first step (fraction of each parameter's range, halved after a generation without gain), and
-#: the penalty (m per rad) for ending outside a direction's tolerance, which guides the search there.
-REFINE_STARTS, REFINE_OFFSPRING, REFINE_STEP, ANGLE_PENALTY_M_PER_RAD = 2, 8, 0.05, 0.02
+#: generation, and the first step (fraction of each parameter's range, halved after a generation without gain).
+REFINE_STARTS, REFINE_OFFSPRING, REFINE_STEP = 2, 8, 0.05
 PERIODIC = PHASE_DIMS[GAIT]
 FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
 
@@ -111,22 +110,35 @@ def refine_reach(P: np.ndarray, dist: np.ndarray, ang: np.ndarray, generations: 
                  duration: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A local search for the farthest displacement in each target direction, from the scan's best θ there.
 
-    Each direction's :data:`REFINE_STARTS` best scan θ — by distance less :data:`ANGLE_PENALTY_M_PER_RAD` per
-    rad outside the direction's tolerance — each move to the best of :data:`REFINE_OFFSPRING` Gaussian
-    steps when it scores higher (X wraps, the others are clipped to the box); a start whose generation
-    brings no gain halves its step. All starts of a generation are one batch of trials.
+    A trial ranks, for a direction, by its distance when it ends within the tolerance, else below every such
+    trial by how far outside it ends (feasible first, as in constrained evolution strategies). The
+    candidates are the scan's θ and the mirror images (R_l ↔ R_r) of the :data:`REFINE_STARTS` best θ for
+    the mirrored direction — the robot is left-right symmetric up to its gait's phases, so a mirrored θ
+    walks nearly the mirrored path (one trial each). Each direction's :data:`REFINE_STARTS` best candidates
+    then move to the best of :data:`REFINE_OFFSPRING` Gaussian steps when it ranks higher (X wraps, the
+    others are clipped to the box); a start whose generation brings no gain halves its step. Each generation
+    of all starts is one batch of trials.
 
     Returns:
-        (θ, distance, direction) of the scan and every trial of the search: the reach in a direction is the
-        farthest of them that ends within its tolerance, so the search can only add to the scan's.
+        (θ, distance, direction) of the scan and every trial of the search (the mirrors included): the reach
+        in a direction is the farthest of them that ends within its tolerance, so the search can only add to
+        the scan's.
     """
     rng = np.random.default_rng(seed + 2)
     span = PARAM_BOUNDS[:, 1] - PARAM_BOUNDS[:, 0]
-    score = lambda d, g, a: d - ANGLE_PENALTY_M_PER_RAD * _miss(g, a, tolerance_rad)  # noqa: E731
-    starts = []  # [direction, θ, score, step]
-    for a in TARGET_ANGLES_RAD:
-        s = score(dist, ang, a)
-        starts += [[a, P[i].copy(), s[i], REFINE_STEP] for i in np.argsort(-s, kind="stable")[:REFINE_STARTS]]
+
+    def score(d, g, a):  # within tolerance: the distance (≥ 0); outside: minus the miss (< 0)
+        miss = _miss(g, a, tolerance_rad)
+        return np.where(miss == 0, d, -miss)
+
+    def best(P, d, g, a):
+        return np.argsort(-score(d, g, a), kind="stable")[:REFINE_STARTS]
+
+    mirrors = np.concatenate([P[best(P, dist, ang, -a)][:, [0, 1, 3, 2]] for a in TARGET_ANGLES_RAD])
+    d, g = _displacements(mirrors, profile, duration)
+    P, dist, ang = np.concatenate([P, mirrors]), np.concatenate([dist, d]), np.concatenate([ang, g])
+    starts = [[a, P[i].copy(), score(dist[i], ang[i], a), REFINE_STEP] for a in TARGET_ANGLES_RAD  # [direction, θ, rank, step]
+              for i in best(P, dist, ang, a)]
     seen_P, seen_d, seen_g = [P], [dist], [ang]
     for _ in range(generations):
         kids = np.concatenate([st[1] + st[3] * span * rng.standard_normal((REFINE_OFFSPRING, len(span))) for st in starts])

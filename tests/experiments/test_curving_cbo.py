@@ -45,8 +45,8 @@ def test_the_reach_search_only_adds_to_the_scan_and_is_recorded(run):
 
 
 def test_the_reach_search_climbs_to_the_far_end_of_a_direction_the_scan_barely_sampled(monkeypatch):
-    """A made-up robot whose final direction is set by R_l − R_r and distance by ω: the scan's θ are chosen
-    so that none ends within 5° of −45° far out; the search from the nearest ones must get there."""
+    """A made-up robot whose final direction is set by R_r − R_l and distance by ω: the scan's θ are chosen
+    so that none ends within 5° of ±45° far out; the search from the nearest ones must get there."""
     def fake(P, profile, duration):
         P = np.atleast_2d(P)
         return 1e-3 * P[:, 0] / 10, np.radians(-60.0) * (P[:, 3] - P[:, 2])
@@ -57,9 +57,11 @@ def test_the_reach_search_climbs_to_the_far_end_of_a_direction_the_scan_barely_s
     scan = cc._farthest(dist, ang, np.radians(5.0))[-np.pi / 4]
     assert scan == pytest.approx(2e-4)  # only the slow θ turns that far
     Q, d2, a2 = cc.refine_reach(P, dist, ang, generations=12, seed=0)
-    assert len(Q) == len(P) + 12 * 5 * cc.REFINE_STARTS * cc.REFINE_OFFSPRING
+    assert len(Q) == len(P) + 5 * cc.REFINE_STARTS * (1 + 12 * cc.REFINE_OFFSPRING)  # the mirrors, then 12 generations
+    np.testing.assert_array_equal(Q[len(P):len(P) + 2], [[20, 1, 1, 1], [10, 1, 1, 1]])  # 0°'s best two, mirrored
+    np.testing.assert_array_equal(Q[len(P) + 6:len(P) + 8], [[2, 1, 0.75, 0], [5, 1, 1, 1]])  # +45°: −45°'s best
     found = cc._farthest(d2, a2, np.radians(5.0))
-    assert found[-np.pi / 4] > 5 * scan and all(found[a] >= v for a, v in cc._farthest(dist, ang, np.radians(5.0)).items())
+    assert found[-np.pi / 4] > 5 * scan and found[np.pi / 4] > 5 * scan and all(found[a] >= v for a, v in cc._farthest(dist, ang, np.radians(5.0)).items())
     again = cc.refine_reach(P, dist, ang, generations=12, seed=0)
     np.testing.assert_array_equal(again[0], Q)  # deterministic from its seed
     assert cc.refine_generations(2048) == 13 and cc.refine_generations(32) == 1
