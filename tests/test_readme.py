@@ -64,13 +64,11 @@ def test_every_number_the_readme_gives_for_a_claim_is_in_the_claims():
     if DECISIVE.exists():
         for c in load_json(DECISIVE)["claims"]:
             measured[c["number"]] += " " + " ".join(p.get("measured", "") for p in c["profiles"].values())
-    for line in _block(README, "why").splitlines():
-        found = re.match(r"- \*\*(\d)\b", line)
-        if not found:
-            continue
-        n = int(found.group(1))
-        for number in re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?= ?(?:mm|%|°|of))", line):
-            assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", measured[n]), (n, number)
+    bullets = re.findall(r"^- \*\*(\d)\b(.*?)(?=^- \*\*|\Z)", _block(README, "why"), re.S | re.M)
+    assert [int(n) for n, _ in bullets] == [c["number"] for c in CLAIMS["claims"]]
+    for n, text in bullets:  # the whole bullet, its continuation lines included
+        for number in re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?= ?(?:mm|%|°|of))", text):
+            assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", measured[int(n)]), (n, number)
 
 
 def test_the_ablation_table_and_findings_are_notebook_08s():
