@@ -307,7 +307,8 @@ def trial_lengths_markdown(summary: dict) -> str:
         for name in (a, b):
             cell = summary["variants"][name]["claims"][str(c)]
             cells.append(f"{cell['verdict']} {cell['primary']} ({length(name, c)} trials)")
-        name = summary["variants"][a]["claims"][str(c)]["statistic_name"]
+        cell = summary["variants"][a]["claims"][str(c)]
+        name = ((cell.get("criteria") or [{}])[0].get("name")) or cell["statistic_name"]  # the primary test's
         lines.append(f"| {c} | {name} | {cells[0]} | {cells[1]} | "
                      f"{'**intervals apart**' if d['resolved'] else 'intervals overlap'} |")
     return "\n".join(lines)
