@@ -215,15 +215,21 @@ STALE_RECOMPUTE = ("`data/recompute/` holds a realisation of other code (commit 
                    "in {n} of {m} experiments: {which}); the comparison is withheld until it is recomputed at this code.")
 
 
+def _summaries(root: Path) -> dict[str, Path]:
+    """``profile/notebook`` → its summary.json under ``root/results``."""
+    return {s.parent.relative_to(root / "results").as_posix(): s for s in (root / "results").glob("*/*/summary.json")}
+
+
+def _provenance(summary: Path) -> dict:
+    return load_json(summary).get("provenance", {})
+
+
 def stale_realisation(data: Path) -> list[str]:
     """The ``profile/notebook`` summaries of ``data/recompute/results`` computed by other code than
     ``data/results``'s (their provenance's code fingerprints differ, or one of the pair is missing)."""
-    data = Path(data)
-    mine = {s.relative_to(data / "results").parent.as_posix(): s for s in (data / "results").glob("*/*/summary.json")}
-    theirs = {s.relative_to(data / "recompute" / "results").parent.as_posix(): s
-              for s in (data / "recompute" / "results").glob("*/*/summary.json")}
-    code = lambda path: load_json(path).get("provenance", {}).get("code")  # noqa: E731
-    return sorted(k for k in set(mine) | set(theirs) if k not in mine or k not in theirs or code(mine[k]) != code(theirs[k]))
+    mine, theirs = _summaries(Path(data)), _summaries(Path(data) / "recompute")
+    return sorted(k for k in mine.keys() | theirs.keys() if k not in mine or k not in theirs
+                  or _provenance(mine[k]).get("code") != _provenance(theirs[k]).get("code"))
 
 
 #: What it says while the decisive budget has not been run at this code.
@@ -233,14 +239,12 @@ NO_DECISIVE = ("Not run at this code yet: `make reproduce BUDGET=decisive ARGS='
 
 def _compare_block(data: Path) -> str:
     stale = stale_realisation(data)
-    if stale:
-        commits = sorted({c for s in (data / "recompute" / "results").glob("*/*/summary.json")
-                          for c in load_json(s).get("provenance", {}).get("git_commits", [])})
-        total = len({*stale, *(s.relative_to(data / "results").parent.as_posix()
-                               for s in (data / "results").glob("*/*/summary.json"))})
-        return STALE_RECOMPUTE.format(commit=", ".join(c[:7] for c in commits) or "unknown", n=len(stale), m=total,
-                                      which=", ".join(stale))
-    return f"```\n{compare(load_json(data / 'claims.json'), load_json(data / 'recompute' / 'claims.json'))[0]}\n```"
+    if not stale:
+        return f"```\n{compare(load_json(data / 'claims.json'), load_json(data / 'recompute' / 'claims.json'))[0]}\n```"
+    theirs = _summaries(data / "recompute")
+    commits = sorted({c for s in theirs.values() for c in _provenance(s).get("git_commits", [])})
+    return STALE_RECOMPUTE.format(commit=", ".join(c[:7] for c in commits) or "unknown", n=len(stale),
+                                  m=len(_summaries(data).keys() | theirs.keys()), which=", ".join(stale))
 
 
 def decisive_run(decisive: list[dict]) -> list[dict]:
@@ -283,7 +287,8 @@ TASK_MODULES = {"01_bo_walk": "hexlib.experiments.bo_walk", "02_parego_fronts": 
 #: Notebook 08's part that is the trial lengths alone (the pair of variants of ``PARTS`` that differ in it).
 TRIAL_PART = "the authors' trial lengths"
 #: The field of ``TrialLengths`` each of notebook 08's experiments walks.
-_TRIAL_FIELD = {1: "walk_s", 2: "fronts_s", 3: "free_s", 4: "free_s", 5: "incline_s"}
+_TRIAL_FIELD = {"01_bo_walk": "walk_s", "02_parego_fronts": "fronts_s", "03_free_gait": "free_s",
+                "04_incline_cbo": "incline_s"}
 
 
 def trial_lengths_markdown(summary: dict) -> str:
@@ -295,21 +300,16 @@ def trial_lengths_markdown(summary: dict) -> str:
         return "Notebook 08's results do not hold the trial-length pair."
     a, b = deps[0]["without"], deps[0]["with"]
 
-    def length(name: str, claim: int) -> str:
-        trials = (summary["variants"][name].get("profile") or {}).get("trials") or {}
-        value = trials.get(_TRIAL_FIELD[claim])
-        return f"{value:g} s" if value is not None else "?"
+    def cell(name: str, claim: int) -> str:
+        c = summary["variants"][name]["claims"][str(claim)]
+        length = ((summary["variants"][name].get("profile") or {}).get("trials") or {}).get(_TRIAL_FIELD.get(c.get("notebook")))
+        return f"{c['verdict']} {c['primary']} ({f'{length:g} s' if length is not None else '?'} trials)"
 
     lines = [f"| claim | statistic | `{a}` | `{b}` | |", "|---|---|---|---|---|"]
     for d in deps:
-        c = d["claim"]
-        cells = []
-        for name in (a, b):
-            cell = summary["variants"][name]["claims"][str(c)]
-            cells.append(f"{cell['verdict']} {cell['primary']} ({length(name, c)} trials)")
-        cell = summary["variants"][a]["claims"][str(c)]
-        name = ((cell.get("criteria") or [{}])[0].get("name")) or cell["statistic_name"]  # the primary test's
-        lines.append(f"| {c} | {name} | {cells[0]} | {cells[1]} | "
+        first = summary["variants"][a]["claims"][str(d["claim"])]
+        name = ((first.get("criteria") or [{}])[0].get("name")) or first["statistic_name"]  # the primary test's
+        lines.append(f"| {d['claim']} | {name} | {cell(a, d['claim'])} | {cell(b, d['claim'])} | "
                      f"{'**intervals apart**' if d['resolved'] else 'intervals overlap'} |")
     return "\n".join(lines)
 

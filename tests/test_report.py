@@ -164,7 +164,8 @@ def test_the_trial_length_table_pairs_the_variants_that_differ_in_them_alone():
 
     def variant(walk_s, verdict, primary):
         return {"profile": {"trials": {"walk_s": walk_s}},
-                "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio"}}}
+                "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio",
+                                      "notebook": "01_bo_walk"}}}
 
     summary = {"variants": {"authors-1s": variant(1.0, "fails", "0.78 [0.63, 0.94]"),
                             "authors": variant(20.0, "undecided", "0.95 [0.90, 1.02]")},

@@ -27,6 +27,7 @@ Returns 1 if a requirement of the full suite fails.
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import os
 import platform
@@ -436,8 +437,7 @@ def _near_table(problems, seeds, scores) -> None:
 
 def _side_problems(problems) -> list:
     """The noise-free single-objective problems whose side basins are known (their ``side_value``)."""
-    return [p for p in problems if p.kind == "single" and not p.noise_sd and np.isfinite(getattr(p.make(), "side_value",
-                                                                                                   np.nan))]
+    return [p for p in problems if p.kind == "single" and not p.noise_sd and np.isfinite(_side_floor(p))]
 
 
 #: A run is in a side basin while its best value lies above the side minimum less this fraction of the gap
@@ -446,10 +446,18 @@ def _side_problems(problems) -> list:
 SIDE_TOL = 1e-6
 
 
-def _in_side(p, v: float) -> bool:
-    """Whether a run whose best is ``v`` ended in a side basin of problem ``p`` (see :data:`SIDE_TOL`)."""
+@functools.cache
+def _side_floor(p) -> float:
+    """The best value a run of problem ``p`` can end at and still be in a side basin (see :data:`SIDE_TOL`;
+    NaN without known side basins). Cached: building a Wells problem locates its wells' minima."""
     f = p.make()
-    return bool(v >= f.side_value - SIDE_TOL * (f.side_value - f.optimum_value))
+    side = getattr(f, "side_value", np.nan)
+    return float(side - SIDE_TOL * (side - f.optimum_value)) if np.isfinite(side) else np.nan
+
+
+def _in_side(p, v: float) -> bool:
+    """Whether a run whose best is ``v`` ended in a side basin of problem ``p``."""
+    return bool(v >= _side_floor(p))
 
 
 def escapes_more(hexlib_side: int, botorch_side: int) -> bool:

@@ -30,7 +30,7 @@ import warnings
 
 import numpy as np
 
-from hexlib.bo import BayesOpt, ContextualBO, NoisyBestWarning, ParEGO, hypervolume, pareto_front
+from hexlib.bo import BayesOpt, ContextualBO, ParEGO, hypervolume, pareto_front
 
 __all__ = ["MO_REF", "NEAR_REPEAT", "N_INITIAL", "RUNNERS", "near_repeats"]
 
@@ -72,10 +72,8 @@ def near_repeats(U: np.ndarray, n_initial: int = N_INITIAL) -> tuple[int, int]:
 # hexlib's runners return [score..., near-repeats, model-based proposals]: the bench reports the share.
 def hexlib_single(f, n, seed, noisy=False, **kw):
     opt = BayesOpt(f.bounds, seed=seed, n_initial=N_INITIAL, **kw)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", NoisyBestWarning)  # under noise the score is at recommend()
-        opt.minimize(lambda x: float(f(x)), n)
-    score = float(_true(f)(opt.recommend())) if noisy else float(opt.best[1])
+    x, y = opt.minimize(lambda x: float(f(x)), n)  # under nei: the recommendation, without a warning
+    score = float(_true(f)(x if opt.acquisition == "nei" else opt.recommend())) if noisy else float(y)
     return [score, *near_repeats(opt._inputs())]
 
 
