@@ -290,8 +290,8 @@ def main(argv: list[str] | None = None) -> int:
         problems = [problem(name.strip()) for name in args.problems.split(",")]
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
     bad = [m for m in methods if m not in TITLES]
-    if bad or (args.seeds is not None and args.seeds < 1):
-        parser.error(f"--methods must be a subset of {','.join(TITLES)} (got {bad}); --seeds must be >= 1")
+    if bad:
+        parser.error(f"--methods must be a subset of {','.join(TITLES)}; got {bad}")
     seeds = {p.name: _seeds_for(p, suite, n_seeds, args.seeds) for p in problems}
     base = args.seeds if args.seeds is not None else n_seeds
     t_start = time.perf_counter()

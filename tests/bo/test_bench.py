@@ -55,3 +55,14 @@ def test_a_run_that_refines_a_side_basin_past_its_stored_last_digit_is_still_in_
 def test_the_side_basin_requirement_asks_for_fewer_side_basin_endings_than_botorch_or_none():
     assert bench.escapes_more(34, 38) and not bench.escapes_more(38, 38) and not bench.escapes_more(5, 2)
     assert bench.escapes_more(0, 0)  # neither ends a run in a side basin: nothing to escape
+
+
+def test_bad_arguments_stop_before_any_run_and_name_the_option(capsys):
+    import pytest
+
+    for argv, option in ((["--seeds", "0"], "--seeds must be >= 1; got 0"),
+                         (["--methods", "hexlib,nope"], "--methods must be a subset of")):
+        with pytest.raises(SystemExit) as stop:
+            bench.main(argv)
+        assert stop.value.code == 2
+        assert option in capsys.readouterr().err
