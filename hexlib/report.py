@@ -27,18 +27,24 @@ from hexlib.profiles import PROFILES
 from hexlib.storage import ResultFileError, load_json
 
 NOT_MEASURED = {"verdict": NOT_MEASURED_VERDICT, "measured": "not measured (no results)"}
+NOT_RERUN = {"verdict": NOT_MEASURED_VERDICT, "measured": "not rerun at this budget (the budget it reruns decided it)"}
 #: The figure that shows each claim's evidence (``data/figures/<profile>/<name>.png``).
 FIGURES = {1: "01_bo_walk_learning_curves", 2: "01_bo_walk_learning_curves", 3: "02_parego_fronts_fronts",
            4: "03_free_gait_front", 5: "04_incline_cbo_generalisation", 6: "05_curving_cbo_distance",
            7: "06_primitive_model_accuracy_maps", 8: "07_maze_paper_maze"}
 
 
-def collect_claims(results_root: Path, profiles=tuple(PROFILES)) -> list[dict]:
+def collect_claims(results_root: Path, profiles=tuple(PROFILES), decides: dict | None = None) -> list[dict]:
     """Every claim with, per profile, its verdict, deciding statistic and interval, and what was measured.
 
     Read from the experiments' summaries under ``results_root/<profile>/``; a claim whose notebook
     produced no summary is listed as not measured. A summary that cannot be read is skipped with a
     warning naming it.
+
+    Args:
+        decides: ``{profile: [notebook, ...]}``, the notebooks whose claims these results decide (the
+            ``decisive`` budget's: those the paper budget left undecided); a claim of another notebook is
+            listed as not rerun, whatever summary an earlier run left. None: every notebook's.
 
     Returns:
         [{"number", "paper", "notebook", "profiles": {profile: {"verdict", "statistic", "interval", "level",
@@ -46,8 +52,14 @@ def collect_claims(results_root: Path, profiles=tuple(PROFILES)) -> list[dict]:
         "git_commits", "figure"}}}], in the claims' order.
     """
     found = {p: _claims_of(Path(results_root) / p, p) for p in profiles}
+
+    def cell(p, number, notebook):
+        if decides is not None and notebook not in decides.get(p, ()):
+            return NOT_RERUN
+        return found[p].get(number, NOT_MEASURED)
+
     return [{"number": number, "paper": paper, "notebook": notebook,
-             "profiles": {p: found[p].get(number, NOT_MEASURED) for p in profiles}}
+             "profiles": {p: cell(p, number, notebook) for p in profiles}}
             for number, (paper, notebook) in PAPER_CLAIMS.items()]
 
 
@@ -92,14 +104,15 @@ def machines(results_root: Path, profiles=tuple(PROFILES)) -> list[dict]:
     return out
 
 
-def write_claims(root: Path, budget: str | None = None) -> Path:
-    """``<root>/claims.json`` from ``<root>/results`` (rewritten only when its content changes)."""
+def write_claims(root: Path, budget: str | None = None, decides: dict | None = None) -> Path:
+    """``<root>/claims.json`` from ``<root>/results`` (rewritten only when its content changes); ``decides``
+    as in :func:`collect_claims`."""
     from hexlib.experiments.common import save_json_if_changed
 
     found = machines(Path(root) / "results")
     return save_json_if_changed(Path(root) / "claims.json", {
         "profiles": list(PROFILES), "budget": budget, "machine": found[0] if len(found) == 1 else found,
-        "claims": collect_claims(Path(root) / "results")})
+        "claims": collect_claims(Path(root) / "results", decides=decides)})
 
 
 def verdict_of(cell: dict) -> str:

@@ -195,7 +195,10 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
                               "seconds": seconds, "error": error, "breakdown_s": breakdown(out_dir / nb.name, clock)}
             print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
     root = output_root(b)
-    claims_path = write_claims(root, budget=b.name)
+    # the decisive budget decides only what the other left undecided: a result an earlier run left for a claim
+    # decided since is not this budget's verdict
+    decides = {p: _undecided_of(b, p) for p in PROFILES} if b.reuses else None
+    claims_path = write_claims(root, budget=b.name, decides=decides)
     index = write_site(out_root / "report", list(runs.values()), _load(claims_path) or {}, budget=b.name,
                        profile=profile, **_site_sources(b, claims_path))
     print(f"report: {index}\nclaims: {claims_path}")
@@ -209,15 +212,22 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
 def _undecided_plan(todo: list[tuple[Path, str | None]], budget) -> list[tuple[Path, str | None]]:
     """The runs of ``todo`` whose notebook decides a claim that ``budget.reuses``'s claims leave undecided."""
     from hexlib.budget import BUDGETS
-    from hexlib.experiments.claims import undecided_notebooks
     from hexlib.experiments.paths import output_root
 
     source = output_root(BUDGETS[budget.reuses]) / "claims.json"
-    base = _load(source) or {}
-    keep = [(nb, p) for nb, p in todo if p is not None and nb.stem in undecided_notebooks(base, p)]
+    keep = [(nb, p) for nb, p in todo if p is not None and nb.stem in _undecided_of(budget, p)]
     names = ", ".join(f"{nb.stem} ({p})" for nb, p in keep) or "none"
     print(f"budget {budget.name}: the notebooks of the claims {source} leaves undecided: {names}", flush=True)
     return keep
+
+
+def _undecided_of(budget, profile: str) -> list[str]:
+    """The notebooks whose claims ``budget.reuses``'s claims.json leaves undecided under ``profile``."""
+    from hexlib.budget import BUDGETS
+    from hexlib.experiments.claims import undecided_notebooks
+    from hexlib.experiments.paths import output_root
+
+    return undecided_notebooks(_load(output_root(BUDGETS[budget.reuses]) / "claims.json") or {}, profile)
 
 
 def _earlier_copy(out_root: Path, notebook: Path, prof: str | None) -> str | None:

@@ -33,6 +33,20 @@ def test_every_claim_has_a_cell_per_profile_and_missing_ones_are_marked(tmp_path
     assert "0.1\\|dy\\|" in full
 
 
+def test_a_budget_that_decides_some_notebooks_lists_the_others_as_not_rerun(tmp_path):
+    # the decisive budget's folder still holds 06's summary from a run when claim 7 was undecided
+    for notebook, number in (("01_bo_walk", 1), ("06_primitive_model", 7)):
+        save_json(tmp_path / "authors" / notebook / "summary.json",
+                  {"budget": "decisive", "claims": [{**_claim(number, "undecided", 1.0, 0.9, 1.1), "notebook": notebook}]})
+    everything = {c["number"]: c["profiles"]["authors"] for c in collect_claims(tmp_path)}
+    assert everything[1]["verdict"] == everything[7]["verdict"] == "undecided"
+    some = {c["number"]: c["profiles"]["authors"] for c in collect_claims(tmp_path, decides={"authors": ["01_bo_walk"]})}
+    assert some[1] == everything[1]
+    assert some[7]["verdict"] == "not measured" and some[7]["measured"].startswith("not rerun at this budget")
+    assert all(c["profiles"]["robot"]["verdict"] == "not measured"
+               for c in collect_claims(tmp_path, decides={"authors": ["01_bo_walk"]}))
+
+
 def test_a_summary_from_before_intervals_still_reads(tmp_path):
     save_json(tmp_path / "authors" / "01_bo_walk" / "summary.json", {"budget": "paper", "claims": [
         {"number": 1, "paper": "p", "measured": "old", "holds": False, "notebook": "01_bo_walk"}]})

@@ -159,6 +159,36 @@ def test_a_smoke_run_leaves_the_paper_report_as_it_was(tmp_path, monkeypatch):
     assert "budget <b>smoke</b>" in (build / "smoke" / "report" / "index.html").read_text()
 
 
+def test_the_decisive_budget_reruns_and_judges_only_what_the_paper_budget_left_undecided(tmp_path, monkeypatch, capsys):
+    import shutil
+
+    import papermill
+
+    from hexlib.experiments import paths
+    from hexlib.storage import load_json, save_json
+
+    monkeypatch.setenv(paths.HOME_ENV, str(tmp_path / "home"))
+    ran = []
+    monkeypatch.setattr(papermill, "execute_notebook", lambda src, dst, **_: (ran.append(Path(src).stem), shutil.copy(src, dst)))
+    nbs = tmp_path / "notebooks"
+    nbs.mkdir()
+    for name in ("01_bo_walk", "06_primitive_model"):
+        _notebook(nbs / f"{name}.ipynb", "print('ran')")
+    data = tmp_path / "home" / "data"
+    cell = lambda verdict: {"authors": {"verdict": verdict}, "robot": {"verdict": "holds"}}
+    save_json(data / "claims.json", {"claims": [{"number": 1, "notebook": "01_bo_walk", "profiles": cell("undecided")},
+                                                {"number": 7, "notebook": "06_primitive_model", "profiles": cell("holds")}]})
+    for notebook, number in (("01_bo_walk", 1), ("06_primitive_model", 7)):  # 06's from when claim 7 was undecided
+        save_json(data / "decisive" / "results" / "authors" / notebook / "summary.json",
+                  {"budget": "decisive", "claims": [{"number": number, "notebook": notebook, "verdict": "undecided",
+                                                     "measured": "m"}]})
+    assert reproduce("decisive", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build") == 0
+    assert ran == ["01_bo_walk"]
+    assert "leaves undecided: 01_bo_walk (authors)" in capsys.readouterr().out
+    verdicts = {c["number"]: c["profiles"]["authors"]["verdict"] for c in load_json(data / "decisive" / "claims.json")["claims"]}
+    assert verdicts[1] == "undecided" and verdicts[7] == "not measured"
+
+
 def _alive(pid: int) -> bool:
     try:
         return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0] != "Z"
