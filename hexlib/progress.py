@@ -114,6 +114,7 @@ class _Stage:
         shared.set_description_str(self.desc, refresh=False)
         shared.set_postfix_str("", refresh=False)
         shared.unit = unit
+        shared.initial = 0  # else reset() displays 0 done against the last stage's initial: a negative rate
         shared.reset(total=total)  # displays the bar once
         shared.total = total  # reset() keeps the last total when given None
         shared.initial = shared.n = shared.last_print_n = initial

@@ -162,3 +162,25 @@ def test_grouped_bars_work_disabled_and_without_a_total(monkeypatch, capsys):
         with progress.bar(total=2, disable=True) as b:
             assert b is not shared and b.disable
     assert "3/10" not in capsys.readouterr().out
+
+
+class _Displays(progress.tqdm):
+    """tqdm that keeps every line it displays."""
+    shown: list[str] = []
+
+    def display(self, msg=None, pos=None):
+        type(self).shown.append(str(self))
+        return super().display(msg, pos)
+
+
+def test_a_stage_after_a_cached_one_shows_no_negative_rate_or_time(monkeypatch):
+    monkeypatch.delenv(progress.ENV, raising=False)
+    monkeypatch.setattr(progress, "tqdm", _Displays)
+    _Displays.shown = []
+    with progress.grouped("08"):
+        for k in range(3):  # results on disk: each stage starts complete
+            progress.bar(total=1200, initial=1200, desc=f"cached {k}", unit="task").close()
+        with progress.bar(total=5, desc="computed") as b:
+            b.update(5)
+    timing = [line.rsplit("[", 1)[-1] for line in _Displays.shown if "[" in line]
+    assert len(timing) > 3 and not [t for t in timing if "-" in t], timing
