@@ -158,8 +158,11 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     from hexlib.site import write_site
 
     todo = plan(selected, every, profile, only)
-    if b.reuses and only is None:  # the decisive budget: only the notebooks whose claims the other leaves undecided
-        todo = _undecided_plan(todo, b)
+    # the decisive budget decides only what the other leaves undecided: it reruns those notebooks, and a result an
+    # earlier run left for a claim decided since is not its verdict
+    undecided = _undecided(b) if b.reuses else None
+    if undecided is not None and only is None:
+        todo = _undecided_plan(todo, b, undecided)
     if fresh:
         _remove_results(todo, b)
     everything = [(nb, p) for p in PROFILES for nb in every if not is_cross_profile(nb)]
@@ -195,10 +198,7 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
                               "seconds": seconds, "error": error, "breakdown_s": breakdown(out_dir / nb.name, clock)}
             print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
     root = output_root(b)
-    # the decisive budget decides only what the other left undecided: a result an earlier run left for a claim
-    # decided since is not this budget's verdict
-    decides = {p: _undecided_of(b, p) for p in PROFILES} if b.reuses else None
-    claims_path = write_claims(root, budget=b.name, decides=decides)
+    claims_path = write_claims(root, budget=b.name, decides=undecided)
     index = write_site(out_root / "report", list(runs.values()), _load(claims_path) or {}, budget=b.name,
                        profile=profile, **_site_sources(b, claims_path))
     print(f"report: {index}\nclaims: {claims_path}")
@@ -209,25 +209,30 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     return 0
 
 
-def _undecided_plan(todo: list[tuple[Path, str | None]], budget) -> list[tuple[Path, str | None]]:
-    """The runs of ``todo`` whose notebook decides a claim that ``budget.reuses``'s claims leave undecided."""
+def _reused_claims(budget) -> Path:
+    """The claims.json of the budget that ``budget`` reuses (the paper's, for the decisive budget)."""
     from hexlib.budget import BUDGETS
     from hexlib.experiments.paths import output_root
 
-    source = output_root(BUDGETS[budget.reuses]) / "claims.json"
-    keep = [(nb, p) for nb, p in todo if p is not None and nb.stem in _undecided_of(budget, p)]
-    names = ", ".join(f"{nb.stem} ({p})" for nb, p in keep) or "none"
-    print(f"budget {budget.name}: the notebooks of the claims {source} leaves undecided: {names}", flush=True)
-    return keep
+    return output_root(BUDGETS[budget.reuses]) / "claims.json"
 
 
-def _undecided_of(budget, profile: str) -> list[str]:
-    """The notebooks whose claims ``budget.reuses``'s claims.json leaves undecided under ``profile``."""
-    from hexlib.budget import BUDGETS
+def _undecided(budget) -> dict[str, list[str]]:
+    """Per profile, the notebooks whose claims :func:`_reused_claims` leaves undecided."""
     from hexlib.experiments.claims import undecided_notebooks
-    from hexlib.experiments.paths import output_root
 
-    return undecided_notebooks(_load(output_root(BUDGETS[budget.reuses]) / "claims.json") or {}, profile)
+    base = _load(_reused_claims(budget)) or {}
+    return {p: undecided_notebooks(base, p) for p in PROFILES}
+
+
+def _undecided_plan(todo: list[tuple[Path, str | None]], budget,
+                    undecided: dict[str, list[str]]) -> list[tuple[Path, str | None]]:
+    """The runs of ``todo`` whose notebook is among ``undecided``'s for its profile (see :func:`_undecided`)."""
+    keep = [(nb, p) for nb, p in todo if p is not None and nb.stem in undecided[p]]
+    names = ", ".join(f"{nb.stem} ({p})" for nb, p in keep) or "none"
+    print(f"budget {budget.name}: the notebooks of the claims {_reused_claims(budget)} leaves undecided: {names}",
+          flush=True)
+    return keep
 
 
 def _earlier_copy(out_root: Path, notebook: Path, prof: str | None) -> str | None:
