@@ -14,6 +14,8 @@ from hexlib.bo.acquisition import (
 )
 from hexlib.bo.gp import GPSurrogate
 
+from .gradcheck import assert_gradient
+
 
 def _gp(seed=0, n=15, d=2):
     rng = np.random.default_rng(seed)
@@ -65,12 +67,8 @@ def test_acquisition_gradients_match_finite_differences(kind):
     P = rng.uniform(0.05, 0.95, size=(6, 2))
     v, g = acq(P, grad=True)
     np.testing.assert_allclose(v, acq(P), rtol=1e-12)
-    h = 1e-6
-    for j in range(2):
-        e = np.zeros(2)
-        e[j] = h
-        fd = (acq(P + e) - acq(P - e)) / (2 * h)
-        np.testing.assert_allclose(g[:, j], fd, rtol=2e-3, atol=1e-6)
+    # deep in EI's tail log EI is -1.9e5 and changes by its own size over 5e-3 of the box: a step well below that
+    assert_gradient(g, acq, P, h=1e-4)
 
 
 def test_acquisition_objects_and_names():
@@ -99,11 +97,7 @@ def test_noisy_ei_gradient_matches_finite_differences_and_is_reproducible():
     Q = np.random.default_rng(2).random((6, 2))
     v, g = acq(Q, grad=True)
     np.testing.assert_allclose(v, acq(Q))
-    h = 1e-6
-    for j in range(2):
-        e = np.zeros(2)
-        e[j] = h
-        np.testing.assert_allclose(g[:, j], (acq(Q + e) - acq(Q - e)) / (2 * h), rtol=1e-4, atol=1e-5)
+    assert_gradient(g, acq, Q, h=1e-4)  # log EI is steep in its tail (see the test above)
     again = NoisyExpectedImprovement(gp, U, np.random.default_rng(5))
     np.testing.assert_array_equal(again(Q), acq(Q))
 

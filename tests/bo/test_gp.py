@@ -9,6 +9,8 @@ from sklearn.gaussian_process import GaussianProcessRegressor
 import hexlib.bo.gp as gpmod
 from hexlib.bo.gp import GPSurrogate, HyperPrior, MarginalLikelihood, NumericalWarning
 
+from .gradcheck import assert_gradient
+
 
 def _data(n=30, d=3, seed=0):
     rng = np.random.default_rng(seed)
@@ -41,11 +43,7 @@ def test_map_objective_is_likelihood_plus_log_prior_with_exact_gradient(kernel):
     theta = np.array([0.3, -1.0, 0.2, 0.5, -5.0])
     v, g = mll(theta)
     assert v == pytest.approx(plain(theta)[0] - prior(theta)[0], rel=1e-12)
-    h = 1e-6
-    for j in range(len(theta)):
-        e = np.zeros_like(theta)
-        e[j] = h
-        assert g[j] == pytest.approx((mll(theta + e)[0] - mll(theta - e)[0]) / (2 * h), rel=1e-5, abs=1e-6)
+    assert_gradient(g, lambda t: mll(t)[0], theta)
 
 
 def test_profiled_mean_is_the_generalised_least_squares_mean():
@@ -83,14 +81,8 @@ def test_posterior_matches_sklearn_predict_and_gradients():
     # sklearn's std includes the WhiteKernel noise; ours is the latent std
     np.testing.assert_allclose(std**2 / gp.y_std_**2 + gp.noise_, sk_std**2, rtol=1e-6, atol=1e-10)
     mu, var, dmu, dvar = gp.posterior(Q, grad=True)
-    h = 1e-6
-    for j in range(3):
-        e = np.zeros(3)
-        e[j] = h
-        mp, vp = gp.posterior(Q + e)
-        mm, vm = gp.posterior(Q - e)
-        np.testing.assert_allclose(dmu[:, j], (mp - mm) / (2 * h), rtol=1e-4, atol=1e-4)
-        np.testing.assert_allclose(dvar[:, j], (vp - vm) / (2 * h), rtol=1e-3, atol=1e-6)
+    assert_gradient(dmu, lambda X: gp.posterior(X)[0], Q)
+    assert_gradient(dvar, lambda X: gp.posterior(X)[1], Q)
 
 
 def test_warm_start_and_restart_schedule():

@@ -11,6 +11,8 @@ from hexlib.bo import ParEGO, hypervolume, pareto_front
 from hexlib.bo.parego import simplex_lattice, simplex_sobol
 from hexlib.bo.testfunctions import ZDT1
 
+from .gradcheck import assert_gradient
+
 # The independent runs below go to worker processes; they get this module's helpers by value, as
 # pytest imports test files under names the workers cannot import.
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
@@ -183,9 +185,7 @@ def test_scalarised_ei_gradient_matches_finite_differences():
     np.testing.assert_allclose(rank, mo._chebyshev(mo._normalised()))
     Q = np.random.default_rng(0).random((4, 3)) * 0.8 + 0.1
     v, g = acq(Q, grad=True)
-    h = 1e-6
-    fd = np.array([(acq(Q + h * e) - acq(Q - h * e)) / (2 * h) for e in np.eye(3)]).T
-    np.testing.assert_allclose(g, fd, rtol=1e-3, atol=1e-3 * np.abs(g).max())
+    assert_gradient(g, acq, Q)
 
 
 def test_bad_model():

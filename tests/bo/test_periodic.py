@@ -7,6 +7,8 @@ from hexlib.bo import BayesOpt, ContextualBO, ParEGO
 from hexlib.bo.gp import GPSurrogate, HyperPrior, MarginalLikelihood, embed
 from hexlib.bo.optimize import local_candidates, unit_distance
 
+from .gradcheck import assert_gradient
+
 
 def _phase_data(n=25, seed=0):
     """A function periodic in input 1 (on [0, 1]) whose minimum lies on the seam u1 = 0 = 1."""
@@ -39,21 +41,12 @@ def test_periodic_gradients_of_the_posterior_and_of_the_map_objective():
     gp = GPSurrogate(periodic=(1,)).fit(U, y, np.random.default_rng(0))
     Q = np.array([[0.2, 0.001, 0.3], [0.7, 0.999, 0.6], [0.5, 0.5, 0.5]])  # either side of the seam
     mu, var, dmu, dvar = gp.posterior(Q, grad=True)
-    h = 1e-6
-    for j in range(3):
-        e = np.zeros(3)
-        e[j] = h
-        (mp, vp), (mm, vm) = gp.posterior(Q + e), gp.posterior(Q - e)
-        np.testing.assert_allclose(dmu[:, j], (mp - mm) / (2 * h), rtol=1e-4, atol=1e-6)
-        np.testing.assert_allclose(dvar[:, j], (vp - vm) / (2 * h), rtol=1e-3, atol=1e-7)
+    assert_gradient(dmu, lambda X: gp.posterior(X)[0], Q)
+    assert_gradient(dvar, lambda X: gp.posterior(X)[1], Q)
     ys = (y - y.mean()) / y.std()
     mll = MarginalLikelihood(U, ys, 1e-8, prior=HyperPrior(3, 0.75), fit_mean=True, periodic=(1,))
     theta = np.array([0.2, -0.5, -1.0, 0.3, -6.0])
-    _, g = mll(theta)
-    for j in range(len(theta)):
-        e = np.zeros_like(theta)
-        e[j] = h
-        assert g[j] == pytest.approx((mll(theta + e)[0] - mll(theta - e)[0]) / (2 * h), rel=1e-5, abs=1e-6)
+    assert_gradient(mll(theta)[1], lambda t: mll(t)[0], theta)
 
 
 def test_local_candidates_wrap_around_a_periodic_input_instead_of_piling_on_the_edge():
