@@ -22,13 +22,14 @@ generated mazes.
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import json
 import math
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -202,28 +203,36 @@ def library(model, n: int, seed: int) -> Library:
 
 @dataclass(frozen=True)
 class LibrarySource:
-    """How a maze task gets its library: built already (``library``), or fitted in the task from one
-    repetition's trials (``X``, ``Y``) with ``max_fit_points`` and ``n_shooting`` Sobol θ of seed ``seed``."""
+    """What a maze task's library is built from: a primitive model fitted to trials ``X`` → ``Y`` with
+    ``max_fit_points``, queried at ``n_shooting`` Sobol θ of seed ``seed``.
 
-    library: Library | None = None
-    X: np.ndarray | None = None
-    Y: np.ndarray | None = None
+    Its :meth:`key` digests those inputs, never the fitted model's outputs, whose last bits depend on the CPU's
+    BLAS and SIMD kernels: the same trials give the same key, and so reuse the same results, on every CPU.
+    ``built`` is the library already built from exactly these inputs (the pooled one, built once for every
+    maze); it does not enter the key.
+    """
+
+    X: np.ndarray
+    Y: np.ndarray
     max_fit_points: int = 600
     n_shooting: int = 10_000
     seed: int = 0
+    built: Library | None = field(default=None, compare=False, repr=False)
 
     def build(self) -> Library:
-        """The library (fitting the repetition's model first, when it has one)."""
-        if self.library is not None:
-            return self.library
+        """The library (fitting the model first, unless it was built already)."""
+        if self.built is not None:
+            return self.built
         model = LocomotionPrimitives(max_fit_points=self.max_fit_points, seed=self.seed,
                                      periodic=curving_cbo.PERIODIC).fit(self.X, self.Y)
         return library(model, self.n_shooting, self.seed)
 
+    def prebuilt(self) -> "LibrarySource":
+        """This source with its library built (in this process), for tasks that share it."""
+        return dataclasses.replace(self, built=self.build())
+
     def key(self) -> str:
         """A digest of what the library is built from (the task config carries it)."""
-        if self.library is not None:
-            return digest(self.library.params, self.library.mean, self.library.std)
         return digest(self.X, self.Y, np.array([self.max_fit_points, self.n_shooting, self.seed]))
 
 
@@ -345,8 +354,8 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     start = time.perf_counter()
     curving = curving_cbo.run(b, seed, n_jobs, root, record=False, profile=prof)
     X, _, _, Y = primitive_model._clean(curving.samples())
-    pooled = LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed, periodic=curving_cbo.PERIODIC).fit(X, Y)
-    sources = {"pooled": LibrarySource(library(pooled, b.n_shooting, seed))}
+    sources = {"pooled": LibrarySource(X=X, Y=Y, max_fit_points=b.model_fit_points, n_shooting=b.n_shooting,
+                                       seed=seed).prebuilt()}
     for r in range(curving.data["X"].shape[0]):
         Xr, _, _, Yr = primitive_model._clean({k: v[r] for k, v in curving.data.items()})
         sources[f"rep{r:02d}"] = LibrarySource(X=Xr, Y=Yr, max_fit_points=b.model_fit_points, n_shooting=b.n_shooting,
@@ -360,7 +369,7 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     out = run_tasks(NAME, tasks, functools.partial(_maze_task, sources=sources), b, seed, units=1, desc=NAME,
                     n_jobs=n_jobs, root=root, profile=prof)
     result = MazeResult({k: {**v, "layout": str(runs[k][0])} for k, v in out.items()},
-                        len(sources["pooled"].library.params), b.name, seed, time.perf_counter() - start, prof.name,
+                        len(sources["pooled"].built.params), b.name, seed, time.perf_counter() - start, prof.name,
                         curving.trial_s)
     write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
     return result

@@ -58,3 +58,35 @@ def test_a_generated_layout_edited_on_disk_is_rewritten_and_its_digest_keys_the_
     assert again["gen01"].read_text() == text and maze.maze_task_config(again["gen01"], 100) == before
     first["gen00"].write_text("{")  # corrupt
     assert maze.generated_layouts(tmp_path, 2, seed=0)["gen00"].read_text().startswith("{\n")
+
+
+def test_task_keys_come_from_the_inputs_not_from_a_fitted_models_outputs(tmp_path, monkeypatch):
+    """A GP fit's last bits depend on the CPU's BLAS and SIMD kernels; a maze task's key must not, or a clone on
+    another CPU recomputes every maze. Moving every prediction of the primitive model by one ulp leaves every
+    task's configuration (its key) as it was."""
+    import pytest
+
+    from hexlib.primitives import LocomotionPrimitives
+
+    configs = []
+
+    class Planned(Exception):
+        pass
+
+    def record(name, tasks, *args, **kwargs):
+        configs.append(tasks)
+        raise Planned
+
+    monkeypatch.setattr(maze, "run_tasks", record)
+    with pytest.raises(Planned):
+        maze.run("smoke", root=tmp_path, profile="robot")
+    predict = LocomotionPrimitives.predict
+
+    def one_ulp_up(self, X, return_std=False):
+        out = predict(self, X, return_std=return_std)
+        return tuple(np.nextafter(a, np.inf) for a in out) if return_std else np.nextafter(out, np.inf)
+
+    monkeypatch.setattr(LocomotionPrimitives, "predict", one_ulp_up)
+    with pytest.raises(Planned):
+        maze.run("smoke", root=tmp_path, profile="robot")
+    assert len(configs) == 2 and configs[0] == configs[1]
