@@ -22,13 +22,26 @@ import numpy as np
 #: Subprocess environments: a name → the variables it sets. Kernels this CPU cannot run are skipped.
 VARIANTS = {
     "default": {},
+    "OpenBLAS SkylakeX": {"OPENBLAS_CORETYPE": "SkylakeX"},
     "OpenBLAS Haswell": {"OPENBLAS_CORETYPE": "Haswell"},
     "OpenBLAS Zen": {"OPENBLAS_CORETYPE": "Zen"},
     "OpenBLAS Sandybridge": {"OPENBLAS_CORETYPE": "Sandybridge"},
     "OpenBLAS Nehalem": {"OPENBLAS_CORETYPE": "Nehalem"},
     "OpenBLAS Prescott": {"OPENBLAS_CORETYPE": "Prescott"},
-    "numpy baseline loops (X86_V3 off)": {"NPY_DISABLE_CPU_FEATURES": "X86_V3"},
+    "numpy without AVX-512 loops (X86_V4 off)": {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"},
+    "numpy baseline loops (X86_V3 off)": {"NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL"},
 }
+#: The variables a variant may set; a variant that does not set one runs with it unset.
+KERNEL_VARIABLES = ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES")
+
+
+def variant_environment(env: dict) -> dict:
+    """This process's environment with a variant's kernel variables set and the others unset."""
+    full = {**os.environ, **env}
+    for key in KERNEL_VARIABLES:
+        if key not in env:
+            full.pop(key, None)
+    return full
 
 
 def trial_digest() -> dict:
@@ -72,12 +85,8 @@ def blas_check(variants: dict | None = None, timeout_s: float = 600.0) -> list[d
     """Digest the trials in one subprocess per variant; a variant whose process fails is reported as skipped."""
     rows = []
     for name, env in (variants or VARIANTS).items():
-        full = {**os.environ, **env}
-        for key in ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES"):
-            if key not in env:
-                full.pop(key, None)
         proc = subprocess.run([sys.executable, "-c", "from hexlib.bench.determinism import _child; _child()"],
-                              env=full, capture_output=True, text=True, timeout=timeout_s)
+                              env=variant_environment(env), capture_output=True, text=True, timeout=timeout_s)
         if proc.returncode:
             last = (proc.stderr.strip().splitlines() or ["exit status %d" % proc.returncode])[-1]
             rows.append({"variant": name, "skipped": last})
