@@ -33,13 +33,13 @@ _LAZY = {
     **dict.fromkeys(("BUDGETS", "Budget", "resolve_budget"), "hexlib.budget"),
     **dict.fromkeys(("ALL_GAITS", "GAITS", "NAMED_GAITS", "default_params", "param_bounds", "param_names"),
                     "hexlib.gaits"),
-    **dict.fromkeys(("DEFAULT_PROFILE", "PROFILES", "Profile", "notebook_profile"), "hexlib.profiles"),
+    **dict.fromkeys(("DEFAULT_PROFILE", "PROFILES", "Profile"), "hexlib.profiles"),
     **dict.fromkeys(("Trial", "evaluate", "evaluate_batch"), "hexlib.sim"),
 }
 
 __all__ = [
     "ALL_GAITS", "BUDGETS", "Budget", "DEFAULT_PROFILE", "GAITS", "NAMED_GAITS", "PROFILES", "Profile", "Trial",
-    "default_params", "evaluate", "notebook_profile",
+    "default_params", "evaluate",
     "evaluate_batch", "param_bounds", "param_names", "resolve_budget", "__version__",
 ]
 

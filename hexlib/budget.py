@@ -2,16 +2,14 @@
 repetitions, for verdicts the paper's budget cannot decide) and ``smoke`` (same code path, tiny numbers).
 
 Each notebook takes its budget from its papermill parameter ``budget`` or, when that is None, from
-the ``HEXLIB_BUDGET`` environment variable (default ``paper``). Experiment modules add their own
-numbers to :class:`Budget` as they arrive; this is the one place they are defined.
+the ``HEXLIB_BUDGET`` environment variable (default ``paper``): :func:`hexlib.experiments.context.resolve`
+reads it, at the boundary. Experiment modules add their own numbers to :class:`Budget` as they arrive;
+this is the one place they are defined.
 """
 from __future__ import annotations
 
 import dataclasses
-import os
 from dataclasses import dataclass
-
-ENV_VAR = "HEXLIB_BUDGET"
 
 
 @dataclass(frozen=True)
@@ -123,22 +121,19 @@ ABLATION_SMOKE = dataclasses.replace(
     committed=False)
 
 
-def ablation_budget(budget: "str | Budget | None" = None) -> Budget:
-    """Notebook 08's budget for a run at ``budget``: :data:`ABLATION` for paper, :data:`ABLATION_SMOKE` for smoke."""
-    b = resolve_budget(budget)
+def ablation_budget(b: Budget) -> Budget:
+    """Notebook 08's budget for a run at ``b``: :data:`ABLATION` for paper, :data:`ABLATION_SMOKE` for smoke."""
     return ABLATION if b.name == "paper" else ABLATION_SMOKE if b.name == "smoke" else b
 
 
-def resolve_budget(budget: "str | Budget | None" = None) -> Budget:
-    """The budget named by ``budget``, else by ``$HEXLIB_BUDGET``, else ``paper``.
+def resolve_budget(budget: "str | Budget" = "paper") -> Budget:
+    """The budget named ``budget``, or ``budget`` itself.
 
     Raises:
         ValueError: an unknown name (the message lists the allowed ones).
     """
     if isinstance(budget, Budget):
         return budget
-    name = budget if budget is not None else os.environ.get(ENV_VAR) or "paper"
-    if name not in BUDGETS:
-        source = "budget" if budget is not None else ENV_VAR
-        raise ValueError(f"{source} must be one of {', '.join(BUDGETS)}; got {name!r}")
-    return BUDGETS[name]
+    if budget not in BUDGETS:
+        raise ValueError(f"budget must be one of {', '.join(BUDGETS)}; got {budget!r}")
+    return BUDGETS[budget]

@@ -135,10 +135,11 @@ def _model_info(args) -> int:
 
 
 def _video(args) -> int:
+    from hexlib.profiles import resolve_profile
     from hexlib.render import video
 
     path = video(args.output, args.gait, args.params, scene="incline" if args.incline is not None else "flat",
-                 duration=args.duration, fps=args.fps, incline_deg=args.incline, profile=args.profile)
+                 duration=args.duration, fps=args.fps, incline_deg=args.incline, profile=resolve_profile(args.profile))
     print(path)
     return 0
 

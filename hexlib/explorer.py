@@ -18,7 +18,7 @@ import os
 import numpy as np
 
 from hexlib.gaits import NAMED_GAITS, PARAM_BOUNDS, PARAM_NAMES, check_params, default_params
-from hexlib.profiles import DEFAULT_PROFILE, PROFILES
+from hexlib.profiles import DEFAULT_PROFILE, PROFILES, resolve_profile
 from hexlib.readout import SYMBOLS, theta_text, trial_lines
 
 #: Set by jupyter_server in the environment of every kernel it starts (the notebook's path); nbclient,
@@ -94,7 +94,8 @@ def _video_html(gait: str, params: np.ndarray, profile: str, duration: float) ->
     from hexlib.render import _use_bundled_ffmpeg, trial_frames
 
     _use_bundled_ffmpeg()
-    frames = trial_frames(gait, params, duration=duration, fps=VIDEO_FPS, size=VIDEO_SIZE, profile=profile)
+    frames = trial_frames(gait, params, duration=duration, fps=VIDEO_FPS, size=VIDEO_SIZE,
+                          profile=resolve_profile(profile))
     return mediapy.show_video(frames, fps=VIDEO_FPS, return_html=True)
 
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from hexlib import cpg
 from hexlib.gaits import LEGS, check_params
-from hexlib.profiles import Profile, resolve_profile
+from hexlib.profiles import Profile
 from hexlib.sim import joint_commands
 
 LEG_COLOURS = plt.get_cmap("tab10").colors[:6]
@@ -33,10 +33,9 @@ class CommandTrace:
     profile: str
 
 
-def command_trace(gait: str, params, seconds: float = 0.5, dt_s: float = 0.001,
-                  profile: "Profile | str | None" = None) -> CommandTrace:
-    """The commands of one parameter vector over the first ``seconds`` of a walk."""
-    prof = resolve_profile(profile)
+def command_trace(gait: str, params, profile: Profile, seconds: float = 0.5, dt_s: float = 0.001) -> CommandTrace:
+    """The commands of one parameter vector over the first ``seconds`` of a walk under ``profile``."""
+    prof = profile
     p = check_params(gait, params)[:1]
     n = int(round(seconds / dt_s))
     raw = joint_commands(gait, p, n, dt_s, prof, mapping="none")[0]
@@ -54,9 +53,9 @@ def stance_mask(trace: CommandTrace) -> np.ndarray:
     return v < 0.5 * (v.min(axis=0) + v.max(axis=0))
 
 
-def plot_oscillators(gait: str, params, seconds: float = 0.4, ax=None, profile: "Profile | str | None" = None):
+def plot_oscillators(gait: str, params, seconds: float = 0.4, ax=None, *, profile: Profile):
     """Raw oscillator outputs (thin) and what each joint follows (thick), vertical and horizontal motors."""
-    trace = command_trace(gait, params, seconds, profile=profile)
+    trace = command_trace(gait, params, profile, seconds)
     if ax is None:
         _, ax = plt.subplots(2, 1, figsize=(7, 4), sharex=True)
     t = trace.t_s
@@ -73,9 +72,9 @@ def plot_oscillators(gait: str, params, seconds: float = 0.4, ax=None, profile: 
 
 
 def plot_gait_diagram(gait: str, params, seconds: float = 0.4, ax=None, title: str | None = None,
-                      profile: "Profile | str | None" = None):
+                      *, profile: Profile):
     """Stance (dark) and swing (light) of each leg over time, from the joint targets."""
-    trace = command_trace(gait, params, seconds, profile=profile)
+    trace = command_trace(gait, params, profile, seconds)
     stance = stance_mask(trace)
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 2.2))
@@ -88,11 +87,11 @@ def plot_gait_diagram(gait: str, params, seconds: float = 0.4, ax=None, title: s
 
 
 def plot_foot_path(gait: str, params, cycles: float = 2.0, leg: int = 0, ax=None,
-                   profile: "Profile | str | None" = None):
+                   *, profile: Profile):
     """A foot's commanded path relative to the chassis (horizontal vs vertical joint) over a few cycles."""
     p = check_params(gait, params)
     seconds = cycles * 2 * np.pi / p[0, 0]
-    trace = command_trace(gait, p, seconds, profile=profile)
+    trace = command_trace(gait, p, profile, seconds)
     if ax is None:
         _, ax = plt.subplots(figsize=(3.5, 3.2))
     h, v = trace.target[:, cpg.N_LEGS + leg], trace.target[:, leg]

@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 import re
 from dataclasses import dataclass
 
@@ -255,8 +254,13 @@ class Profile:
         return dataclasses.replace(self, name=name, **changes)
 
     def as_dict(self) -> dict:
-        """JSON-ready description (what results record and the cache keys on)."""
+        """JSON-ready description (what results record)."""
         return json.loads(json.dumps(dataclasses.asdict(self)))
+
+    def as_config(self) -> dict:
+        """What a task's results depend on: :meth:`as_dict` without the trial lengths, since each task's config
+        carries the one length its trials walk (its ``trial_s``)."""
+        return {k: v for k, v in self.as_dict().items() if k != "trials"}
 
     @classmethod
     def from_dict(cls, doc: dict) -> "Profile":
@@ -294,33 +298,17 @@ ROBOT = Profile(name="robot", cpg_dt_s=0.01, hold=False, coupling=20.0, amplitud
                 transient_updates=100, mapping="saturated", amplitude="cpg", joint_law=None)
 PROFILES: dict[str, Profile] = {"authors": AUTHORS, "robot": ROBOT}
 DEFAULT_PROFILE = "authors"
-#: A notebook's profile when its ``profile`` parameter is None (as ``$HEXLIB_BUDGET`` for the budget).
-ENV_VAR = "HEXLIB_PROFILE"
 
 
-def resolve_profile(profile: "str | Profile | None" = None) -> Profile:
-    """The profile named by ``profile`` (default ``authors``), or ``profile`` itself.
+def resolve_profile(profile: "str | Profile" = DEFAULT_PROFILE) -> Profile:
+    """The profile named ``profile``, or ``profile`` itself (for boundary code: the public trial functions, the
+    command line, :func:`hexlib.experiments.context.resolve`; everything below takes a :class:`Profile`).
 
     Raises:
         ValueError: an unknown name; the message lists the allowed ones.
     """
     if isinstance(profile, Profile):
         return profile
-    name = DEFAULT_PROFILE if profile is None else profile
-    if not isinstance(name, str) or name not in PROFILES:
+    if not isinstance(profile, str) or profile not in PROFILES:
         raise ValueError(f"profile must be one of {', '.join(PROFILES)}; got {profile!r}")
-    return PROFILES[name]
-
-
-def notebook_profile(profile: "str | Profile | None" = None) -> Profile:
-    """A notebook's profile: its ``profile`` parameter, else ``$HEXLIB_PROFILE``, else ``authors``.
-
-    Raises:
-        ValueError: an unknown name; the message lists the allowed ones and where the name came from.
-    """
-    if profile is not None:
-        return resolve_profile(profile)
-    name = os.environ.get(ENV_VAR) or DEFAULT_PROFILE
-    if name not in PROFILES:
-        raise ValueError(f"{ENV_VAR} must be one of {', '.join(PROFILES)}; got {name!r}")
-    return PROFILES[name]
+    return PROFILES[profile]

@@ -14,7 +14,7 @@ import numpy as np
 
 from hexlib import progress, timing
 from hexlib.gaits import check_gait, check_params, default_params
-from hexlib.profiles import Profile, resolve_profile
+from hexlib.profiles import AUTHORS, Profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import Scene, as_scene, build_model
 from hexlib.sim import _check_duration, initial_state, trial_controls
@@ -73,7 +73,7 @@ def still(scene: "Scene | str" = "flat", view: str = "track", size=DEFAULT_SIZE,
 
 def trial_frames(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 1.0,
                  fps: int = 30, size=DEFAULT_SIZE, view: str = "track", distance: float | None = None,
-                 incline_deg: float | None = None, profile: "Profile | str | None" = None) -> np.ndarray:
+                 incline_deg: float | None = None, profile: Profile = AUTHORS) -> np.ndarray:
     """Frames of a trial (settle and walk), one every 1/fps s of simulated time, under ``profile``.
 
     Returns:
@@ -90,7 +90,7 @@ def _trial_frames(gait, params, scene, duration, fps, size, view, distance, incl
         raise ValueError(f"params must be one parameter vector for a video; got {p.shape[0]}")
     fps = check_fps(fps)
     scene = as_scene(scene, incline_deg)
-    prof = resolve_profile(profile)
+    prof = profile
     model = build_model(scene, prof.contact)
     controls, _ = trial_controls(gait, p, model, _check_duration(duration), prof)
     data = mujoco.MjData(model)

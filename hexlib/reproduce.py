@@ -1,9 +1,10 @@
 """Execute the notebooks headless with papermill and write the report: ``python -m hexlib reproduce``.
 
-Every notebook in ``notebooks/`` of the repository runs in order with its ``budget`` and ``profile``
-parameters, once per simulator profile asked for (``authors`` by default, ``robot``, or ``all`` for
-both); a notebook that compares the profiles itself (notebook metadata ``hexlib.cross_profile``, such
-as 08) runs once, with ``all`` or when named in ``only``. At the paper budget executed copies go to
+Every notebook of the experiment registry (:mod:`hexlib.experiments.registry`; the files are in
+``notebooks/`` of the repository) runs in order with its ``budget`` and ``profile`` parameters, once per
+simulator profile asked for (``authors`` by default, ``robot``, or ``all`` for both); a notebook that
+compares the profiles itself (declared ``cross_profile``, such as 08) runs once, with ``all`` or when
+named in ``only``. At the paper budget executed copies go to
 ``build/notebooks/<profile>/`` and the report (:mod:`hexlib.site`) to ``build/report/``; at any other
 budget both go under ``build/<budget>/`` (``build/smoke/notebooks/``, ``build/smoke/report/``), beside
 that budget's results, so a smoke run never touches the paper's report. The claims of both profiles
@@ -36,6 +37,7 @@ from pathlib import Path
 
 from hexlib import progress, timing
 from hexlib.budget import resolve_budget
+from hexlib.experiments.registry import REGISTRY, Registry
 from hexlib.profiles import PROFILES
 
 PROFILE_CHOICES = (*PROFILES, "all")
@@ -43,29 +45,32 @@ PROFILE_CHOICES = (*PROFILES, "all")
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK_DIR = ROOT / "notebooks"
 BUILD_DIR = ROOT / "build"
-#: Notebook 08's summary, read by the report's index (under its budget's results).
-ABLATION_SUMMARY = Path("results") / "08_what_the_claims_depend_on" / "summary.json"
 #: What a notebook not selected by ``only`` says in the report.
 NOT_RUN = "not run in this invocation"
 #: matplotlib's backend for the kernels: figures go into the notebook.
 INLINE_BACKEND = "module://matplotlib_inline.backend_inline"
 
 
-def notebooks(only: list[str] | None = None, notebook_dir: Path = NOTEBOOK_DIR) -> list[Path]:
-    """The notebooks to run, in order.
+def notebooks(only: list[str] | None = None, notebook_dir: Path = NOTEBOOK_DIR,
+              registry: Registry = REGISTRY) -> list[Path]:
+    """The notebooks to run, in the registry's order.
 
     Args:
         only: notebook prefixes (e.g. ["00", "04"]); each must name exactly one notebook. None: all.
         notebook_dir: where the notebooks are.
+        registry: the experiments (default: the curriculum's).
 
     Raises:
-        ValueError: no notebooks there (not a clone of the repository), or a prefix that is empty,
-            names no notebook or names more than one; the message lists the valid prefixes.
+        ValueError: no notebooks there (not a clone of the repository), a declared notebook missing, or a
+            prefix that is empty, names no notebook or names more than one; the message lists the valid prefixes.
     """
-    found = sorted(Path(notebook_dir).glob("[0-9][0-9]_*.ipynb"))
-    if not found:
+    found = [Path(notebook_dir) / e.notebook for e in registry]
+    missing = [nb.name for nb in found if not nb.is_file()]
+    if len(missing) == len(found):
         raise ValueError(f"no notebooks in {notebook_dir}: reproduce runs the notebooks of a clone of the hexlib "
                          "repository (git clone, then make reproduce there)")
+    if missing:
+        raise ValueError(f"the registry declares notebooks that {notebook_dir} lacks: {', '.join(missing)}")
     if only is None:
         return found
     names = ", ".join(nb.name[:2] for nb in found)
@@ -88,11 +93,9 @@ def parse_only(text: str | None) -> list[str] | None:
     return None if text is None else [p.strip() for p in text.split(",")]
 
 
-def is_cross_profile(notebook: Path) -> bool:
+def is_cross_profile(notebook: Path, registry: Registry = REGISTRY) -> bool:
     """Whether the notebook compares the profiles itself (runs once, not once per profile)."""
-    import json
-
-    return bool(json.loads(Path(notebook).read_text()).get("metadata", {}).get("hexlib", {}).get("cross_profile"))
+    return registry[Path(notebook).stem].cross_profile
 
 
 def check_profile(profile: str | None) -> str:
@@ -109,64 +112,68 @@ def build_root(budget, build_dir: Path = BUILD_DIR) -> Path:
     return Path(build_dir) if name == "paper" else Path(build_dir) / name
 
 
-def plan(selected: list[Path], every: list[Path], profile: str, only: list[str] | None) -> list[tuple[Path, str | None]]:
+def plan(selected: list[Path], profile: str, only: list[str] | None,
+         registry: Registry = REGISTRY) -> list[tuple[Path, str | None]]:
     """(notebook, profile) pairs to run, in order: each profile's notebooks, then the cross-profile ones.
 
     A cross-profile notebook (profile None) runs with ``profile="all"`` or when ``only`` names it.
     """
     profiles = tuple(PROFILES) if profile == "all" else (profile,)
-    runs = [(nb, p) for p in profiles for nb in selected if not is_cross_profile(nb)]
-    runs += [(nb, None) for nb in selected if is_cross_profile(nb) and (profile == "all" or only is not None)]
+    runs = [(nb, p) for p in profiles for nb in selected if not is_cross_profile(nb, registry)]
+    runs += [(nb, None) for nb in selected if is_cross_profile(nb, registry) and (profile == "all" or only is not None)]
     return runs
 
 
 def reproduce(budget: str | None = None, only: list[str] | None = None, cluster: str | None = None,
               notebook_dir: Path = NOTEBOOK_DIR, build_dir: Path = BUILD_DIR, profile: str | None = None,
-              fresh: bool = False) -> int:
+              fresh: bool = False, registry: Registry = REGISTRY) -> int:
     """Run the notebooks and write the report; returns 0 when all succeed, 1 otherwise.
 
     Every argument is checked before anything runs or is written.
 
     Args:
-        budget: "paper" (default), "decisive" (reruns only the notebooks whose claims the paper budget leaves
-            undecided, with twice the repetitions) or "smoke".
+        budget: "paper", "decisive" (reruns only the notebooks whose claims the paper budget leaves
+            undecided, with twice the repetitions) or "smoke"; None: ``$HEXLIB_BUDGET``, else "paper".
         only: notebook prefixes (see :func:`notebooks`); None: all.
         cluster: a Dask scheduler for the experiments' repetitions.
         notebook_dir, build_dir: where the notebooks are, and the build folder (executed copies and the
             report go to ``build_dir`` at the paper budget, to ``build_dir/<budget>/`` at another).
         profile: "authors" (default), "robot" or "all".
         fresh: delete the selected notebooks' results first (recompute everything).
+        registry: the experiments (default: the curriculum's).
 
     Raises:
         ValueError: an unknown budget or profile, a bad ``only`` (see :func:`notebooks`), no notebooks
             in ``notebook_dir``, or a cluster address that is malformed or where no scheduler answers.
     """
-    from hexlib.experiments.tasks import DASK_ENV, check_cluster
+    from hexlib.experiments.context import BUDGET_ENV, DASK_ENV
+    from hexlib.experiments.tasks import check_cluster
 
-    b = resolve_budget(budget)
+    b = resolve_budget(budget if budget is not None else os.environ.get(BUDGET_ENV) or "paper")
     profile = check_profile(profile)
-    every = notebooks(None, notebook_dir)
-    selected = notebooks(only, notebook_dir)
+    every = notebooks(None, notebook_dir, registry)
+    selected = notebooks(only, notebook_dir, registry)
     cluster = cluster or os.environ.get(DASK_ENV) or None
     if cluster:
         check_cluster(cluster)
 
     import papermill
 
-    from hexlib.experiments.paths import output_root
+    from hexlib.experiments.paths import home, output_root
     from hexlib.report import write_claims
     from hexlib.site import write_site
 
-    todo = plan(selected, every, profile, only)
+    here = home()
+    todo = plan(selected, profile, only, registry)
     # the decisive budget decides only what the other leaves undecided: it reruns those notebooks, and a result an
     # earlier run left for a claim decided since is not its verdict
-    undecided = _undecided(b) if b.reuses else None
+    undecided = _undecided(b, here) if b.reuses else None
     if undecided is not None and only is None:
-        todo = _undecided_plan(todo, b, undecided)
+        todo = _undecided_plan(todo, b, undecided, here)
     if fresh:
-        _remove_results(todo, b)
-    everything = [(nb, p) for p in PROFILES for nb in every if not is_cross_profile(nb)]
-    everything += [(nb, None) for nb in every if is_cross_profile(nb)]
+        _remove_results(todo, b, here, registry)
+    everything = [(nb, p) for p in PROFILES for nb in every if not is_cross_profile(nb, registry)]
+    everything += [(nb, None) for nb in every if is_cross_profile(nb, registry)]
     out_root = build_root(b, build_dir)
     runs = {key: {"name": key[0].stem, "profile": key[1], "path": _earlier_copy(out_root, *key), "status": NOT_RUN,
                   "seconds": None, "error": None} for key in everything}
@@ -197,10 +204,10 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
             runs[nb, prof] = {"name": nb.stem, "profile": prof, "path": str(out_dir / nb.name), "status": status,
                               "seconds": seconds, "error": error, "breakdown_s": breakdown(out_dir / nb.name, clock)}
             print(f"{label}: {status} ({seconds:.1f} s){': ' + error if error else ''}", flush=True)
-    root = output_root(b)
-    claims_path = write_claims(root, budget=b.name, decides=undecided)
+    root = output_root(b, here)
+    claims_path = write_claims(root, budget=b.name, decides=undecided, registry=registry)
     index = write_site(out_root / "report", list(runs.values()), _load(claims_path) or {}, budget=b.name,
-                       profile=profile, **_site_sources(b, claims_path))
+                       profile=profile, **_site_sources(b, claims_path, here, registry))
     print(f"report: {index}\nclaims: {claims_path}")
     failed = [r["name"] for r in runs.values() if r["status"] == "failed"]
     if failed:
@@ -209,28 +216,28 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
     return 0
 
 
-def _reused_claims(budget) -> Path:
+def _reused_claims(budget, here: Path) -> Path:
     """The claims.json of the budget that ``budget`` reuses (the paper's, for the decisive budget)."""
     from hexlib.budget import BUDGETS
     from hexlib.experiments.paths import output_root
 
-    return output_root(BUDGETS[budget.reuses]) / "claims.json"
+    return output_root(BUDGETS[budget.reuses], here) / "claims.json"
 
 
-def _undecided(budget) -> dict[str, list[str]]:
+def _undecided(budget, here: Path) -> dict[str, list[str]]:
     """Per profile, the notebooks whose claims :func:`_reused_claims` leaves undecided."""
     from hexlib.experiments.claims import undecided_notebooks
 
-    base = _load(_reused_claims(budget)) or {}
+    base = _load(_reused_claims(budget, here)) or {}
     return {p: undecided_notebooks(base, p) for p in PROFILES}
 
 
-def _undecided_plan(todo: list[tuple[Path, str | None]], budget,
-                    undecided: dict[str, list[str]]) -> list[tuple[Path, str | None]]:
+def _undecided_plan(todo: list[tuple[Path, str | None]], budget, undecided: dict[str, list[str]],
+                    here: Path) -> list[tuple[Path, str | None]]:
     """The runs of ``todo`` whose notebook is among ``undecided``'s for its profile (see :func:`_undecided`)."""
     keep = [(nb, p) for nb, p in todo if p is not None and nb.stem in undecided[p]]
     names = ", ".join(f"{nb.stem} ({p})" for nb, p in keep) or "none"
-    print(f"budget {budget.name}: the notebooks of the claims {_reused_claims(budget)} leaves undecided: {names}",
+    print(f"budget {budget.name}: the notebooks of the claims {_reused_claims(budget, here)} leaves undecided: {names}",
           flush=True)
     return keep
 
@@ -241,7 +248,7 @@ def _earlier_copy(out_root: Path, notebook: Path, prof: str | None) -> str | Non
     return str(path) if path.exists() else None
 
 
-def _site_sources(budget, claims_path: Path) -> dict:
+def _site_sources(budget, claims_path: Path, here: Path, registry: Registry = REGISTRY) -> dict:
     """What the report's index compares this budget's claims with, read where each lives: a second
     realisation beside the claims (``recompute/claims.json``), the ``decisive`` budget's claims (for the paper
     budget, ``decisive/claims.json``), and notebook 08's summary (under its own budget's results)."""
@@ -249,13 +256,15 @@ def _site_sources(budget, claims_path: Path) -> dict:
     from hexlib.experiments.paths import output_root, portable
 
     root = Path(claims_path).parent
+    ablation = registry.cross_profile()
     files = {"claims": Path(claims_path), "compare": root / "recompute" / "claims.json",
              "decisive": root / "decisive" / "claims.json" if budget.name == "paper" else None,
-             "ablation": output_root(ablation_budget(budget)) / ABLATION_SUMMARY}
-    docs = {key: _load(path) for key, path in files.items() if key != "claims" and path is not None}
+             "ablation": output_root(ablation_budget(budget), here) / "results" / ablation[0].name / "summary.json"
+             if ablation else None}
+    docs = {key: _load(path) if path is not None else None for key, path in files.items() if key != "claims"}
     if docs["compare"] is not None and "machine" not in docs["compare"]:  # an earlier recompute kept it beside
         docs["compare"]["machine"] = _load(root / "recompute" / "machine.json")
-    return {**docs, "sources": {key: portable(path) for key, path in files.items() if path is not None}}
+    return {**docs, "sources": {key: portable(path, here) for key, path in files.items() if path is not None}}
 
 
 def _load(path: Path) -> dict | None:
@@ -291,21 +300,19 @@ def breakdown(executed: Path, clock: Path) -> dict[str, float]:
     return {k: round(v, 1) for k, v in out.items()}
 
 
-def _remove_results(todo: list[tuple[Path, str | None]], budget) -> None:
+def _remove_results(todo: list[tuple[Path, str | None]], budget, here: Path, registry: Registry = REGISTRY) -> None:
     """Delete the results of the notebooks about to run (``--fresh``), for their profiles."""
-    import importlib
-
     from hexlib.budget import ablation_budget
-    from hexlib.experiments.paths import remove_results
+    from hexlib.experiments.paths import output_root, remove_results
 
     for nb, prof in todo:
-        if prof is None:  # a cross-profile notebook: its module knows its variants, experiments and budget
-            module = importlib.import_module(f"hexlib.experiments.{nb.stem.split('_', 1)[1]}")
-            removed = [folder for variant in module.VARIANTS.values()
-                       for folder in remove_results(module.EXPERIMENTS, ablation_budget(budget), profile=variant)]
+        exp = registry[nb.stem]
+        if prof is None:  # a cross-profile notebook: it reruns the experiments it reads under its module's variants
+            root = output_root(ablation_budget(budget), here) / "results"
+            folders = [root / variant / name for variant in exp.load().VARIANTS for name in exp.reads]
         else:
-            removed = remove_results([nb.stem], budget, profile=prof)
-        for folder in removed:
+            folders = [output_root(budget, here) / "results" / prof / exp.name]
+        for folder in remove_results(folders):
             print(f"--fresh: removed {folder}", flush=True)
 
 

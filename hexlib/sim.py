@@ -30,7 +30,7 @@ from mujoco import rollout
 
 from hexlib import cpg, libm, timing
 from hexlib.gaits import as_float_array, check_gait, check_params, default_params, leg_phases_and_amps
-from hexlib.profiles import Profile, resolve_profile
+from hexlib.profiles import DEFAULT_PROFILE, Profile, resolve_profile
 from hexlib.robot import constants as C
 from hexlib.robot.scene import Scene, as_scene, build_model
 
@@ -61,6 +61,7 @@ class Trial:
             "thrown" (chassis far above the ground).
         max_penetration_m: deepest foot penetration into the ground during the walk (m).
         profile: name of the simulator profile that ran it (:mod:`hexlib.profiles`).
+        duration_s: the measured walking time (s): what the per-second metrics divide by.
         t_s: (T,) trajectory sample times since the start of the walk (s), at ``TRAJECTORY_HZ``.
         x_m, y_m: (T,) chassis position in the start frame (m).
         yaw_rad: (T,) chassis yaw in the start frame (rad, unwrapped).
@@ -76,6 +77,7 @@ class Trial:
     divergence: str
     max_penetration_m: float
     profile: str
+    duration_s: float
     t_s: np.ndarray = field(repr=False)
     x_m: np.ndarray = field(repr=False)
     y_m: np.ndarray = field(repr=False)
@@ -91,7 +93,7 @@ class Trial:
 
 
 def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: float = 1.0,
-             incline_deg: float | None = None, profile: "Profile | str | None" = None) -> Trial:
+             incline_deg: float | None = None, profile: "Profile | str" = DEFAULT_PROFILE) -> Trial:
     """Run one trial.
 
     Args:
@@ -114,7 +116,7 @@ def evaluate(gait: str, params=None, scene: "Scene | str" = "flat", duration: fl
 
 def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: float = 1.0,
                    incline_deg: float | None = None, n_threads: int | None = None,
-                   profile: "Profile | str | None" = None) -> list[Trial]:
+                   profile: "Profile | str" = DEFAULT_PROFILE) -> list[Trial]:
     """Run many trials at once with ``mujoco.rollout`` on several threads.
 
     Args:
@@ -154,8 +156,8 @@ def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, profile: 
         return trials
 
 
-def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: float,
-                   profile: "Profile | str | None" = None, mapping: str | None = None) -> np.ndarray:
+def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: float, profile: Profile,
+                   mapping: str | None = None) -> np.ndarray:
     """The CPG's motor targets of a walk, in stroke units (−1 … 1 is a motor's whole stroke).
 
     What the profile commands before any joint law: the CPG (update rate, hold, amplitudes), the leg
@@ -167,13 +169,13 @@ def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: f
         params: (n, d) validated parameter vectors.
         n_samples: samples of the walk.
         sample_dt_s: sample interval (s).
-        profile: as :func:`evaluate`.
+        profile: the simulator profile.
         mapping: override the profile's leg mapping ("none": the raw oscillator outputs, for plots).
 
     Returns:
         (n, T, 12) targets, vertical motors first.
     """
-    prof = resolve_profile(profile)
+    prof = profile
     per_update = prof.cpg_dt_s / sample_dt_s
     m = int(round(per_update))
     if prof.hold and m > 1 and abs(per_update - m) < 1e-9:
@@ -201,7 +203,7 @@ def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: f
 
 
 def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duration: float,
-                   profile: "Profile | str | None" = None) -> tuple[np.ndarray, int]:
+                   profile: Profile) -> tuple[np.ndarray, int]:
     """Motor targets of whole trials (settle + walk), as the rollout takes them.
 
     Args:
@@ -209,12 +211,12 @@ def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duratio
         params: (n, d) validated parameter vectors.
         model: the compiled model (its physics step).
         duration: walking time (s).
-        profile: as :func:`evaluate`.
+        profile: the simulator profile.
 
     Returns:
         controls (n, T, 12) in joint units (m), and the number of settle steps at their start.
     """
-    prof = resolve_profile(profile)
+    prof = profile
     dt = model.opt.timestep
     n_settle = int(round(SETTLE_S / dt))
     n_walk = int(round(duration / dt))
@@ -241,13 +243,13 @@ def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duratio
     return target, n_settle
 
 
-def rest_command(profile: "Profile | str | None" = None) -> float:
+def rest_command(profile: Profile) -> float:
     """Where the joints sit at rest (stroke units): the mapping's zero command.
 
     The authors' command is zero at the scene's rest pose, the top-front end of the stroke (+1); the
     saturated mapping is centred on the neutral pose (0).
     """
-    return 1.0 if resolve_profile(profile).mapping == "encode" else 0.0
+    return 1.0 if profile.mapping == "encode" else 0.0
 
 
 _STROKES = np.array([VERTICAL_STROKE_M] * 6 + [HORIZONTAL_STROKE_M] * 6)
@@ -262,7 +264,7 @@ def _check_duration(duration) -> float:
     return d
 
 
-def initial_state(model: mujoco.MjModel, profile: "Profile | str | None" = None) -> np.ndarray:
+def initial_state(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
     """(nstate,) the full physics state of the robot at rest on the ground in the profile's rest pose.
 
     The joints sit at :func:`rest_command` (the authors' robot starts crouched, its feet at the top-front
@@ -295,7 +297,7 @@ def _initial_state(model: mujoco.MjModel, rest: float) -> np.ndarray:
 _DATA: dict[tuple[int, int], list[mujoco.MjData]] = {}
 
 
-def _rollout(model, controls, n_threads, profile: "Profile | str | None" = None):
+def _rollout(model, controls, n_threads, profile: Profile):
     n = controls.shape[0]
     n_threads = max(1, min(n, n_threads or os.cpu_count() or 1))
     key = (id(model), n_threads)
@@ -349,7 +351,7 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     return Trial(
         speed_m_s=_finite(x[-1] / duration), drift_m=_finite(y[-1]), dx_m=_finite(x[-1]), dy_m=_finite(y[-1]),
         heading_change_rad=_finite(yaw[-1]), energy_j=_finite(energy), diverged=diverged, divergence=divergence,
-        max_penetration_m=max(0.0, _finite(depth)), profile=profile,
+        max_penetration_m=max(0.0, _finite(depth)), profile=profile, duration_s=duration,
         t_s=(samples - start) * dt, x_m=x, y_m=y, yaw_rad=yaw,
     )
 

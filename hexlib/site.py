@@ -29,18 +29,14 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from hexlib.claims_file import VERDICTS, number_text, site_mark, verdict_of
+from hexlib.experiments.registry import REGISTRY
 from hexlib.progress import compact_bars
 from hexlib.storage import ResultFileError, load_json, save_json
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
-#: Each verdict's mark and what it means (the index's legend); the CSS class is ``verdict-<word>``.
-VERDICTS = {"holds": ("✔", "the interval lies wholly on the claim's side of its threshold"),
-            "fails": ("✘", "the interval lies wholly on the other side"),
-            "undecided": ("?", "the interval straddles the threshold: more repetitions would decide"),
-            "not measured": ("–", "no results for it")}
-_OLD_VERDICT = {True: "holds", False: "fails", None: "not measured"}
 #: The notebook that reruns claims 1–5 under every simulator variant (its page gets a row id per claim).
-ABLATION_NOTEBOOK = "08_what_the_claims_depend_on"
+ABLATION_NOTEBOOK = REGISTRY.cross_profile()[0].name
 
 
 @dataclass(frozen=True)
@@ -114,24 +110,10 @@ def page_title(nb) -> str | None:
     return None
 
 
-def verdict_of(cell: dict) -> str:
-    """A claim cell's verdict: its ``"verdict"``, or the earlier shape's ``"holds"`` in words."""
-    if cell.get("verdict") in VERDICTS:
-        return cell["verdict"]
-    if "verdict" in cell:
-        raise ValueError(f"verdict must be one of {', '.join(VERDICTS)}; got {cell['verdict']!r}")
-    return _OLD_VERDICT[cell.get("holds")]
-
-
 def statistic_text(cell: dict) -> str:
     """``0.93 [0.88, 1.02] (90%)``: the deciding statistic and its interval in display units, "" when not
-    measured (:func:`hexlib.experiments.claims.statistic_text`)."""
-    from hexlib.experiments.claims import statistic_text as text
-
-    stat = cell.get("statistic")
-    if isinstance(stat, str):
-        return stat
-    return text(stat, cell.get("interval"), cell.get("unit", ""), cell.get("level"))
+    measured (:func:`hexlib.claims_file.number_text`)."""
+    return number_text(cell, level=True)
 
 
 # --- pages -------------------------------------------------------------------------------------------
@@ -246,7 +228,7 @@ def _render_index(report_dir, notebooks, pages, anchors, claims, budget, profile
            "not the paper's claims. The paper budget's report is build/report/index.html."}
     return env.get_template("index.html.j2").render(
         css=css, run=run, grid=grid,
-        legend=[{"word": w, "mark": m, "meaning": meaning, "cls": _cls(w)} for w, (m, meaning) in VERDICTS.items()],
+        legend=[{"word": w, "mark": m, "meaning": meaning, "cls": _cls(w)} for w, (m, _, meaning) in VERDICTS.items()],
         firmness=_firmness(claims, compare, decisive, sources),
         ablation=_ablation(ablation, ablation_page, anchors, sources.get("ablation", "")),
         notebooks=_notebook_rows(notebooks, pages),
@@ -272,7 +254,7 @@ def _grid(claims, by_key, ran, ablation_page, anchors, report_dir, repo_dir) -> 
             if ablation_page and c["number"] in anchors.get(ablation_page.url, set()):
                 links.append(("08", f"{ablation_page.url}#claim-{c['number']}"))
             links.append(("measured", f"#measured-{c['number']}-{name}"))
-            cells.append({"profile": name, "verdict": verdict, "cls": _cls(verdict), "mark": VERDICTS[verdict][0],
+            cells.append({"profile": name, "verdict": verdict, "cls": _cls(verdict), "mark": site_mark(verdict),
                           "stat": statistic_text(cell), "about": _about(cell), "links": links,
                           "fresh": (c.get("notebook"), name) in ran,
                           "measured": cell.get("measured") or "not measured (no results)",
@@ -341,8 +323,8 @@ def _side_by_side(claims: dict, other: dict, title: str, intro: str, here: str, 
             a, b = cell, theirs[c["number"]][name]
             va, vb = verdict_of(a), verdict_of(b)
             rows.append({"number": c["number"], "profile": name, "agree": va == vb,
-                         "here": {"verdict": va, "cls": _cls(va), "mark": VERDICTS[va][0], "stat": statistic_text(a)},
-                         "there": {"verdict": vb, "cls": _cls(vb), "mark": VERDICTS[vb][0], "stat": statistic_text(b)}})
+                         "here": {"verdict": va, "cls": _cls(va), "mark": site_mark(va), "stat": statistic_text(a)},
+                         "there": {"verdict": vb, "cls": _cls(vb), "mark": site_mark(vb), "stat": statistic_text(b)}})
     differ = [f"{r['number']} ({r['profile']})" for r in rows if not r["agree"]]
     summary = (f"{len(rows) - len(differ)} of {len(rows)} verdicts are the same; different: claim "
                + ", ".join(differ) + ".") if differ else f"All {len(rows)} verdicts are the same."
@@ -363,7 +345,7 @@ def _ablation(summary: dict | None, page: Page | None, anchors: dict, source: st
         for v in variants.values():
             cell = v.get("claims", {}).get(str(n), {})
             verdict = verdict_of(cell) if cell else "not measured"
-            cells.append({"verdict": verdict, "cls": _cls(verdict), "mark": VERDICTS[verdict][0],
+            cells.append({"verdict": verdict, "cls": _cls(verdict), "mark": site_mark(verdict),
                           "value": statistic_text(cell) or cell.get("value", "")})
         out["rows"].append({"number": n, "cells": cells,
                             "url": f"{page.url}#claim-{n}" if page and n in anchored else None})

@@ -145,10 +145,12 @@ def git_commit(root: "Path | str | None" = None) -> str:
 
 
 #: Parts of hexlib that never change a result's numbers: benchmarks, the command line and its readable
-#: units, the pipeline that runs the notebooks, the report and its site, progress bars, timing, plots, video
-#: and the notebook's explorer. Editing them keeps results current.
-NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "readout.py", "reproduce.py", "report.py", "site.py",
-                                "progress.py", "timing.py", "plots.py", "render.py", "explorer.py"})
+#: units, the pipeline that runs the notebooks, the report, its site and the claims-file reader, progress bars,
+#: timing, plots, video, the notebook's explorer, and the experiment registry (it names experiments, their
+#: notebooks and figures; what a task computes is in its config). Editing them keeps results current.
+NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "readout.py", "reproduce.py", "report", "site.py",
+                                "claims_file.py", "progress.py", "timing.py", "plots.py", "render.py", "explorer.py",
+                                "registry.py"})
 DATA_SUFFIXES = (".xml", ".json")
 #: Data files that are part of the code a module runs (the MJCF). Maze layouts are inputs: a maze task's
 #: configuration carries its layout's digest instead.

@@ -3,19 +3,12 @@ import pytest
 from hexlib.budget import BUDGETS, ablation_budget, resolve_budget
 
 
-def test_parameter_wins_over_environment(monkeypatch):
-    monkeypatch.setenv("HEXLIB_BUDGET", "smoke")
-    assert resolve_budget("paper").name == "paper"
-    assert resolve_budget(None).name == "smoke"
-    monkeypatch.delenv("HEXLIB_BUDGET")
-    assert resolve_budget(None).name == "paper"
-
-
-def test_unknown_budgets_are_rejected(monkeypatch):
-    with pytest.raises(ValueError, match="budget must be one of paper, smoke"):
+def test_a_budget_is_found_by_name_and_never_from_the_environment(monkeypatch):
+    monkeypatch.setenv("HEXLIB_BUDGET", "smoke")  # read only at the boundary (tests/experiments/test_context.py)
+    assert resolve_budget("paper").name == "paper" and resolve_budget(BUDGETS["smoke"]) is BUDGETS["smoke"]
+    with pytest.raises(ValueError, match="budget must be one of paper, smoke, decisive; got 'huge'"):
         resolve_budget("huge")
-    monkeypatch.setenv("HEXLIB_BUDGET", "tiny")
-    with pytest.raises(ValueError, match="HEXLIB_BUDGET must be one of"):
+    with pytest.raises(ValueError, match="budget must be one of"):
         resolve_budget(None)
 
 
@@ -38,8 +31,9 @@ def test_the_ablation_compares_the_recommendation_with_bo_between_the_training_i
 
 
 def test_the_ablation_budgets_keep_their_results_apart_from_the_curriculum():
-    from hexlib.experiments.paths import output_root
+    from hexlib.experiments.paths import home, output_root
 
     for name in ("paper", "smoke"):
-        assert ablation_budget(name).name != name
-        assert output_root(ablation_budget(name)) != output_root(resolve_budget(name))
+        b = resolve_budget(name)
+        assert ablation_budget(b).name != name
+        assert output_root(ablation_budget(b), home()) != output_root(b, home())

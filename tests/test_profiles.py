@@ -19,7 +19,7 @@ def _commands(gait, params, seconds=1.0, profile=AUTHORS):
 
 
 def test_authors_is_the_default_and_unknown_profiles_are_rejected():
-    assert resolve_profile(None) is AUTHORS
+    assert resolve_profile() is AUTHORS and resolve_profile("robot") is ROBOT and resolve_profile(ROBOT) is ROBOT
     assert hexlib.evaluate("tripod", duration=0.2).profile == "authors"
     assert hexlib.evaluate("tripod", duration=0.2, profile="robot").profile == "robot"
     with pytest.raises(ValueError, match="profile must be one of authors, robot"):

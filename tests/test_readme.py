@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from hexlib.experiments import what_the_claims_depend_on as wcd
+from hexlib.experiments.registry import REGISTRY
 from hexlib.profiles import PROFILES
 from hexlib.report import claims_blocks, stale_realisation
 from hexlib.storage import load_json, module_fingerprint
@@ -14,7 +15,7 @@ README = (REPO / "README.md").read_text()
 DOCS = {p.name: p.read_text() for p in sorted((REPO / "docs").glob("*.md"))}
 CLAIMS = load_json(REPO / "data" / "claims.json")
 DECISIVE = REPO / "data" / "decisive" / "claims.json"
-ABLATION = REPO / "data" / "ablation" / "results" / "08_what_the_claims_depend_on" / "summary.json"
+ABLATION = REPO / "data" / "ablation" / "results" / REGISTRY.cross_profile()[0].name / "summary.json"
 #: What the claims files give each generated block (hexlib.report --fill-docs writes the same).
 BLOCKS = claims_blocks(REPO)
 
@@ -116,27 +117,18 @@ def test_every_figure_and_video_the_readme_shows_is_committed():
         assert (REPO / path).is_file(), path
 
 
-#: Each notebook's trial length in hexlib.profiles.TrialLengths.
-TRIALS = {"01_bo_walk": "walk_s", "02_parego_fronts": "fronts_s", "03_free_gait": "free_s", "04_incline_cbo": "incline_s",
-          "05_curving_cbo": "curve_s", "06_primitive_model": "curve_s", "07_maze": "curve_s"}
-#: The module each notebook's tasks live in: what its results are keyed on.
-TASKS = {"00_robot_and_cpg": "robot_and_cpg", "01_bo_walk": "bo_walk", "02_parego_fronts": "mo_search",
-         "03_free_gait": "mo_search", "04_incline_cbo": "incline_cbo", "05_curving_cbo": "curving_cbo",
-         "06_primitive_model": "primitive_model", "07_maze": "maze"}
-
-
 @pytest.mark.parametrize("profile", ["authors", "robot"])
 def test_each_profile_has_its_committed_results_computed_by_this_code(profile):
-    for nb, module in TASKS.items():
-        folder = REPO / "data" / "results" / profile / nb
+    for e in REGISTRY.per_profile():
+        folder = REPO / "data" / "results" / profile / e.name
         assert list(folder.glob("*.npz")), folder
-        if nb == "00_robot_and_cpg":  # landscapes only: no summary
+        if not e.claims:  # notebook 00: landscapes only, no summary
             continue
         summary = load_json(folder / "summary.json")
-        assert (summary["profile"], summary["budget"]) == (profile, "paper"), nb
-        code = module_fingerprint(f"hexlib.experiments.{module}")
-        assert summary["provenance"]["code"] == code, f"{nb}: computed by other code; recompute it"
-        assert summary["trial_s"] == getattr(PROFILES[profile].trials, TRIALS[nb]), nb  # the profile's own length
+        assert (summary["profile"], summary["budget"]) == (profile, "paper"), e.name
+        code = module_fingerprint(e.task_module)
+        assert summary["provenance"]["code"] == code, f"{e.name}: computed by other code; recompute it"
+        assert summary["trial_s"] == getattr(PROFILES[profile].trials, e.trial), e.name  # the profile's own length
 
 
 def test_data_holds_results_not_raw_dumps():

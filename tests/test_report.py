@@ -18,7 +18,7 @@ def test_every_claim_has_a_cell_per_profile_and_missing_ones_are_marked(tmp_path
     save_json(tmp_path / "robot" / "01_bo_walk" / "summary.json", {"budget": "paper", "trial_s": 1.0, "claims": [
         _claim(2, "undecided", 1.0, 0.9, 1.1, "wave first")]})
     claims = collect_claims(tmp_path)
-    assert [c["number"] for c in claims] == list(PAPER_CLAIMS) and claims[1]["paper"] == PAPER_CLAIMS[2][0]
+    assert [c["number"] for c in claims] == list(PAPER_CLAIMS) and claims[1]["paper"] == PAPER_CLAIMS[2]
     cell = claims[1]["profiles"]["authors"]
     assert cell["measured"] == "ripple first" and cell["verdict"] == "fails" and cell["interval"] == [0.7, 0.9]
     assert cell["trial_s"] == 20.0 and cell["figure"] == "data/figures/authors/01_bo_walk_learning_curves.png"
@@ -155,20 +155,21 @@ def test_a_realisation_of_other_code_is_named_stale_not_compared(tmp_path):
 
 def test_notebook_08_is_current_when_its_variants_are_todays_and_their_runs_this_codes(tmp_path):
     from hexlib.experiments import what_the_claims_depend_on as wcd
-    from hexlib.report import TASK_MODULES, ablation_current
+    from hexlib.experiments.registry import REGISTRY
+    from hexlib.report import ablation_current
     from hexlib.storage import module_fingerprint
 
     root = tmp_path / "ablation" / "results"
     save_json(root / wcd.NAME / "summary.json", {"variants": {v: {} for v in wcd.VARIANTS}})
     for v in wcd.VARIANTS:
-        for nb in wcd.EXPERIMENTS:
-            if nb in TASK_MODULES:
-                save_json(root / v / nb / "summary.json", {"provenance": {"code": module_fingerprint(TASK_MODULES[nb])}})
+        for e in wcd.EXPERIMENTS:
+            if e.claims:  # the experiments that write a summary
+                save_json(root / v / e.name / "summary.json", {"provenance": {"code": module_fingerprint(e.task_module)}})
     assert ablation_current(tmp_path)
     save_json(root / "robot" / "04_incline_cbo" / "summary.json", {"provenance": {"code": "0654a95630d07a95"}})
     assert not ablation_current(tmp_path)  # one run of older code
     save_json(root / "robot" / "04_incline_cbo" / "summary.json",
-              {"provenance": {"code": module_fingerprint(TASK_MODULES["04_incline_cbo"])}})
+              {"provenance": {"code": module_fingerprint(REGISTRY["04_incline_cbo"].task_module)}})
     save_json(root / wcd.NAME / "summary.json", {"variants": {"authors-own-trials": {}, **{v: {} for v in wcd.VARIANTS}}})
     assert not ablation_current(tmp_path)  # a variant this code no longer builds
 

@@ -10,7 +10,13 @@ from pathlib import Path
 import nbformat
 import pytest
 
+from hexlib.experiments.registry import REGISTRY, Experiment, Registry
 from hexlib.reproduce import NOT_RUN, notebooks, parse_only, plan, reproduce
+
+
+def _registry(*names, cross=()):
+    """A registry of stand-in experiments (their notebooks are written by :func:`_notebook`)."""
+    return Registry(tuple(Experiment(n, "stand_in", cross_profile=n in cross) for n in names))
 
 
 def _notebook(path, source):
@@ -29,7 +35,8 @@ def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path, monke
     _notebook(nbs / "00_fine.ipynb", "import os; print('budget is', budget, '; session', os.environ.get('JPY_SESSION_NAME'))")
     _notebook(nbs / "01_broken.ipynb", "raise RuntimeError('on purpose')")
     _notebook(nbs / "02_after.ipynb", "print('still ran')")
-    assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build") == 1
+    reg = _registry("00_fine", "01_broken", "02_after")
+    assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg) == 1
     report = tmp_path / "build" / "smoke" / "report"
     timings = json.loads((report / "timings.json").read_text())
     authors = [n for n in timings["notebooks"] if n["profile"] == "authors"]
@@ -47,18 +54,16 @@ def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path)
     for name in ("00_first", "01_second"):
         _notebook(nbs / f"{name}.ipynb", "print('ran')")
     _notebook(nbs / "08_compare.ipynb", "print('compared')")
-    nb = nbformat.read(nbs / "08_compare.ipynb", as_version=4)
-    nb.metadata["hexlib"] = {"cross_profile": True}
-    nbformat.write(nb, nbs / "08_compare.ipynb")
-    every = notebooks(None, nbs)
+    reg = _registry("00_first", "01_second", "08_compare", cross=("08_compare",))
+    every = notebooks(None, nbs, reg)
     named = lambda runs: [(n.stem, p) for n, p in runs]  # noqa: E731
-    assert named(plan(every, every, "authors", None)) == [("00_first", "authors"), ("01_second", "authors")]
-    assert named(plan(every, every, "all", None)) == [("00_first", "authors"), ("01_second", "authors"),
-                                                      ("00_first", "robot"), ("01_second", "robot"), ("08_compare", None)]
-    assert named(plan(notebooks(["08"], nbs), every, "robot", ["08"])) == [("08_compare", None)]
+    assert named(plan(every, "authors", None, reg)) == [("00_first", "authors"), ("01_second", "authors")]
+    assert named(plan(every, "all", None, reg)) == [("00_first", "authors"), ("01_second", "authors"),
+                                                    ("00_first", "robot"), ("01_second", "robot"), ("08_compare", None)]
+    assert named(plan(notebooks(["08"], nbs, reg), "robot", ["08"], reg)) == [("08_compare", None)]
     with pytest.raises(ValueError, match="profile must be one of authors, robot, all"):
-        reproduce("smoke", profile="vrep", notebook_dir=nbs, build_dir=tmp_path / "build")
-    assert reproduce("smoke", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build") == 0
+        reproduce("smoke", profile="vrep", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg)
+    assert reproduce("smoke", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg) == 0
     for path in ("authors/00_first.ipynb", "robot/01_second.ipynb", "08_compare.ipynb"):
         assert (tmp_path / "build" / "smoke" / "notebooks" / path).exists(), path
     executed = nbformat.read(tmp_path / "build" / "smoke" / "notebooks" / "robot" / "00_first.ipynb", as_version=4)
@@ -68,20 +73,43 @@ def test_each_profile_runs_the_curriculum_and_the_comparison_runs_once(tmp_path)
 def test_fresh_removes_the_selected_results_and_the_comparison_only_its_own(tmp_path, monkeypatch, capsys):
     from hexlib import reproduce as rep
     from hexlib.budget import ablation_budget, resolve_budget
-    from hexlib.experiments import paths, what_the_claims_depend_on as wcd
+    from hexlib.experiments import what_the_claims_depend_on as wcd
+    from hexlib.experiments.paths import output_root
 
-    monkeypatch.setenv(paths.HOME_ENV, str(tmp_path))
-    paper, ablation = resolve_budget("paper"), ablation_budget("paper")
-    kept = [paths.results_dir(name, paper, profile=p) for name in wcd.EXPERIMENTS for p in ("authors", "robot")]
-    gone = [paths.results_dir(name, ablation, profile=v) for name in wcd.EXPERIMENTS for v in wcd.VARIANTS.values()]
+    paper = resolve_budget("paper")
+    data, ablation = output_root(paper, tmp_path) / "results", output_root(ablation_budget(paper), tmp_path) / "results"
+    kept = [data / p / e.name for e in wcd.EXPERIMENTS for p in ("authors", "robot")]
+    gone = [ablation / v / e.name for e in wcd.EXPERIMENTS for v in wcd.VARIANTS]
     for folder in kept + gone:
         folder.mkdir(parents=True)
-    rep._remove_results([(Path("notebooks/08_what_the_claims_depend_on.ipynb"), None)], paper)
+    rep._remove_results([(Path("notebooks/08_what_the_claims_depend_on.ipynb"), None)], paper, tmp_path)
     assert all(f.exists() for f in kept) and not any(f.exists() for f in gone)
-    rep._remove_results([(Path("notebooks/01_bo_walk.ipynb"), "robot")], paper)
-    assert not paths.results_dir("01_bo_walk", paper, profile="robot").exists()
-    assert paths.results_dir("01_bo_walk", paper, profile="authors").exists()
+    rep._remove_results([(Path("notebooks/01_bo_walk.ipynb"), "robot")], paper, tmp_path)
+    assert not (data / "robot" / "01_bo_walk").exists() and (data / "authors" / "01_bo_walk").exists()
     assert "--fresh: removed" in capsys.readouterr().out
+
+
+def test_a_new_experiment_is_one_declaration_that_reproduce_plans_and_the_report_lists(tmp_path):
+    """Notebook 09 is its declaration, its module and its notebook: reproduce plans it and the report lists its claim."""
+    import shutil
+
+    from hexlib.report import collect_claims, verdict_grid
+
+    nine = Experiment("09_dummy", "dummy", trial="walk_s", paper={9: "A dummy claim the paper never made."},
+                      evidence={9: "figure"}, reads=("05_curving_cbo",))
+    reg = REGISTRY.with_(nine)
+    nbs = tmp_path / "notebooks"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "notebooks", nbs)
+    _notebook(nbs / "09_dummy.ipynb", "print('nine')")
+    planned = [(nb.stem, p) for nb, p in plan(notebooks(None, nbs, reg), "all", None, reg)]
+    assert planned[7:9] == [("07_maze", "authors"), ("09_dummy", "authors")] and planned[-1] == (REGISTRY.cross_profile()[0].name, None)
+    assert ("09_dummy", "robot") in planned
+    claims = collect_claims(tmp_path / "results", registry=reg)
+    assert [c["number"] for c in claims] == list(range(1, 10)) and claims[-1]["notebook"] == "09_dummy"
+    assert claims[-1]["profiles"]["authors"]["verdict"] == "not measured"
+    assert "| 9 | A dummy claim the paper never made. |" in verdict_grid(claims)
+    with pytest.raises(ValueError, match="lacks: 09_dummy.ipynb"):
+        notebooks(None, Path(__file__).resolve().parents[1] / "notebooks", reg)
 
 
 def test_only_selects_by_prefix_and_rejects_unknown_ones():
@@ -110,10 +138,11 @@ def test_the_index_names_the_budget_and_every_notebook_even_those_not_run(tmp_pa
     for name in ("00_first", "01_second", "02_third"):
         _notebook(nbs / f"{name}.ipynb", "print('ran')")
     build = tmp_path / "build"
-    assert reproduce("smoke", only=["00", "02"], notebook_dir=nbs, build_dir=build) == 0
+    reg = _registry("00_first", "01_second", "02_third")
+    assert reproduce("smoke", only=["00", "02"], notebook_dir=nbs, build_dir=build, registry=reg) == 0
     report = build / "smoke" / "report"
     (report / "authors" / "01_second.html").write_text("a page from an earlier invocation")
-    assert reproduce("smoke", only=["01"], notebook_dir=nbs, build_dir=build) == 0
+    assert reproduce("smoke", only=["01"], notebook_dir=nbs, build_dir=build, registry=reg) == 0
     index = (report / "index.html").read_text()
     assert "budget <b>smoke</b>, profile <b>authors</b>" in index
     notebook_rows = index.split('id="notebooks"')[1].split("<tr>")
@@ -149,10 +178,11 @@ def test_a_smoke_run_leaves_the_paper_report_as_it_was(tmp_path, monkeypatch):
     nbs.mkdir()
     for name in ("00_first", "01_second"):
         _notebook(nbs / f"{name}.ipynb", "print('ran')")
-    assert reproduce("paper", notebook_dir=nbs, build_dir=build) == 0
+    reg = _registry("00_first", "01_second")
+    assert reproduce("paper", notebook_dir=nbs, build_dir=build, registry=reg) == 0
     paper = _files(build / "report")
     assert "index.html" in paper and "authors/01_second.html" in paper
-    assert reproduce("smoke", only=["00"], notebook_dir=nbs, build_dir=build) == 0
+    assert reproduce("smoke", only=["00"], notebook_dir=nbs, build_dir=build, registry=reg) == 0
     assert _files(build / "report") == paper  # byte for byte, pages and index
     assert sorted(_files(build / "notebooks")) == ["authors/00_first.ipynb", "authors/01_second.ipynb"]
     assert (build / "smoke" / "notebooks" / "authors" / "00_first.ipynb").exists()
@@ -182,7 +212,10 @@ def test_the_decisive_budget_reruns_and_judges_only_what_the_paper_budget_left_u
         save_json(data / "decisive" / "results" / "authors" / notebook / "summary.json",
                   {"budget": "decisive", "claims": [{"number": number, "notebook": notebook, "verdict": "undecided",
                                                      "measured": "m"}]})
-    assert reproduce("decisive", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build") == 0
+    reg = Registry(tuple(REGISTRY[n] for n in ("00_robot_and_cpg", "01_bo_walk", "05_curving_cbo", "06_primitive_model")))
+    for name in ("00_robot_and_cpg", "05_curving_cbo"):
+        _notebook(nbs / f"{name}.ipynb", "print('ran')")
+    assert reproduce("decisive", profile="all", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg) == 0
     assert ran == ["01_bo_walk"]
     assert "leaves undecided: 01_bo_walk (authors)" in capsys.readouterr().out
     verdicts = {c["number"]: c["profiles"]["authors"]["verdict"] for c in load_json(data / "decisive" / "claims.json")["claims"]}
@@ -206,14 +239,19 @@ def test_killing_reproduce_leaves_no_kernel_or_worker_computing(tmp_path):
 import os, time
 from pathlib import Path
 from hexlib.budget import BUDGETS
+from hexlib.experiments.context import resolve
+from hexlib.experiments.registry import Experiment
 from hexlib.experiments.tasks import run_tasks
 Path({str(pids)!r}, "kernel").write_text(str(os.getpid()))
-def long_task(config, seed, checkpoint):
+def long_task(config, seed, checkpoint, profile):
     Path({str(pids)!r}, f"worker{{config['k']}}").write_text(str(os.getpid()))
     time.sleep(600)
-run_tasks("long", {{"a": {{"k": 0}}, "b": {{"k": 1}}}}, long_task, BUDGETS["smoke"], 0, n_jobs=2, root={str(tmp_path)!r})
+ctx = resolve(Experiment("00_long", "stand_in"), BUDGETS["smoke"], seed=0, n_jobs=2, root={str(tmp_path)!r})
+run_tasks(ctx, {{"a": {{"k": 0}}, "b": {{"k": 1}}}}, long_task)
 """)
-    code = "import sys; from hexlib.reproduce import reproduce; reproduce('smoke', notebook_dir=sys.argv[1], build_dir=sys.argv[2])"
+    code = ("import sys; from hexlib.experiments.registry import Experiment, Registry; from hexlib.reproduce import reproduce; "
+            "reproduce('smoke', notebook_dir=sys.argv[1], build_dir=sys.argv[2], "
+            "registry=Registry((Experiment('00_long', 'stand_in'),)))")
     proc = subprocess.Popen([sys.executable, "-c", code, str(nbs), str(tmp_path / "build")],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
@@ -248,7 +286,7 @@ def _html_outputs(cell):
 def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
     assert smoke_reproduce.returncode == 0, smoke_reproduce.stderr[-3000:]
     executed = sorted((smoke_reproduce.build / "smoke" / "notebooks" / "authors").glob("*.ipynb"))
-    assert [p.name for p in executed] == [p.name for p in notebooks() if not p.name.startswith("08")]
+    assert [p.name for p in executed] == [e.notebook for e in REGISTRY.per_profile()]
     for path in executed:
         cells = _code_cells(path)
         assert any("plt.show()" in c.source for c in cells), f"{path.name} shows no figure"
@@ -266,9 +304,9 @@ def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
 def test_progress_is_one_bar_per_notebook_with_no_warnings(smoke_reproduce):
     err = smoke_reproduce.stderr
     assert "TCP" not in err and "cell/s" not in err  # no kernel warning, no per-cell bars
-    selected = [nb for nb in notebooks() if not nb.name.startswith("08")]  # 08 runs with --profile all
-    for k, nb in enumerate(selected):
-        assert f"[{k + 1}/{len(selected)}] {nb.stem} (authors)" in err
+    selected = REGISTRY.per_profile()  # 08 runs with --profile all
+    for k, e in enumerate(selected):
+        assert f"[{k + 1}/{len(selected)}] {e.name} (authors)" in err
     assert "it/s" in err or "s/it" in err  # the bars follow the experiments inside the kernels
     for path in sorted((smoke_reproduce.build / "smoke" / "notebooks" / "authors").glob("*.ipynb")):
         for cell in _code_cells(path):

@@ -7,7 +7,7 @@ from scipy.stats import qmc
 import hexlib
 from hexlib import sim
 from hexlib.gaits import ALL_GAITS, GAITS, NAMED_GAITS, param_bounds
-from hexlib.profiles import LEGACY_CONTACT, PROFILES
+from hexlib.profiles import AUTHORS, LEGACY_CONTACT, PROFILES
 from hexlib.robot import Scene, build_model
 from hexlib.robot import constants as C
 from hexlib.robot.scene import as_scene
@@ -123,8 +123,8 @@ def test_a_steep_slope_can_topple_the_robot_and_that_is_data():
 def test_a_nan_state_is_flagged_and_metrics_stay_finite():
     model = build_model("flat")
     params = np.array([hexlib.default_params("tripod")])
-    controls, n_settle = sim.trial_controls("tripod", params, model, 0.5)
-    states, sensors = sim._rollout(model, controls, 1)
+    controls, n_settle = sim.trial_controls("tripod", params, model, 0.5, AUTHORS)
+    states, sensors = sim._rollout(model, controls, 1, AUTHORS)
     state, sens = states[0].copy(), sensors[0].copy()
     state[n_settle + 200:, 1] = np.nan
     t = sim._measure(as_scene("flat"), model, state, sens, n_settle, "authors")

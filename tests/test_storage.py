@@ -79,7 +79,8 @@ def test_the_fingerprint_follows_the_code_that_computes_results(tmp_path):
     (tmp_path / "environment.lock").write_text("numpy==1\n")
     base = code_fingerprint(package)
     assert base == code_fingerprint(package)
-    for presentation in ("report.py", "site.py", "readout.py", "cli.py", "bench/sim.py"):
+    for presentation in ("report/docs.py", "site.py", "claims_file.py", "readout.py", "cli.py", "bench/sim.py",
+                         "experiments/registry.py"):
         (package / presentation).write_text((package / presentation).read_text() + "\n# a comment\n")
         assert code_fingerprint(package) == base, presentation
     sim = package / "sim.py"

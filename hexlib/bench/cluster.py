@@ -22,7 +22,7 @@ def _timed(budget, profile: str, **kw):
 
     with tempfile.TemporaryDirectory() as root:
         t = time.perf_counter()
-        result = bo_walk.run(budget, seed=0, root=root, profile=profile, **kw)
+        result = bo_walk.run(bo_walk.EXPERIMENT.context(budget=budget, profile=profile, root=root, **kw))
         return time.perf_counter() - t, result
 
 
@@ -41,7 +41,6 @@ def main(argv: list[str] | None = None) -> int:
         print("needs the `cluster` extra (dask, distributed): it is in environment.lock", file=sys.stderr)
         return 2
     from hexlib.budget import BUDGETS
-    from hexlib.experiments.tasks import DASK_ENV
 
     budget = dataclasses.replace(BUDGETS["paper"], name="cluster-bench", walk_reps=args.reps,
                                  walk_iters=args.iters, committed=False)
@@ -49,15 +48,11 @@ def main(argv: list[str] | None = None) -> int:
     two, r2 = _timed(budget, args.profile, n_jobs=2)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster):
-        os.environ[DASK_ENV] = cluster.scheduler_address
-        try:
-            dask, r3 = _timed(budget, args.profile)
-        finally:
-            del os.environ[DASK_ENV]
+        dask, r3 = _timed(budget, args.profile, cluster=cluster.scheduler_address)
     same = all(np.array_equal(r1.data[m][f], r.data[m][f]) for r in (r2, r3) for m in r1.data for f in r1.data[m])
     n = sum(v["objective"].size for v in r1.data.values())
     print(f"notebook 01 under {args.profile}: {args.reps} repetitions x {args.iters} evaluations per gait and method "
-          f"({n} trials of {r1.trial_s:g} s), on {os.cpu_count()} cores")
+          f"({n} trials of {r1.provenance.trial_s:g} s), on {os.cpu_count()} cores")
     print(f"  1 local worker          {one:7.1f} s")
     print(f"  2 local workers         {two:7.1f} s   speed-up {one / two:.2f}x")
     print(f"  2-worker LocalCluster   {dask:7.1f} s   speed-up {one / dask:.2f}x")

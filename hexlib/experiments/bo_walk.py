@@ -25,16 +25,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib.bo import BayesOpt
-from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments.claims import Claim, bootstrap_criterion, count
-from hexlib.experiments.common import write_summary
-from hexlib.experiments.objectives import DRIFT_PENALTY, trial_lengths, walking_speed
-from hexlib.experiments.tasks import resumable_loop, run_tasks, task_profile, task_seed
+from hexlib.experiments.context import Provenance, RunContext
+from hexlib.experiments.objectives import DRIFT_PENALTY, trial_walking_speed
+from hexlib.experiments.registry import REGISTRY
+from hexlib.experiments.tasks import resumable_loop, task_seed
 from hexlib.gaits import NAMED_GAITS, PHASE_DIMS, param_bounds, param_names
-from hexlib.profiles import Profile, notebook_profile
 from hexlib.sim import Trial, evaluate, evaluate_batch
 
-NAME = "01_bo_walk"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 BODY_LENGTH_M = 0.013
 METHODS = ("bo", "random")
 #: "Learned to walk": the median best-so-far at the last iteration within this fraction of the best
@@ -49,42 +49,41 @@ PERIODIC = PHASE_DIMS["tripod"]
 FIELDS = ("objective", "speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "diverged")
 
 
-def objective(trial: Trial, duration: float) -> float:
-    """Speed with the original code's drift penalty (m/s, larger is better) of a trial of ``duration`` s."""
-    return float(walking_speed(trial.speed_m_s, trial.dy_m, duration))
+def objective(trial: Trial) -> float:
+    """Speed with the original code's drift penalty (m/s, larger is better) of a trial."""
+    return trial_walking_speed(trial)
 
 
-def _row(trial: Trial, x: np.ndarray, duration: float) -> dict:
-    return {"X": np.asarray(x, dtype=float), "objective": objective(trial, duration),
-            **{f: getattr(trial, f) for f in FIELDS[1:]}}
+def _row(trial: Trial, x: np.ndarray) -> dict:
+    return {"X": np.asarray(x, dtype=float), "objective": objective(trial), **{f: getattr(trial, f) for f in FIELDS[1:]}}
 
 
-def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _bo_task(config: dict, seed: int, checkpoint, profile) -> dict:
     def step(opt, i):
         x = opt.ask()
-        t = evaluate(config["gait"], x, duration=config["trial_s"], profile=task_profile(config))
-        opt.tell(x, -objective(t, config["trial_s"]))
-        return _row(t, x, config["trial_s"])
+        t = evaluate(config["gait"], x, duration=config["trial_s"], profile=profile)
+        opt.tell(x, -objective(t))
+        return _row(t, x)
 
     make = lambda: BayesOpt(param_bounds(config["gait"]), n_initial=config["n_initial"], seed=seed,  # noqa: E731
                             periodic=PERIODIC)
     return resumable_loop(make, step, config["iters"], checkpoint)[0]
 
 
-def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _random_task(config: dict, seed: int, checkpoint, profile) -> dict:
     """Random search for a block of repetitions at once (one batch of trials); repetition k draws its points from
     ``config["rep_seeds"][k]``, so a block gives what its repetitions would give one by one."""
     b = param_bounds(config["gait"])
     X = np.concatenate([np.random.default_rng(s).uniform(b[:, 0], b[:, 1], size=(config["iters"], len(b)))
                         for s in config["rep_seeds"]])
-    trials = evaluate_batch(config["gait"], X, duration=config["trial_s"], n_threads=1, profile=task_profile(config))
-    rows = [_row(t, x, config["trial_s"]) for t, x in zip(trials, X)]
+    trials = evaluate_batch(config["gait"], X, duration=config["trial_s"], n_threads=1, profile=profile)
+    rows = [_row(t, x) for t, x in zip(trials, X)]
     shape = (len(config["rep_seeds"]), config["iters"])
     return {k: np.array([r[k] for r in rows]).reshape(shape + np.shape(rows[0][k])) for k in rows[0]}
 
 
-def _task(config: dict, seed: int, checkpoint=None) -> dict:
-    return (_bo_task if config["method"] == "bo" else _random_task)(config, seed, checkpoint)
+def _task(config: dict, seed: int, checkpoint, profile) -> dict:
+    return (_bo_task if config["method"] == "bo" else _random_task)(config, seed, checkpoint, profile)
 
 
 #: Random search runs in blocks of this many repetitions, each block one batch of trials (a task of its own):
@@ -103,20 +102,12 @@ class BOWalkResult:
     Attributes:
         gaits: the G gait names.
         data: method ("bo" | "random") → field → array of shape (G, R, N) (X: (G, R, N, 4)).
-        budget: the budget's name.
-        seed: the experiment's seed.
-        wall_time_s: time to run (or load) it.
-        profile: the simulator profile's name.
-        trial_s: the length of every trial (s).
+        provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
     gaits: tuple[str, ...]
     data: dict
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
+    provenance: Provenance
 
     def best_so_far(self, method: str = "bo") -> np.ndarray:
         """(G, R, N) best objective so far (m/s)."""
@@ -145,13 +136,11 @@ class BOWalkResult:
         return [self.gaits[k] for k in np.argsort(-med, kind="stable")]
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        record: bool = True, profile: "Profile | str | None" = None) -> BOWalkResult:
+def run(ctx: RunContext, record: bool = True) -> BOWalkResult:
     """Run (or resume) experiment 1 and, with ``record``, write its summary; returns every evaluation."""
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    trial_s = trial_lengths(b, prof).walk_s
-    config = {"iters": b.walk_iters, "n_initial": b.n_initial, "trial_s": trial_s, "periodic": list(PERIODIC)}
+    b, seed = ctx.budget, ctx.seed
+    config = {"iters": b.walk_iters, "n_initial": b.n_initial, "trial_s": ctx.trial_s, "periodic": list(PERIODIC)}
     blocks = _random_blocks(b.walk_reps)
     # One pool for both methods, longest tasks first: the random blocks, then BO's repetitions.
     tasks = {f"random_{g}_reps{rs[0]:02d}-{rs[-1]:02d}": {"method": "random", "gait": g, **config,
@@ -159,14 +148,14 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
              for g in NAMED_GAITS for rs in blocks}
     tasks |= {f"bo_{g}_rep{r:02d}": {"method": "bo", "gait": g, **config} for g in NAMED_GAITS for r in range(b.walk_reps)}
     units = {k: b.walk_iters * len(c.get("rep_seeds", [0])) for k, c in tasks.items()}
-    out = run_tasks(NAME, tasks, _task, b, seed, units=units, desc=NAME, n_jobs=n_jobs, root=root, profile=prof)
+    out = ctx.run_tasks(tasks, _task, units=units)
     data = {"bo": {f: np.stack([np.stack([out[f"bo_{g}_rep{r:02d}"][f] for r in range(b.walk_reps)]) for g in NAMED_GAITS])
                    for f in ("X",) + FIELDS},
             "random": {f: np.stack([np.concatenate([out[f"random_{g}_reps{rs[0]:02d}-{rs[-1]:02d}"][f] for rs in blocks])
                                     for g in NAMED_GAITS]) for f in ("X",) + FIELDS}}
-    result = BOWalkResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start, prof.name, trial_s)
+    result = BOWalkResult(NAMED_GAITS, data, ctx.provenance(start))
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
+        ctx.write_summary(summary(result), [out])
     return result
 
 
@@ -203,7 +192,7 @@ def _claim_learned(result: BOWalkResult) -> Claim:
         parts.append(f"{gait} {1e3 * med:.2f} mm/s (best {1e3 * ref[g]:.2f}, random {1e3 * med_rnd:.2f}; ratio "
                      f"{min(med / ((1 - LEARNED_WITHIN) * ref[g]), med / ((1 + BEATS_RANDOM_BY) * med_rnd)):.2f})")
     n = result.data["bo"]["objective"].shape[2]
-    return Claim.of(1, f"median best-so-far after {n} evaluations, {count(R, 'repetition')} per gait, {result.trial_s:g} s "
+    return Claim.of(1, f"median best-so-far after {n} evaluations, {count(R, 'repetition')} per gait, {result.provenance.trial_s:g} s "
                        f"trials [learned = within {LEARNED_WITHIN:.0%} of the best any repetition found and "
                        f"{BEATS_RANDOM_BY:.0%} above random search; ratio ≥ 1]: " + "; ".join(parts), [test])
 
@@ -256,8 +245,7 @@ def summary(result: BOWalkResult) -> dict:
             "random_median_best_final_m_s": float(np.median(rnd[g, :, -1])),
             "diverged_fraction": float(result.data["bo"]["diverged"][g].mean()),
         }
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
-            "trial_s": result.trial_s, "objective": f"speed_m_s - {DRIFT_PENALTY} * |dy_m| / {result.trial_s:g} s",
+    return {**result.provenance.summary(), "objective": f"speed_m_s - {DRIFT_PENALTY} * |dy_m| / {result.provenance.trial_s:g} s",
             "gaits": per_gait, "ranking": result.ranking(), "median_ranking": result.median_ranking(),
             "claims": [c.as_dict() for c in claims(result)]}
 
@@ -289,7 +277,7 @@ def plot_learning_curves(result: BOWalkResult, percentile: float = 65.0):
         ax.set_title(gait)
         ax.set_xlabel("evaluation")
         ax.grid(alpha=0.3)
-    np.atleast_1d(axes)[0].set_ylabel(f"best speed − 0.1|Δy|/T (mm/s), {result.trial_s:g} s trials")
+    np.atleast_1d(axes)[0].set_ylabel(f"best speed − 0.1|Δy|/T (mm/s), {result.provenance.trial_s:g} s trials")
     np.atleast_1d(axes)[0].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     return fig

@@ -33,6 +33,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from hexlib.experiments.registry import REGISTRY
+
 #: Confidence level of every interval.
 LEVEL = 0.90
 #: Bootstrap resamples per interval.
@@ -42,20 +44,9 @@ BOOTSTRAP_SEED = 2017
 VERDICTS = ("holds", "fails", "undecided")
 NOT_MEASURED = "not measured"
 
-#: The paper's claims, in our words, numbered in the order the notebooks measure them, and the notebook of each.
-PAPER_CLAIMS = {
-    1: ("BO learns to walk from scratch within 50 iterations, for all four gaits.", "01_bo_walk"),
-    2: ("After optimisation, wave and ripple are the fastest gaits (about 1 cm/s).", "01_bo_walk"),
-    3: ("In the speed–energy fronts, tripod dominates below about 0.6 cm/s and ripple above it.", "02_parego_fronts"),
-    4: ("The fastest gait found without predefined gait phases beats ripple, the fastest nature-inspired gait, "
-        "by almost 50%, even while curved paths are penalised.", "03_free_gait"),
-    5: ("cBO interpolates smoothly between the training inclines and generalises over a wider interval; on a new "
-        "incline it reaches high speed in fewer experiments than BO from scratch.", "04_incline_cbo"),
-    6: ("With contextual BO the walker learns to reach all five target points within 250 iterations.", "05_curving_cbo"),
-    7: ("Primitives learned from the cBO data hit targets more accurately than cBO itself, with the same data.",
-        "06_primitive_model"),
-    8: ("A sequence of learned primitives, planned with the model, navigates the maze in simulation.", "07_maze"),
-}
+#: The paper's claims, in our words, numbered in the order the notebooks measure them (declared with the notebook
+#: that decides each, :mod:`hexlib.experiments.registry`).
+PAPER_CLAIMS = REGISTRY.claims()
 
 
 def decide(interval: tuple[float, float], region: tuple[float, float], n: int = 2) -> str:
@@ -174,8 +165,7 @@ class Claim:
     @classmethod
     def of(cls, number: int, measured: str, criteria: Sequence[Criterion], note: str = "") -> "Claim":
         """Claim ``number`` of :data:`PAPER_CLAIMS` with what we measured and the criteria that decide it."""
-        paper, notebook = PAPER_CLAIMS[number]
-        return cls(number, paper, measured, tuple(criteria), notebook, note)
+        return cls(number, PAPER_CLAIMS[number], measured, tuple(criteria), REGISTRY.of_claim(number).name, note)
 
     @property
     def verdict(self) -> str:

@@ -10,10 +10,10 @@ observed Δx, Δy and heading change: notebook 06 learns its locomotion primitiv
 The radius: the authors' targets lie 4 scene units from the start (``turning.py``), 2.2 lengths of
 their scene robot (1.8 m long), which is :data:`AUTHORS_RADIUS_M` at the real robot's 13 mm. The robot
 turns only by walking its sides at different amplitudes, so its reach in one trial shrinks with the
-direction, and it depends on the profile. :func:`reach` measures it — on Sobol θ over the whole box and
-on a scan of the turning corner, where one side's R is weakened and the other's is 1, then by a local search
-in each target direction from the scan's best θ there (:func:`refine_reach`: at ±45° few scan θ turn far
-enough, so the scan alone leaves the reach to chance) — and the radius is
+direction, and it depends on the profile. The reach task measures it — on Sobol θ over the whole box and
+on a scan of the turning corner (:func:`reach_samples`), where one side's R is weakened and the other's is 1,
+then by a local search in each target direction from the scan's best θ there (:func:`refine_reach`: at ±45°
+few scan θ turn far enough, so the scan alone leaves the reach to chance) — and the radius is
 the authors' where the robot reaches it in every target direction, else the largest whole millimetre it
 reaches in every direction (below a millimetre, the largest tenth: :func:`radius_from_reach`). The
 contexts the model may be asked about scale with it.
@@ -31,16 +31,17 @@ import numpy as np
 from scipy.stats import qmc
 
 from hexlib.bo import ContextualBO
-from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments.claims import Claim, bootstrap_criterion, count
-from hexlib.experiments.common import CBO_KERNEL, write_summary
-from hexlib.experiments.objectives import trial_lengths
-from hexlib.experiments.tasks import resumable_loop, run_tasks, task_profile
+from hexlib.experiments.common import CBO_KERNEL
+from hexlib.experiments.context import Provenance, RunContext
+from hexlib.experiments.registry import REGISTRY
+from hexlib.experiments.tasks import resumable_loop
 from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES, PHASE_DIMS
-from hexlib.profiles import Profile, notebook_profile
+from hexlib.profiles import Profile
 from hexlib.sim import evaluate, evaluate_batch
 
-NAME = "05_curving_cbo"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 GAIT = "tripod"
 TARGET_ANGLES_RAD = (0.0, np.pi / 8, -np.pi / 8, np.pi / 4, -np.pi / 4)
 #: Contexts the model may be asked about — the targets and notebook 06's grid — in units of the radius.
@@ -55,6 +56,8 @@ CORNER_SAMPLES_PER_SIDE = 0.25  # × budget.curve_reach_samples per side
 #: The reach's local search (:func:`refine_reach`): starts per target direction, offspring per start and
 #: generation, and the first step (fraction of each parameter's range, halved after a generation without gain).
 REFINE_STARTS, REFINE_OFFSPRING, REFINE_STEP = 2, 8, 0.05
+#: A trial ends "in" a target direction when its displacement lies within this angle of it.
+REACH_TOLERANCE_RAD = np.radians(5.0)
 PERIODIC = PHASE_DIMS[GAIT]
 FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
 
@@ -90,7 +93,7 @@ def reach_samples(n_samples: int, seed: int = 0) -> np.ndarray:
     return np.vstack([box, left, right])
 
 
-def _displacements(P: np.ndarray, profile, duration: float) -> tuple[np.ndarray, np.ndarray]:
+def _displacements(P: np.ndarray, profile: Profile, duration: float) -> tuple[np.ndarray, np.ndarray]:
     """(distance (m), direction (rad)) of the final position of each θ in ``P``."""
     D = np.array([[t.dx_m, t.dy_m] for t in evaluate_batch(GAIT, P, duration=duration, profile=profile)])
     return np.hypot(D[:, 0], D[:, 1]), np.arctan2(D[:, 1], D[:, 0])
@@ -105,9 +108,8 @@ def _farthest(dist: np.ndarray, ang: np.ndarray, tolerance_rad: float) -> dict[f
     return {float(a): float(dist[_miss(ang, a, tolerance_rad) == 0].max(initial=0.0)) for a in TARGET_ANGLES_RAD}
 
 
-def refine_reach(P: np.ndarray, dist: np.ndarray, ang: np.ndarray, generations: int, seed: int = 0,
-                 tolerance_rad: float = np.radians(5.0), profile: "Profile | str | None" = None,
-                 duration: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def refine_reach(P: np.ndarray, dist: np.ndarray, ang: np.ndarray, generations: int, seed: int, profile: Profile,
+                 duration: float, tolerance_rad: float = REACH_TOLERANCE_RAD) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A local search for the farthest displacement in each target direction, from the scan's best θ there.
 
     A trial ranks, for a direction, by its distance when it ends within the tolerance, else below every such
@@ -131,14 +133,14 @@ def refine_reach(P: np.ndarray, dist: np.ndarray, ang: np.ndarray, generations: 
         miss = _miss(g, a, tolerance_rad)
         return np.where(miss == 0, d, -miss)
 
-    def best(P, d, g, a):
+    def best(d, g, a):
         return np.argsort(-score(d, g, a), kind="stable")[:REFINE_STARTS]
 
-    mirrors = np.concatenate([P[best(P, dist, ang, -a)][:, [0, 1, 3, 2]] for a in TARGET_ANGLES_RAD])
+    mirrors = np.concatenate([P[best(dist, ang, -a)][:, [0, 1, 3, 2]] for a in TARGET_ANGLES_RAD])
     d, g = _displacements(mirrors, profile, duration)
     P, dist, ang = np.concatenate([P, mirrors]), np.concatenate([dist, d]), np.concatenate([ang, g])
     starts = [[a, P[i].copy(), score(dist[i], ang[i], a), REFINE_STEP] for a in TARGET_ANGLES_RAD  # [direction, θ, rank, step]
-              for i in best(P, dist, ang, a)]
+              for i in best(dist, ang, a)]
     seen_P, seen_d, seen_g = [P], [dist], [ang]
     for _ in range(generations):
         kids = np.concatenate([st[1] + st[3] * span * rng.standard_normal((REFINE_OFFSPRING, len(span))) for st in starts])
@@ -163,45 +165,39 @@ def refine_generations(n_samples: int) -> int:
     return max(1, int(round(n_samples / 2 / per_generation)))
 
 
-def reach(n_samples: int, seed: int = 0, tolerance_rad: float = np.radians(5.0),
-          profile: "Profile | str | None" = None, duration: float = 1.0, refine: bool = True) -> dict[float, float]:
-    """Farthest displacement (m) within ``tolerance_rad`` of each target angle: of the θ of
-    :func:`reach_samples`, and with ``refine`` of :func:`refine_reach`'s search from them."""
-    return _reach(n_samples, seed, tolerance_rad, profile, duration, refine)[0]
-
-
-def _reach(n_samples, seed, tolerance_rad, profile, duration, refine):
+def reach(n_samples: int, seed: int, profile: Profile, duration: float,
+          tolerance_rad: float = REACH_TOLERANCE_RAD) -> tuple[dict[float, float], dict[float, float]]:
+    """Farthest displacement (m) within ``tolerance_rad`` of each target angle: of :func:`refine_reach`'s search
+    from the θ of :func:`reach_samples`, and of those θ alone (the scan)."""
     P = reach_samples(n_samples, seed)
     dist, ang = _displacements(P, profile, duration)
     scan = _farthest(dist, ang, tolerance_rad)
-    if refine:
-        _, dist, ang = refine_reach(P, dist, ang, refine_generations(n_samples), seed, tolerance_rad, profile, duration)
-    return _farthest(dist, ang, tolerance_rad), scan, len(dist) - len(P)
+    _, dist, ang = refine_reach(P, dist, ang, refine_generations(n_samples), seed, profile, duration, tolerance_rad)
+    return _farthest(dist, ang, tolerance_rad), scan
 
 
-def _reach_task(config: dict, seed: int, checkpoint=None) -> dict:
-    r, scan, n_search = _reach(config["n_samples"], seed, np.radians(5.0), task_profile(config), config["trial_s"], True)
+def _reach_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
+    r, scan = reach(config["n_samples"], seed, profile, config["trial_s"])
     return {"angle_rad": np.array(list(r)), "reach_m": np.array(list(r.values())),
-            "scan_reach_m": np.array(list(scan.values())), "search_trials": np.array(n_search)}
+            "scan_reach_m": np.array(list(scan.values()))}
 
 
-def _random_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _random_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
     """Random θ, the same number as cBO's evaluations, aimed in turn at the targets as cBO's are."""
     tg = np.array(config["targets"])
     X = np.random.default_rng(seed).uniform(PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1], size=(config["iters"], 4))
-    trials = evaluate_batch(GAIT, X, duration=config["trial_s"], n_threads=1, profile=task_profile(config))
+    trials = evaluate_batch(GAIT, X, duration=config["trial_s"], n_threads=1, profile=profile)
     C = tg[np.arange(len(X)) % len(tg)]
     return {"X": X, "C": C, "distance_m": np.array([np.hypot(t.dx_m - c[0], t.dy_m - c[1]) for t, c in zip(trials, C)])}
 
 
-def _curve_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _curve_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
     tg = np.array(config["targets"])
-    prof = task_profile(config)
 
     def step(cbo, i):
         c = tg[i % len(tg)]
         x = cbo.ask(context=c)
-        t = evaluate(GAIT, x, duration=config["trial_s"], profile=prof)
+        t = evaluate(GAIT, x, duration=config["trial_s"], profile=profile)
         d = float(np.hypot(t.dx_m - c[0], t.dy_m - c[1]))
         cbo.tell(x, c, d)
         return {"X": x, "C": c, **{f: getattr(t, f) for f in FIELDS}, "distance_m": d}
@@ -210,15 +206,15 @@ def _curve_task(config: dict, seed: int, checkpoint=None) -> dict:
                                 seed=seed, kernel=CBO_KERNEL, periodic=PERIODIC)
     out, cbo = resumable_loop(make, step, config["iters"], checkpoint)
     rec_X = np.array([cbo.recommend(c) for c in tg])
-    rec = [evaluate(GAIT, x, duration=config["trial_s"], profile=prof) for x in rec_X]
+    rec = [evaluate(GAIT, x, duration=config["trial_s"], profile=profile) for x in rec_X]
     out.update(rec_X=rec_X, rec_dx_m=np.array([t.dx_m for t in rec]), rec_dy_m=np.array([t.dy_m for t in rec]),
                rec_heading_change_rad=np.array([t.heading_change_rad for t in rec]),
                rec_x_path_m=np.stack([t.x_m for t in rec]), rec_y_path_m=np.stack([t.y_m for t in rec]))
     return out
 
 
-def _task(config: dict, seed: int, checkpoint=None) -> dict:
-    return (_curve_task if config["method"] == "cbo" else _random_task)(config, seed, checkpoint)
+def _task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
+    return (_curve_task if config["method"] == "cbo" else _random_task)(config, seed, checkpoint, profile)
 
 
 @dataclass(frozen=True)
@@ -232,9 +228,8 @@ class CurvingResult:
             (rec_X: (R, K, 4); rec_x_path_m, rec_y_path_m: (R, K, T) trajectories).
         reach_m: target angle → farthest reach measured (m), by the scan and its local search.
         random: "X", "C", "distance_m" → (R, N) arrays of random search with the same budget.
-        budget, seed, wall_time_s, profile: provenance.
-        trial_s: the length of every trial (s).
         scan_reach_m: target angle → the reach by the scan alone (m), before :func:`refine_reach`.
+        provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
     targets: np.ndarray
@@ -242,12 +237,8 @@ class CurvingResult:
     rec: dict
     reach_m: dict
     random: dict
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
-    scan_reach_m: dict | None = None
+    scan_reach_m: dict
+    provenance: Provenance
 
     @property
     def radius_m(self) -> float:
@@ -276,14 +267,12 @@ class CurvingResult:
                 **{f: self.data[f].reshape(-1) for f in ("dx_m", "dy_m", "heading_change_rad", "distance_m", "diverged")}}
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        record: bool = True, profile: "Profile | str | None" = None) -> CurvingResult:
+def run(ctx: RunContext, record: bool = True) -> CurvingResult:
     """Run (or resume) experiment 5 and write its summary."""
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    trial_s = trial_lengths(b, prof).curve_s
-    reached = run_tasks(NAME, {"reach": {"n_samples": b.curve_reach_samples, "trial_s": trial_s}}, _reach_task, b, seed,
-                        desc=f"{NAME} reach", n_jobs=n_jobs, root=root, profile=prof)
+    b, trial_s = ctx.budget, ctx.trial_s
+    reached = ctx.run_tasks({"reach": {"n_samples": b.curve_reach_samples, "trial_s": trial_s}}, _reach_task,
+                            desc=f"{NAME} reach")
     reach_m = dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["reach_m"].tolist()))
     radius = radius_from_reach(reach_m)
     tg = targets(radius)
@@ -293,19 +282,18 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     random = {f"random_rep{r:02d}": {"method": "random", "iters": b.curve_iters, "targets": tg.tolist(), "trial_s": trial_s}
               for r in range(b.curve_reps)}
     # cBO's repetitions (the longer tasks) and random search in one pool, so both cores stay busy to the end.
-    both = run_tasks(NAME, {**tasks, **random}, _task, b, seed, units=b.curve_iters, desc=NAME, n_jobs=n_jobs, root=root,
-                     profile=prof)
+    both = ctx.run_tasks({**tasks, **random}, _task, units=b.curve_iters)
     out, rnd = ({k: both[k] for k in group} for group in (tasks, random))
     keys = list(tasks)
     fields = ("X", "C", "distance_m") + FIELDS
     rec_fields = ("rec_X", "rec_dx_m", "rec_dy_m", "rec_heading_change_rad", "rec_x_path_m", "rec_y_path_m")
     result = CurvingResult(tg, {f: np.stack([out[k][f] for k in keys]) for f in fields},
                            {f: np.stack([out[k][f] for k in keys]) for f in rec_fields}, reach_m,
-                           {f: np.stack([rnd[k][f] for k in rnd]) for f in ("X", "C", "distance_m")}, b.name, seed,
-                           time.perf_counter() - start, prof.name, trial_s,
-                           dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["scan_reach_m"].tolist())))
+                           {f: np.stack([rnd[k][f] for k in rnd]) for f in ("X", "C", "distance_m")},
+                           dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["scan_reach_m"].tolist())),
+                           ctx.provenance(start))
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, [reached, both], root=root, profile=prof)
+        ctx.write_summary(summary(result), [reached, both])
     return result
 
 
@@ -324,7 +312,7 @@ def claims(result: CurvingResult) -> list[Claim]:
     words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.1f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
                       for a, e, q, z in zip(TARGET_ANGLES_RAD, best, rec, rnd))
     where = "the authors' radius" if np.isclose(result.radius_m, AUTHORS_RADIUS_M) else "the reach in every direction"
-    return [Claim.of(6, f"{count(R, 'repetition')}, {result.trial_s:g} s trials: final error as a fraction of the target "
+    return [Claim.of(6, f"{count(R, 'repetition')}, {result.provenance.trial_s:g} s trials: final error as a fraction of the target "
                         f"distance ({1e3 * result.radius_m:.3g} mm, {where}), median over repetitions, best of cBO's "
                         f"evaluations within {n} iterations, beside its recommendation and random search with the same "
                         f"budget per target: {words} [reached if ≤ {100 * REACHED_FRACTION:.0f}%]", [test])]
@@ -333,11 +321,10 @@ def claims(result: CurvingResult) -> list[Claim]:
 def summary(result: CurvingResult) -> dict:
     """Headline figures and the claim."""
     rec_err = np.median(result.rec_error(), axis=0)
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT, "params": list(PARAM_NAMES),
-            "trial_s": result.trial_s, "radius_m": result.radius_m, "authors_radius_m": AUTHORS_RADIUS_M,
+    return {**result.provenance.summary(), "gait": GAIT, "params": list(PARAM_NAMES), "radius_m": result.radius_m, "authors_radius_m": AUTHORS_RADIUS_M,
             "targets_m": result.targets.tolist(),
             "reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.reach_m.items()},
-            "scan_reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in (result.scan_reach_m or {}).items()},
+            "scan_reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.scan_reach_m.items()},
             "median_best_distance_m": np.median(result.best_so_far()[:, :, -1], axis=0).tolist(),
             "random_median_best_distance_m": np.median(result.best_so_far("random")[:, :, -1], axis=0).tolist(),
             "median_recommendation_error_m": rec_err.tolist(),

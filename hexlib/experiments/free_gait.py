@@ -22,17 +22,16 @@ from dataclasses import dataclass
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import bo_walk, parego_fronts
 from hexlib.experiments.claims import Claim, bootstrap_criterion, count
-from hexlib.experiments.common import write_summary
+from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.mo_search import FIELDS, SPEEDS, front, parego_task
-from hexlib.experiments.objectives import straight_speed, trial_lengths
-from hexlib.experiments.tasks import run_tasks
+from hexlib.experiments.objectives import straight_speed
+from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import FREE_GAIT, FREE_PARAM_NAMES, GAITS, NAMED_GAITS
-from hexlib.profiles import Profile, notebook_profile
 
-NAME = "03_free_gait"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 SPEED = "straight"
 #: "Almost 50%": the free gait must beat the fastest nature-inspired gait by at least this much.
 CLAIM_MARGIN = 0.40
@@ -47,27 +46,22 @@ class FreeGaitResult:
         named_best: gait → {"speed_m_s", "energy_j", "params", "source"}: each named gait's fastest
             evaluation in notebooks 01 and 02, by straight speed.
         named_reps: gait → (R,) each BO repetition's fastest straight speed in notebook 01 (m/s).
-        budget, seed, wall_time_s, profile: provenance.
-        trial_s: the length of every trial (s).
+        provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
     data: dict
     named_best: dict
     named_reps: dict
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
+    provenance: Provenance
 
     def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pooled over repetitions: straight speed (m/s), energy (J), θ (n x 8)."""
-        return (SPEEDS[SPEED](self.data, self.trial_s).reshape(-1), self.data["energy_j"].reshape(-1),
+        return (SPEEDS[SPEED](self.data, self.provenance.trial_s).reshape(-1), self.data["energy_j"].reshape(-1),
                 self.data["X"].reshape(-1, len(FREE_PARAM_NAMES)))
 
     def rep_fastest(self) -> np.ndarray:
         """(R,) each free-gait repetition's fastest straight speed (m/s)."""
-        return SPEEDS[SPEED](self.data, self.trial_s).max(axis=1)
+        return SPEEDS[SPEED](self.data, self.provenance.trial_s).max(axis=1)
 
     def front(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pooled Pareto front, sorted by speed."""
@@ -98,7 +92,8 @@ def leg_phase_distance(phases, gait: str) -> float:
 def _named_reps(walk: bo_walk.BOWalkResult) -> dict:
     """gait → (R,) each BO repetition's fastest straight speed in notebook 01 (m/s)."""
     d = walk.data["bo"]
-    return {gait: straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g], walk.trial_s).max(axis=1)
+    return {gait: straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g],
+                                 walk.provenance.trial_s).max(axis=1)
             for g, gait in enumerate(walk.gaits)}
 
 
@@ -106,8 +101,8 @@ def _named_best(walk: bo_walk.BOWalkResult, fronts: parego_fronts.FrontsResult) 
     out = {}
     for gait in NAMED_GAITS:
         candidates = []
-        for source, d, g, T in (("01_bo_walk", walk.data["bo"], walk.gaits.index(gait), walk.trial_s),
-                                ("02_parego_fronts", fronts.data, fronts.gaits.index(gait), fronts.trial_s)):
+        for source, d, g, T in ((bo_walk.NAME, walk.data["bo"], walk.gaits.index(gait), walk.provenance.trial_s),
+                                (parego_fronts.NAME, fronts.data, fronts.gaits.index(gait), fronts.provenance.trial_s)):
             s = straight_speed(d["speed_m_s"][g], d["dy_m"][g], d["heading_change_rad"][g], T).reshape(-1)
             k = int(np.argmax(s))
             candidates.append({"speed_m_s": float(s[k]), "energy_j": float(d["energy_j"][g].reshape(-1)[k]),
@@ -116,22 +111,18 @@ def _named_best(walk: bo_walk.BOWalkResult, fronts: parego_fronts.FrontsResult) 
     return out
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        profile: "Profile | str | None" = None) -> FreeGaitResult:
+def run(ctx: RunContext) -> FreeGaitResult:
     """Run (or resume) experiment 3 — and 01/02 if their results are missing — and write its summary."""
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    walk = bo_walk.run(b, seed, n_jobs, root, record=False, profile=prof)
-    named = _named_best(walk, parego_fronts.run(b, seed, n_jobs, root, record=False, profile=prof))
-    trial_s = trial_lengths(b, prof).free_s
-    config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": trial_s}
+    walk = bo_walk.run(ctx.of(bo_walk.EXPERIMENT), record=False)
+    named = _named_best(walk, parego_fronts.run(ctx.of(parego_fronts.EXPERIMENT), record=False))
+    b = ctx.budget
+    config = {"gait": FREE_GAIT, "iters": b.free_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": ctx.trial_s}
     tasks = {f"free_rep{r:02d}": config for r in range(b.free_reps)}
-    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.free_iters, desc=NAME, n_jobs=n_jobs, root=root,
-                    profile=prof)
+    out = ctx.run_tasks(tasks, parego_task, units=b.free_iters)
     data = {f: np.stack([out[k][f] for k in tasks]) for f in ("X",) + FIELDS}
-    result = FreeGaitResult(data, named, _named_reps(walk), b.name, seed, time.perf_counter() - start, prof.name,
-                            trial_s)
-    write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
+    result = FreeGaitResult(data, named, _named_reps(walk), ctx.provenance(start))
+    ctx.write_summary(summary(result), [out])
     return result
 
 
@@ -158,7 +149,7 @@ def claims(result: FreeGaitResult) -> list[Claim]:
     best_gain = free["speed_m_s"] / best["speed_m_s"] - 1 if best["speed_m_s"] > 0 else np.inf
     return [Claim.of(4, f"median over {count(len(free_reps), 'free-gait repetition')} of the fastest gait "
                         f"{1e3 * np.median(free_reps):.2f} mm/s vs the fastest named gait, {top}, median over "
-                        f"{count(len(named[0]), 'BO repetition')} {1e3 * medians[top]:.2f} mm/s ({result.trial_s:g} s "
+                        f"{count(len(named[0]), 'BO repetition')} {1e3 * medians[top]:.2f} mm/s ({result.provenance.trial_s:g} s "
                         f"trials, straight speed − 0.1|Δy|/T − 0.01 m/s per rad/s of turning): {100 * test.statistic:+.0f}% "
                         f"[holds if ≥ +{100 * CLAIM_MARGIN:.0f}%]; best of any run: free {1e3 * free['speed_m_s']:.2f} vs "
                         f"{gait} {1e3 * best['speed_m_s']:.2f} mm/s (from {best['source']}), {100 * best_gain:+.0f}%",
@@ -170,10 +161,9 @@ def summary(result: FreeGaitResult) -> dict:
     s, e, x = result.front()
     fastest = result.fastest()
     phases = fastest["params"][2:]
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
-            "trial_s": result.trial_s,
-            "speed": f"speed_m_s - 0.1 * |dy_m| / {result.trial_s:g} s - 0.01 m/s per rad/s * |heading_change_rad| / "
-                     f"{result.trial_s:g} s",
+    return {**result.provenance.summary(),
+            "speed": f"speed_m_s - 0.1 * |dy_m| / {result.provenance.trial_s:g} s - 0.01 m/s per rad/s * |heading_change_rad| / "
+                     f"{result.provenance.trial_s:g} s",
             "free_rep_fastest_m_s": result.rep_fastest().tolist(),
             "named_rep_fastest_m_s": {g: v.tolist() for g, v in result.named_reps.items()},
             "front_speed_m_s": s.tolist(), "front_energy_j": e.tolist(),
@@ -209,7 +199,7 @@ def plot_front(result: FreeGaitResult, ax=None):
         ax.scatter(1e3 * best["speed_m_s"], 1e6 * best["energy_j"], s=80, marker="*", color=f"C{k}",
                    edgecolor="k", zorder=3, label=f"best {gait}")
     ax.set_xlabel("straight speed − 0.1|Δy|/T − 0.01|Δψ|/T (mm/s)")
-    ax.set_ylabel(f"motor energy (µJ per {result.trial_s:g} s trial)")
+    ax.set_ylabel(f"motor energy (µJ per {result.provenance.trial_s:g} s trial)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("free gait discovery vs nature-inspired gaits")

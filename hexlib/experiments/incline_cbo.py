@@ -22,16 +22,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib.bo import BayesOpt, ContextualBO
-from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments.claims import BOOTSTRAP_METHOD, Claim, bootstrap_criterion, count
-from hexlib.experiments.common import CBO_KERNEL, write_summary
-from hexlib.experiments.objectives import trial_lengths, walking_speed
-from hexlib.experiments.tasks import resumable_loop, run_tasks, task_profile
+from hexlib.experiments.common import CBO_KERNEL
+from hexlib.experiments.context import Provenance, RunContext
+from hexlib.experiments.objectives import trial_walking_speed
+from hexlib.experiments.registry import REGISTRY
+from hexlib.experiments.tasks import resumable_loop
 from hexlib.gaits import PARAM_BOUNDS
-from hexlib.profiles import Profile, notebook_profile
+from hexlib.profiles import Profile
 from hexlib.sim import evaluate
 
-NAME = "04_incline_cbo"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 GAIT = "tripod"
 PARAM_NAMES = ("omega_rad_s", "phase_vh_rad", "amp")
 BOUNDS = PARAM_BOUNDS[:3].copy()  # ω, X, and one amplitude R for both sides
@@ -52,15 +54,15 @@ def tripod_params(theta) -> np.ndarray:
     return np.concatenate([theta[..., :3], theta[..., 2:3]], axis=-1)
 
 
-def uphill_speed(theta, angle_deg: float, duration: float, profile: "Profile | str | None" = None) -> tuple[float, dict]:
+def uphill_speed(theta, angle_deg: float, duration: float, profile: Profile) -> tuple[float, dict]:
     """One trial of ``duration`` s on the incline: (objective m/s, metrics)."""
     t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=duration,
                  profile=profile)
-    return float(walking_speed(t.speed_m_s, t.dy_m, duration)), t.metrics()
+    return trial_walking_speed(t), t.metrics()
 
 
-def _contextual_step(angle_of, config: dict):
-    profile, duration = task_profile(config), config["trial_s"]
+def _contextual_step(angle_of, config: dict, profile: Profile):
+    duration = config["trial_s"]
 
     def step(cbo, i):
         c = angle_of(i)
@@ -76,39 +78,37 @@ def _cbo(config: dict, seed: int) -> ContextualBO:
                         periodic=PERIODIC)
 
 
-def _train_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _train_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
     rows, cbo = resumable_loop(lambda: _cbo(config, seed),
-                               _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)], config),
+                               _contextual_step(lambda i: TRAIN_ANGLES_DEG[i % len(TRAIN_ANGLES_DEG)], config, profile),
                                config["iters"], checkpoint)
     rec = np.array([cbo.recommend([a]) for a in config["angles"]])
-    prof = task_profile(config)
-    rec_speed = np.array([uphill_speed(x, a, config["trial_s"], prof)[0] for x, a in zip(rec, config["angles"])])
+    rec_speed = np.array([uphill_speed(x, a, config["trial_s"], profile)[0] for x, a in zip(rec, config["angles"])])
     return {**rows, "rec_X": rec, "rec_objective": rec_speed}
 
 
-def _transfer_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _transfer_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
     def make():
         cbo = _cbo(config, seed)
         cbo.tell_many(np.array(config["train_X"]), np.array(config["train_C"])[:, None], -np.array(config["train_y"]))
         return cbo
-    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"], config), config["iters"], checkpoint)
+    rows, _ = resumable_loop(make, _contextual_step(lambda i: config["angle"], config, profile), config["iters"],
+                             checkpoint)
     return {"X": rows["X"], "objective": rows["objective"]}
 
 
-def _bo_task(config: dict, seed: int, checkpoint=None) -> dict:
-    prof = task_profile(config)
-
+def _bo_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
     def step(opt, i):
         x = opt.ask()
-        f, _ = uphill_speed(x, config["angle"], config["trial_s"], prof)
+        f, _ = uphill_speed(x, config["angle"], config["trial_s"], profile)
         opt.tell(x, -f)
         return {"X": x, "objective": f}
     return resumable_loop(lambda: BayesOpt(BOUNDS, n_initial=config["n_initial"], seed=seed, periodic=PERIODIC), step,
                           config["iters"], checkpoint)[0]
 
 
-def _after_training_task(config: dict, seed: int, checkpoint=None) -> dict:
-    return (_transfer_task if "train_X" in config else _bo_task)(config, seed, checkpoint)
+def _after_training_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
+    return (_transfer_task if "train_X" in config else _bo_task)(config, seed, checkpoint, profile)
 
 
 @dataclass(frozen=True)
@@ -122,8 +122,7 @@ class InclineResult:
         rec_X: (R, A, 3) the recommended θ.
         transfer: angle → (R, T) uphill speeds of warm-started cBO on that new incline.
         bo: angle → (R, T) uphill speeds of BO from scratch at that angle.
-        budget, seed, wall_time_s, profile: provenance.
-        trial_s: the length of every trial (s).
+        provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
     angles_deg: np.ndarray
@@ -132,11 +131,7 @@ class InclineResult:
     rec_X: np.ndarray
     transfer: dict
     bo: dict
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
+    provenance: Provenance
 
     def bo_best(self, angle: float) -> float:
         """Best uphill speed BO alone found at ``angle`` over all repetitions (m/s)."""
@@ -175,18 +170,15 @@ class InclineResult:
         return target, out
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        profile: "Profile | str | None" = None) -> InclineResult:
+def run(ctx: RunContext) -> InclineResult:
     """Run (or resume) experiment 4 and write its summary."""
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
+    b = ctx.budget
     angles = [float(a) for a in b.incline_angles_deg]
-    trial_s = trial_lengths(b, prof).incline_s
-    base = {"n_initial": b.n_initial, "trial_s": trial_s}
+    base = {"n_initial": b.n_initial, "trial_s": ctx.trial_s}
     train_tasks = {f"train_rep{r:02d}": {**base, "iters": b.incline_train_iters, "angles": angles}
                    for r in range(b.incline_reps)}
-    train = run_tasks(NAME, train_tasks, _train_task, b, seed, units=b.incline_train_iters + len(angles),
-                      desc=f"{NAME} training", n_jobs=n_jobs, root=root, profile=prof)
+    train = ctx.run_tasks(train_tasks, _train_task, units=b.incline_train_iters + len(angles), desc=f"{NAME} training")
     transfer_tasks = {f"transfer_{a:g}deg_rep{r:02d}": {
         **base, "iters": b.incline_transfer_iters, "angle": a, "train_X": train[f"train_rep{r:02d}"]["X"].tolist(),
         "train_C": train[f"train_rep{r:02d}"]["C"].tolist(), "train_y": train[f"train_rep{r:02d}"]["objective"].tolist()}
@@ -195,19 +187,18 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
     bo_tasks = {f"bo_{a:g}deg_rep{r:02d}": {**base, "iters": b.incline_transfer_iters, "angle": a}
                 for a in bo_angles for r in range(b.incline_reps)}
     # The transfer and BO-alone runs in one pool, so both cores stay busy to the end.
-    both = run_tasks(NAME, {**transfer_tasks, **bo_tasks}, _after_training_task, b, seed, units=b.incline_transfer_iters,
-                     desc=f"{NAME} transfer and BO alone", n_jobs=n_jobs, root=root, profile=prof)
-    transfer, bo = both, both
+    both = ctx.run_tasks({**transfer_tasks, **bo_tasks}, _after_training_task, units=b.incline_transfer_iters,
+                         desc=f"{NAME} transfer and BO alone")
     reps = range(b.incline_reps)
     result = InclineResult(
         angles_deg=np.array(angles),
         train={f: np.stack([train[f"train_rep{r:02d}"][f] for r in reps]) for f in ("X", "C", "objective")},
         rec_objective=np.stack([train[f"train_rep{r:02d}"]["rec_objective"] for r in reps]),
         rec_X=np.stack([train[f"train_rep{r:02d}"]["rec_X"] for r in reps]),
-        transfer={a: np.stack([transfer[f"transfer_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in TRANSFER_ANGLES_DEG},
-        bo={a: np.stack([bo[f"bo_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in bo_angles},
-        budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name, trial_s=trial_s)
-    write_summary(NAME, summary(result), b, seed, [train, both], root=root, profile=prof)
+        transfer={a: np.stack([both[f"transfer_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in TRANSFER_ANGLES_DEG},
+        bo={a: np.stack([both[f"bo_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in bo_angles},
+        provenance=ctx.provenance(start))
+    ctx.write_summary(summary(result), [train, both])
     return result
 
 
@@ -261,7 +252,7 @@ def claims(result: InclineResult) -> list[Claim]:
     if not inter:  # no BO-alone run between the training inclines: interpolation is not measured
         words += f"{'; ' if words else ''}no comparison between {lo:g}° and {hi:g}°"
         tests.append(bootstrap_criterion("interpolation not measured", [1], lambda i: np.nan, (0.0, np.inf), 5))
-    return [Claim.of(5, f"{count(R, 'training run')}, {result.trial_s:g} s trials: speed of recommend(angle), median over "
+    return [Claim.of(5, f"{count(R, 'training run')}, {result.provenance.trial_s:g} s trials: speed of recommend(angle), median over "
                         f"training runs, relative to the best of BO alone: {words} [holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% "
                         f"between {lo:g}° and {hi:g}°, ≥ {100 * GENERALISATION_RATIO:.0f}% outside, and cBO reaches "
                         f"{100 * TRANSFER_TARGET:.0f}% of the best speed found sooner than BO on each new incline]. "
@@ -272,9 +263,8 @@ def claims(result: InclineResult) -> list[Claim]:
 def summary(result: InclineResult) -> dict:
     """Headline figures and the claim."""
     steepest, theta = result.steepest()
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "gait": GAIT,
-            "params": list(PARAM_NAMES), "trial_s": result.trial_s,
-            "objective": f"uphill speed_m_s - 0.1 * |dy_m| / {result.trial_s:g} s",
+    return {**result.provenance.summary(), "gait": GAIT, "params": list(PARAM_NAMES),
+            "objective": f"uphill speed_m_s - 0.1 * |dy_m| / {result.provenance.trial_s:g} s",
             "recommendation_speed_m_s": {f"{a:g}": result.rec_median(a) for a in result.angles_deg},
             "bo_alone_best_speed_m_s": {f"{a:g}": result.bo_best(a) for a in result.bo},
             "transfer": {f"{a:g}": dict(zip(("target_speed_m_s", "evaluations"), result.evaluations_to_reach(a)))
@@ -297,7 +287,7 @@ def plot_generalisation(result: InclineResult, ax=None):
     for t in TRAIN_ANGLES_DEG:
         ax.axvline(t, color="k", ls=":", lw=1)
     ax.set_xlabel("incline (deg); dotted: training inclines")
-    ax.set_ylabel(f"uphill speed − 0.1|Δy|/T (mm/s), {result.trial_s:g} s trials")
+    ax.set_ylabel(f"uphill speed − 0.1|Δy|/T (mm/s), {result.provenance.trial_s:g} s trials")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("generalisation of cBO over inclines")

@@ -25,172 +25,38 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
-import json
-import math
 import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import matplotlib.pyplot as plt
-import mujoco
 import numpy as np
 
-from hexlib import progress, render, timing
-from hexlib.budget import Budget, resolve_budget
+from hexlib import walking
 from hexlib.experiments import curving_cbo, primitive_model
+from hexlib.experiments.claims import Claim, binomial_criterion, binomial_interval, count
+from hexlib.experiments.context import Provenance, RunContext
+from hexlib.experiments.paths import portable, resolve
 from hexlib.experiments.primitive_model import digest
-from hexlib.experiments.claims import Claim, binomial_interval, binomial_criterion, count
-from hexlib.experiments.common import write_summary
-from hexlib.experiments.paths import portable, resolve, results_dir
-from hexlib.experiments.tasks import run_tasks, task_profile
+from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import PARAM_BOUNDS
-from hexlib.planning import Library, chain, distance_field, horizon, plan
+from hexlib.mazes import generated_layouts
+from hexlib.planning import Library, distance_field, horizon, plan
 from hexlib.primitives import LocomotionPrimitives, sobol_candidates
-from hexlib.profiles import Profile, notebook_profile, resolve_profile
-from hexlib.robot import constants as C
-from hexlib.robot.scene import DEFAULT_MAZE, Scene, build_model, load_maze
-from hexlib.sim import initial_state, trial_controls
-from hexlib.storage import ResultFileError, json_default, load_json, save_json
+from hexlib.profiles import Profile
+from hexlib.robot.scene import DEFAULT_MAZE, Scene, load_maze
 
-NAME = "07_maze"
-GAIT = "tripod"
-CORRIDOR_M = 0.030
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 #: The chassis reaches 8.1 mm from its centre at its corners (13 × 9.6 mm), whatever its heading; plus 0.4 mm.
 CLEARANCE_M = 0.0085
-BLEND_S = 0.05
-MAX_PRIMITIVES = 30
 #: Claim 8 holds when the pipeline solves the paper-like maze open loop in more than half its
 #: realisations: the success rate's interval lies wholly at or above this share.
 NAVIGATES_RATE = 0.5
 #: Library filter: primitives that move at least this far, with a predicted position std below the cap.
 MIN_STEP_M = 0.001
 MAX_STD_M = 0.0025
-
-
-def generate_layout(seed: int) -> dict:
-    """A corridor maze: 2–3 straight segments joined by random ±90° turns, start at the origin heading +x."""
-    rng = np.random.default_rng(seed)
-    n_seg = int(rng.integers(2, 4))
-    lengths = [rng.uniform(0.030, 0.045)] + [rng.uniform(0.025, 0.040) for _ in range(n_seg - 1)]
-    heading, centre = 0.0, [np.array([-0.010, 0.0])]
-    for k, length in enumerate(lengths):
-        if k:
-            heading += rng.choice([-1.0, 1.0]) * np.pi / 2
-        reach = length + (0.010 if k == 0 else 0.0)
-        centre.append(centre[-1] + reach * np.array([np.cos(heading), np.sin(heading)]))
-    centre = np.array(centre)
-    goal = centre[-1] - 0.010 * np.array([np.cos(heading), np.sin(heading)])
-    return {"description": f"generated corridor maze, seed {seed}", "wall_thickness_m": 0.0015, "wall_height_m": 0.008,
-            "walls": _corridor_walls(centre, CORRIDOR_M).tolist(), "start_xy_m": [0.0, 0.0], "start_heading_rad": 0.0,
-            "goal_xy_m": goal.tolist(), "goal_radius_m": 0.006}
-
-
-def _corridor_walls(centre: np.ndarray, width: float) -> np.ndarray:
-    """Wall segments of a corridor of ``width`` around the polyline ``centre`` (mitred corners, closed ends)."""
-    d = np.diff(centre, axis=0)
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    n = np.column_stack([-d[:, 1], d[:, 0]])
-    normals = np.vstack([n[:1], n[:-1] + n[1:], n[-1:]])
-    normals[1:-1] /= np.einsum("ij,ij->i", normals[1:-1], n[:-1])[:, None]  # mitre: keep the width
-    left, right = centre + 0.5 * width * normals, centre - 0.5 * width * normals
-    walls = [np.concatenate([a, b]) for side in (left, right) for a, b in zip(side[:-1], side[1:])]
-    walls += [np.concatenate([left[0], right[0]]), np.concatenate([left[-1], right[-1]])]
-    return np.array(walls)
-
-
-@dataclass(frozen=True)
-class Walk:
-    """A sequence of primitives walked in MuJoCo.
-
-    Attributes:
-        params: (L, 4) the θ walked, in order.
-        poses: (L + 1, 3) observed [x, y, ψ] at the start and after each primitive (world frame).
-        path: (T, 2) chassis positions every 10 ms.
-        wall_contact: a robot geom touched a wall.
-        frames: rendered frames, if asked for.
-    """
-
-    params: np.ndarray
-    poses: np.ndarray
-    path: np.ndarray
-    wall_contact: bool
-    frames: np.ndarray | None = None
-
-
-def walk(scene: Scene, choose_next, max_primitives: int = MAX_PRIMITIVES, render_fps: int | None = None,
-         size=(360, 480), profile: "Profile | str | None" = None, duration: float = 1.0) -> Walk:
-    """Walk primitives one after another; ``choose_next(k, pose)`` returns the next θ or None to stop.
-
-    Each primitive is one trial of ``duration`` s. Commands are continuous: the first primitive starts
-    with the usual settle ramp, and each later one blends from the previous command over its first
-    ``BLEND_S`` seconds.
-    """
-    with timing.timed("video" if render_fps else "simulation"):
-        return _walk(scene, choose_next, max_primitives, render_fps, size, resolve_profile(profile), duration)
-
-
-def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None, size, prof: Profile,
-          duration: float) -> Walk:
-    model = build_model(scene, prof.contact)
-    data = mujoco.MjData(model)
-    mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
-    mujoco.mj_forward(model, data)
-    is_wall = np.array([model.geom(g).name.startswith("wall") for g in range(model.ngeom)], dtype=bool)
-    dt = model.opt.timestep
-    n_blend = int(round(BLEND_S / dt))
-    pose = _pose(data)
-    poses, params, path, frames, contact, prev = [pose], [], [], [], False, None
-    renderer = render.renderer(model, size) if render_fps else None
-    cam = _top_camera(scene) if renderer else None
-    every = int(round(1.0 / (render_fps * dt))) if render_fps else 0
-    step = 0
-    for k in range(max_primitives):
-        theta = choose_next(k, pose)
-        if theta is None:
-            break
-        controls, n_settle = trial_controls(GAIT, np.asarray(theta, float)[None], model, duration, prof)
-        seq = controls[0] if prev is None else controls[0, n_settle:].copy()
-        if prev is not None:
-            w = np.linspace(0.0, 1.0, n_blend, endpoint=False)[:, None]
-            seq[:n_blend] = (1 - w) * prev + w * seq[:n_blend]
-        for u in seq:
-            data.ctrl[:] = u
-            mujoco.mj_step(model, data)
-            # data.contact.geom: (ncon, 2) geom ids, -1 for a flex (none in this model, and none is a wall)
-            contact = contact or bool(is_wall[data.contact.geom[data.contact.geom >= 0]].any())
-            if step % 10 == 0:
-                path.append(data.qpos[:2].copy())
-            if renderer and step % every == 0:
-                renderer.update_scene(data, camera=cam)
-                frames.append(renderer.render())
-            step += 1
-        prev = seq[-1]
-        pose = _pose(data)
-        poses.append(pose)
-        params.append(np.asarray(theta, float))
-    if renderer:
-        if not frames:  # nothing walked: the robot where it stands
-            renderer.update_scene(data, camera=cam)
-            frames.append(renderer.render())
-        renderer.close()
-    return Walk(np.array(params).reshape(-1, 4), np.array(poses), np.array(path).reshape(-1, 2), bool(contact),
-                np.stack(frames) if frames else None)
-
-
-def _pose(data) -> np.ndarray:
-    w, x, y, z = data.qpos[3:7]
-    return np.array([data.qpos[0], data.qpos[1], math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))])
-
-
-def _top_camera(scene: Scene) -> mujoco.MjvCamera:
-    walls = load_maze(scene.maze)["walls"]
-    lo, hi = walls.reshape(-1, 2).min(0), walls.reshape(-1, 2).max(0)
-    cam = mujoco.MjvCamera()
-    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-    cam.lookat[:] = [*(0.5 * (lo + hi)), 0.0]
-    cam.distance, cam.azimuth, cam.elevation = 1.9 * float(np.max(hi - lo)), 90.0, -90.0
-    return cam
 
 
 def library(model, n: int, seed: int) -> Library:
@@ -236,20 +102,21 @@ class LibrarySource:
         return digest(self.X, self.Y, np.array([self.max_fit_points, self.n_shooting, self.seed]))
 
 
-def _maze_task(config: dict, seed: int, checkpoint=None, sources: dict | None = None) -> dict:
+def _maze_task(config: dict, seed: int, checkpoint, profile: Profile, sources: dict, home: Path) -> dict:
     lib = sources[config["library"]].build()
-    layout = load_maze(resolve(config["layout"]))
+    where = resolve(config["layout"], home)
+    layout = load_maze(where)
     walls, goal, radius = layout["walls"], np.asarray(layout["goal_xy_m"]), float(layout["goal_radius_m"])
-    scene = Scene("maze", maze=str(resolve(config["layout"])))
-    prof, T = task_profile(config), config["trial_s"]
+    scene = Scene("maze", maze=str(where))
+    T = config["trial_s"]
     field = distance_field(walls, goal, CLEARANCE_M)
     planner = functools.partial(plan, lib, goal=goal, goal_radius=radius, walls=walls, clearance=CLEARANCE_M,
                                 n_candidates=config["candidates"], field=field)
     start = np.array([0.0, 0.0, 0.0])
     p = planner(start=start, seed=seed)
     limit = horizon(lib, field, start)
-    open_loop = walk(scene, lambda k, pose: p.params[k] if k < len(p.params) else None, max_primitives=max(1, len(p.params)),
-                     profile=prof, duration=T)
+    open_loop = walking.walk(scene, lambda k, pose: p.params[k] if k < len(p.params) else None, profile, T,
+                             max_primitives=max(1, len(p.params)))
     stop = {}
 
     def closed(k, pose):
@@ -262,7 +129,7 @@ def _maze_task(config: dict, seed: int, checkpoint=None, sources: dict | None = 
             return None
         return q.params[0]
 
-    closed_loop = walk(scene, closed, max_primitives=limit, profile=prof, duration=T)
+    closed_loop = walking.walk(scene, closed, profile, T, max_primitives=limit)
     closed_why = stop.get("why", f"{limit} primitives walked, the planner's horizon")
     out = {"plan_params": p.params, "plan_poses": p.poses, "plan_expected_error_m": np.array(p.expected_error_m),
            "plan_reaches_goal": np.array(p.reaches_goal), "plan_horizon": np.array(p.horizon),
@@ -287,17 +154,15 @@ class MazeResult:
             paper-like layout with the pooled model, "paper_rep00" ... its independent realisations (one
             per repetition of 05), "gen00" ... the generated layouts with the pooled model.
         library_size: primitives in the pooled model's library.
-        budget, seed, wall_time_s, profile: provenance.
-        trial_s: the length of every primitive (s), notebook 05's trials.
+        profile: the simulator profile it walked under.
+        provenance: what ran it (budget, profile, seed, the primitives' length — notebook 05's trials —,
+            wall time).
     """
 
     mazes: dict
     library_size: int
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
+    profile: Profile
+    provenance: Provenance
 
     def names(self, kind: str) -> list[str]:
         """The mazes of a kind: "generated" (gen00 ...) or "realisations" (paper_rep00 ...)."""
@@ -319,40 +184,23 @@ class MazeResult:
         return np.array([float(self.mazes[m][f"{mode}_final_distance_m"]) for m in self.names(kind)])
 
 
-def generated_layouts(maze_dir: Path, n: int, seed: int) -> dict[str, Path]:
-    """``gen00`` ... → the files of the ``n`` layouts generated for ``seed``, (re)written unless they hold them whole."""
-    layouts = {}
-    for k in range(n):
-        path, layout = Path(maze_dir) / f"gen{k:02d}.json", generate_layout(seed * 1000 + k)
-        try:
-            current = load_json(path) == json.loads(json.dumps(layout, default=json_default))
-        except ResultFileError:  # missing or corrupt
-            current = False
-        if not current:
-            save_json(path, layout)
-        layouts[f"gen{k:02d}"] = path
-    return layouts
-
-
-def maze_task_config(path: "str | Path", candidates: int) -> dict:
-    """A maze task's config: its layout's path (relative to the repository) and digest, so an edited layout
+def maze_task_config(path: "str | Path", candidates: int, home: Path) -> dict:
+    """A maze task's config: its layout's path (relative to the home) and digest, so an edited layout
     (``paper.json``, or a generated one) is a new task, and the planner's candidates per step."""
-    return {"layout": portable(path), "layout_sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest(),
+    return {"layout": portable(path, home), "layout_sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest(),
             "candidates": candidates}
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        profile: "Profile | str | None" = None) -> MazeResult:
+def run(ctx: RunContext) -> MazeResult:
     """Run (or resume) experiment 7 on notebook 05's data and write its summary.
 
     The pooled model is fitted here; each realisation's model is fitted in its own task. The mazes run in
-    parallel workers (``n_jobs``, default all cores). Task configs name the layouts relative to the
-    repository and carry a digest of what their library is built from, so a clone anywhere reuses them and
-    other data never do.
+    parallel workers. Task configs name the layouts relative to the home and carry a digest of what their
+    library is built from, so a clone anywhere reuses them and other data never do.
     """
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    curving = curving_cbo.run(b, seed, n_jobs, root, record=False, profile=prof)
+    b, seed = ctx.budget, ctx.seed
+    curving = curving_cbo.run(ctx.of(curving_cbo.EXPERIMENT), record=False)
     X, _, _, Y = primitive_model._clean(curving.samples())
     sources = {"pooled": LibrarySource(X=X, Y=Y, max_fit_points=b.model_fit_points, n_shooting=b.n_shooting,
                                        seed=seed).prebuilt()}
@@ -360,18 +208,17 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         Xr, _, _, Yr = primitive_model._clean({k: v[r] for k, v in curving.data.items()})
         sources[f"rep{r:02d}"] = LibrarySource(X=Xr, Y=Yr, max_fit_points=b.model_fit_points, n_shooting=b.n_shooting,
                                                seed=seed + 1 + r)
-    generated = generated_layouts(results_dir(NAME, b, root, prof) / "mazes", b.n_mazes, seed)
+    generated = generated_layouts(ctx.results_dir / "mazes", b.n_mazes, seed)
     runs = {"paper": (DEFAULT_MAZE, "pooled"),
             **{f"paper_rep{r:02d}": (DEFAULT_MAZE, f"rep{r:02d}") for r in range(curving.data["X"].shape[0])},
             **{name: (path, "pooled") for name, path in generated.items()}}
-    tasks = {name: {**maze_task_config(path, b.plan_candidates), "library": lib, "library_digest": sources[lib].key(),
-                    "trial_s": curving.trial_s} for name, (path, lib) in runs.items()}
-    out = run_tasks(NAME, tasks, functools.partial(_maze_task, sources=sources), b, seed, units=1, desc=NAME,
-                    n_jobs=n_jobs, root=root, profile=prof)
+    tasks = {name: {**maze_task_config(path, b.plan_candidates, ctx.home), "library": lib,
+                    "library_digest": sources[lib].key(), "trial_s": curving.provenance.trial_s}
+             for name, (path, lib) in runs.items()}
+    out = ctx.run_tasks(tasks, functools.partial(_maze_task, sources=sources, home=ctx.home))
     result = MazeResult({k: {**v, "layout": str(runs[k][0])} for k, v in out.items()},
-                        len(sources["pooled"].built.params), b.name, seed, time.perf_counter() - start, prof.name,
-                        curving.trial_s)
-    write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
+                        len(sources["pooled"].built.params), ctx.profile, ctx.provenance(start))
+    ctx.write_summary(summary(result), [out])
     return result
 
 
@@ -401,7 +248,7 @@ def claims(result: MazeResult) -> list[Claim]:
         f"closed loop")
     median = (lambda a: f"{1e3 * np.median(a):.1f} mm") if n else (lambda a: "–")
     return [Claim.of(8, f"paper-like maze, {count(n, 'independent realisation')} (one primitive library per repetition of "
-                        f"05, {result.trial_s:g} s primitives): open loop {_rate(result, 'open', 'realisations')} solved, "
+                        f"05, {result.provenance.trial_s:g} s primitives): open loop {_rate(result, 'open', 'realisations')} solved, "
                         f"closed loop {_rate(result, 'closed', 'realisations')}; {reached} of {n} plans reach the "
                         f"{1e3 * radius:.0f} mm goal radius as planned, the plans end a median {median(planned)} from the "
                         f"goal and the open-loop walks {median(walked)}{pooled}. Generated mazes: open loop "
@@ -422,8 +269,7 @@ def summary(result: MazeResult) -> dict:
     rates = {f"{kind}_{mode}": dict(zip(("successes", "mazes"), result.successes(mode, kind)),
                                    interval=list(binomial_interval(*result.successes(mode, kind))))
              for kind in ("realisations", "generated") for mode in ("open", "closed")}
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "trial_s": result.trial_s,
-            "library_size": result.library_size, "clearance_m": CLEARANCE_M, "success": rates,
+    return {**result.provenance.summary(), "library_size": result.library_size, "clearance_m": CLEARANCE_M, "success": rates,
             "success_rate_open": result.success_rate("open"), "success_rate_closed": result.success_rate("closed"),
             "median_final_distance_open_m": float(np.median(result.final_distances("open"))),
             "median_final_distance_closed_m": float(np.median(result.final_distances("closed"))),
@@ -525,7 +371,7 @@ def plot_generated(result: MazeResult, max_mazes: int = 8, kind: str = "generate
 
 def replay_frames(result: MazeResult, name: str = "paper", mode: str = "open", fps: int = 15,
                   max_primitives: int | None = None) -> np.ndarray:
-    """Frames of the robot walking the primitives of one execution again (deterministic: the same walk).
+    """Frames of the robot walking the primitives of one execution again (:func:`hexlib.walking.replay`).
 
     Args:
         result, name: the maze.
@@ -536,16 +382,5 @@ def replay_frames(result: MazeResult, name: str = "paper", mode: str = "open", f
     if mode != "open":
         raise ValueError(f"mode must be 'open' (closed loop re-plans as it walks); got {mode!r}")
     m = result.mazes[name]
-    seq = m["plan_params"]
-    n = len(seq) if max_primitives is None else min(len(seq), int(max_primitives))
-    with progress.bar(total=n, desc=f"{NAME} video", unit="primitive", leave=False) as bar:
-        w = walk(Scene("maze", maze=m["layout"]), lambda k, pose: _next_primitive(seq, k, n, bar), render_fps=fps,
-                 profile=result.profile, max_primitives=max(1, n), duration=result.trial_s)
-    return w.frames
-
-
-def _next_primitive(seq: np.ndarray, k: int, n: int, bar) -> np.ndarray | None:
-    """θ of primitive ``k`` of a replayed plan, or None after ``n``; counts the walked ones on ``bar``."""
-    if k:
-        bar.update()
-    return seq[k] if k < n else None
+    return walking.replay(Scene("maze", maze=m["layout"]), m["plan_params"], result.profile, result.provenance.trial_s,
+                          fps, max_primitives, desc=f"{NAME} video")

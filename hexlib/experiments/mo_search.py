@@ -9,7 +9,7 @@ import numpy as np
 
 from hexlib.bo import ParEGO, pareto_front
 from hexlib.experiments.objectives import straight_speed, walking_speed
-from hexlib.experiments.tasks import resumable_loop, task_profile
+from hexlib.experiments.tasks import resumable_loop
 from hexlib.gaits import PHASE_DIMS, param_bounds
 from hexlib.sim import evaluate
 
@@ -20,13 +20,13 @@ SPEEDS = {"walking": lambda d, T: walking_speed(d["speed_m_s"], d["dy_m"], T),
           "straight": lambda d, T: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"], T)}
 
 
-def parego_task(config: dict, seed: int, checkpoint=None) -> dict:
+def parego_task(config: dict, seed: int, checkpoint, profile) -> dict:
     """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``."""
     T = config["trial_s"]
 
     def step(opt, i):
         x = opt.ask()
-        t = evaluate(config["gait"], x, duration=T, profile=task_profile(config))
+        t = evaluate(config["gait"], x, duration=T, profile=profile)
         row = {f: getattr(t, f) for f in FIELDS}
         speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}, T))
         opt.tell(x, [-speed, t.energy_j])

@@ -8,9 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from hexlib.budget import Budget
-from hexlib.profiles import Profile, TrialLengths
-
 #: The original code's light penalty on sideways drift: 0.1 m of forward distance per metre of |Δy|
 #: (``objective_functions.py:138–142`` adds 0.1·|Δy| to the distance it minimises); over a trial of T
 #: seconds that is 0.1·|Δy| / T in m/s.
@@ -26,11 +23,11 @@ def walking_speed(speed_m_s, dy_m, duration: float):
     return np.asarray(speed_m_s) - DRIFT_PENALTY * np.abs(dy_m) / duration
 
 
+def trial_walking_speed(trial) -> float:
+    """:func:`walking_speed` of one :class:`~hexlib.sim.Trial` (its own duration)."""
+    return float(walking_speed(trial.speed_m_s, trial.dy_m, trial.duration_s))
+
+
 def straight_speed(speed_m_s, dy_m, heading_change_rad, duration: float):
     """:func:`walking_speed` also penalising turning: − 0.01 m/s per rad/s of mean turning rate."""
     return walking_speed(speed_m_s, dy_m, duration) - TURN_PENALTY_M_S_PER_RAD_S * np.abs(heading_change_rad) / duration
-
-
-def trial_lengths(budget: Budget, profile: Profile) -> TrialLengths:
-    """Each experiment's trial length under ``profile`` at ``budget`` (the smoke budgets cap them)."""
-    return profile.trials.capped(budget.max_trial_s)

@@ -17,16 +17,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib.bo import hypervolume
-from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments.claims import BOOTSTRAP_METHOD, Claim, bootstrap_criterion, count
-from hexlib.experiments.common import write_summary
+from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.mo_search import FIELDS, SPEEDS, energy_to_reach, front, parego_task
-from hexlib.experiments.objectives import trial_lengths
-from hexlib.experiments.tasks import run_tasks
+from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import NAMED_GAITS, param_names
-from hexlib.profiles import Profile, notebook_profile
 
-NAME = "02_parego_fronts"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 SPEED = "walking"
 #: Speeds (m/s) at which the gaits are compared: from 1 mm/s (below that every gait can idle at
 #: almost no energy) to the fastest speed any gait reached, in 0.25 mm/s steps.
@@ -49,23 +47,18 @@ class FrontsResult:
     Attributes:
         gaits: the G gait names.
         data: field → (G, R, N) array (X: (G, R, N, 4)).
-        budget, seed, wall_time_s, profile: provenance.
-        trial_s: the length of every trial (s).
+        provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
     gaits: tuple[str, ...]
     data: dict
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
+    provenance: Provenance
 
     def points(self, gait: str, reps=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pooled over repetitions (all, or the indices ``reps``): speed (m/s), energy (J), θ (n x 4)."""
         g = self.gaits.index(gait)
         sel = slice(None) if reps is None else np.asarray(reps)
-        speed = SPEEDS[SPEED]({k: v[g][sel] for k, v in self.data.items()}, self.trial_s).reshape(-1)
+        speed = SPEEDS[SPEED]({k: v[g][sel] for k, v in self.data.items()}, self.provenance.trial_s).reshape(-1)
         return speed, self.data["energy_j"][g][sel].reshape(-1), self.data["X"][g][sel].reshape(-1, 4)
 
     def front(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -114,21 +107,18 @@ def segments(levels: np.ndarray, winners: list) -> list[tuple[str, float, float]
     return out
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        record: bool = True, profile: "Profile | str | None" = None) -> FrontsResult:
+def run(ctx: RunContext, record: bool = True) -> FrontsResult:
     """Run (or resume) experiment 2 and write its summary."""
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    trial_s = trial_lengths(b, prof).fronts_s
-    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": trial_s}
+    b = ctx.budget
+    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": ctx.trial_s}
     tasks = {f"{g}_rep{r:02d}": {"gait": g, **config} for g in NAMED_GAITS for r in range(b.parego_reps)}
-    out = run_tasks(NAME, tasks, parego_task, b, seed, units=b.parego_iters, desc=NAME, n_jobs=n_jobs, root=root,
-                    profile=prof)
+    out = ctx.run_tasks(tasks, parego_task, units=b.parego_iters)
     data = {f: np.stack([np.stack([out[f"{g}_rep{r:02d}"][f] for r in range(b.parego_reps)]) for g in NAMED_GAITS])
             for f in ("X",) + FIELDS}
-    result = FrontsResult(NAMED_GAITS, data, b.name, seed, time.perf_counter() - start, prof.name, trial_s)
+    result = FrontsResult(NAMED_GAITS, data, ctx.provenance(start))
     if record:  # a later experiment that only needs these results leaves the summary as it was
-        write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
+        ctx.write_summary(summary(result), [out])
     return result
 
 
@@ -212,7 +202,7 @@ def claims(result: FrontsResult) -> list[Claim]:
     if c is None:
         return [Claim.of(3, f"fewer than two speed levels between {1e3 * SPEED_FLOOR_M_S:.0f} mm/s and the top speed: "
                             f"no crossover {rule}", tests)]
-    return [Claim.of(3, f"{count(R, 'repetition')} per gait pooled, {result.trial_s:g} s trials: crossover at "
+    return [Claim.of(3, f"{count(R, 'repetition')} per gait pooled, {result.provenance.trial_s:g} s trials: crossover at "
                         f"{1e3 * c.speed_m_s:.2f} mm/s = {100 * c.ratio:.0f}% of the top speed "
                         f"{1e3 * c.top_m_s:.2f} mm/s (paper: 0.6 of ~1 cm/s = {100 * PAPER_CROSSOVER_RATIO:.0f}%); "
                         f"{LOW_GAIT} needs the least energy on {100 * c.low_share:.0f}% of the levels below it, "
@@ -229,8 +219,7 @@ def summary(result: FrontsResult) -> dict:
         gaits[gait] = {"front_speed_m_s": s.tolist(), "front_energy_j": e.tolist(),
                        "fastest_params": dict(zip(param_names(gait), x[-1].tolist())), "fastest_speed_m_s": float(s[-1]),
                        "hypervolume_m_s_j": hv[gait]}
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
-            "trial_s": result.trial_s, "speed": f"speed_m_s - 0.1 * |dy_m| / {result.trial_s:g} s",
+    return {**result.provenance.summary(), "speed": f"speed_m_s - 0.1 * |dy_m| / {result.provenance.trial_s:g} s",
             "energy": "integral of sum |tau * qdot| dt over the trial (J)",
             "reference_point": {"speed_m_s": 0.0, "energy_j": float(result.reference_point()[1])},
             "gaits": gaits, "claims": [c.as_dict() for c in claims(result)]}
@@ -255,7 +244,7 @@ def plot_fronts(result: FrontsResult, ax=None):
         ax.scatter(1e3 * s, 1e6 * e, s=6, alpha=0.3, color=f"C{k}")
         ax.step(1e3 * fs, 1e6 * fe, where="post", color=f"C{k}", lw=2, label=gait)
     ax.set_xlabel("speed − 0.1|Δy|/T (mm/s)")
-    ax.set_ylabel(f"motor energy (µJ per {result.trial_s:g} s trial)")
+    ax.set_ylabel(f"motor energy (µJ per {result.provenance.trial_s:g} s trial)")
     ax.set_xlim(left=min(0.0, ax.get_xlim()[0]))
     ax.grid(alpha=0.3)
     ax.legend()

@@ -9,7 +9,8 @@ The *home* holds ``data/`` (the committed paper results) and ``build/`` (everyth
    site-packages.
 
 Paths inside task configurations are stored relative to the home (:func:`portable`), so a clone
-anywhere reuses the committed results.
+anywhere reuses the committed results. :func:`home` reads ``$HEXLIB_HOME``: boundary code calls it (a run's
+context, the command line, the report); everything below is given the home it found.
 """
 from __future__ import annotations
 
@@ -19,7 +20,6 @@ import shutil
 from pathlib import Path
 
 from hexlib.budget import Budget
-from hexlib.profiles import Profile, notebook_profile
 
 #: Environment variable naming the folder that holds ``data/`` and ``build/``.
 HOME_ENV = "HEXLIB_HOME"
@@ -39,56 +39,46 @@ def home() -> Path:
     return clone_root() or Path.cwd().resolve()
 
 
-def data_dir() -> Path:
+def data_dir(home_dir: Path) -> Path:
     """``<home>/data``: the committed paper results, figures and claims."""
-    return home() / "data"
+    return Path(home_dir) / "data"
 
 
-def build_dir() -> Path:
+def build_dir(home_dir: Path) -> Path:
     """``<home>/build``: smoke results, executed notebooks, the report."""
-    return home() / "build"
+    return Path(home_dir) / "build"
 
 
-def output_root(budget: Budget, root: "str | Path | None" = None) -> Path:
-    """Where a budget's results and figures go: ``root`` if given, else data/ (paper), data/<name>/ for the
-    other committed budgets (notebook 08's ``ablation``, the ``decisive`` repetitions), build/<name>/ otherwise."""
-    if root is not None:
-        return Path(root)
+def output_root(budget: Budget, home_dir: Path) -> Path:
+    """Where a budget's results and figures go: data/ (paper), data/<name>/ for the other committed budgets
+    (notebook 08's ``ablation``, the ``decisive`` repetitions), build/<name>/ otherwise."""
     if budget.name == "paper":
-        return data_dir()
-    return data_dir() / budget.name if budget.committed else build_dir() / budget.name
+        return data_dir(home_dir)
+    return data_dir(home_dir) / budget.name if budget.committed else build_dir(home_dir) / budget.name
 
 
-def results_dir(name: str, budget: Budget, root: "str | Path | None" = None,
-                profile: "Profile | str | None" = None) -> Path:
-    """``<root>/results/<profile>/<name>/``."""
-    return output_root(budget, root) / "results" / notebook_profile(profile).name / name
-
-
-def portable(path: "str | Path") -> str:
+def portable(path: "str | Path", home_dir: Path) -> str:
     """``path`` relative to the home when it lies inside it (as configs store paths), else absolute."""
     path = Path(path).resolve()
     with contextlib.suppress(ValueError):
-        return path.relative_to(home()).as_posix()
+        return path.relative_to(Path(home_dir)).as_posix()
     with contextlib.suppress(ValueError):  # package data of a clone (a maze layout) when the home is elsewhere
         return path.relative_to(_PACKAGE.parent).as_posix()
     return str(path)
 
 
-def resolve(path: str) -> Path:
+def resolve(path: str, home_dir: Path) -> Path:
     """The file a :func:`portable` path names, here."""
     if Path(path).is_absolute():
         return Path(path)
-    candidate = home() / path
+    candidate = Path(home_dir) / path
     return candidate if candidate.exists() or not (_PACKAGE.parent / path).exists() else _PACKAGE.parent / path
 
 
-def remove_results(names: list[str], budget: Budget, profile: "Profile | str | None" = None,
-                   root: "str | Path | None" = None) -> list[Path]:
-    """Delete the result folders of experiments ``names`` (``reproduce --fresh``); returns what was removed."""
+def remove_results(folders: list[Path]) -> list[Path]:
+    """Delete result folders (``reproduce --fresh``); returns those that existed."""
     removed = []
-    for name in names:
-        folder = results_dir(name, budget, root, profile)
+    for folder in folders:
         if folder.exists():
             shutil.rmtree(folder)
             removed.append(folder)

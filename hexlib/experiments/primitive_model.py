@@ -21,17 +21,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib.bo import ContextualBO
-from hexlib.budget import Budget, resolve_budget
 from hexlib.experiments import curving_cbo
 from hexlib.experiments.claims import Claim, bootstrap_criterion, count
-from hexlib.experiments.common import CBO_KERNEL, write_summary
-from hexlib.experiments.tasks import run_tasks, task_profile
+from hexlib.experiments.common import CBO_KERNEL
+from hexlib.experiments.context import Provenance, RunContext
+from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.primitives import OUTPUTS, LocomotionPrimitives
-from hexlib.profiles import Profile, notebook_profile
+from hexlib.profiles import Profile
 from hexlib.sim import evaluate_batch
 
-NAME = "06_primitive_model"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 #: The grid's radii in units of notebook 05's radius (for 6 mm: 3, 4, 5, 6, 7 mm); at 1 they are its targets.
 GRID_RADII = (0.5, 2 / 3, 5 / 6, 1.0, 7 / 6)
 GRID_ANGLES_RAD = tuple(np.radians([-45.0, -22.5, 0.0, 22.5, 45.0]))
@@ -59,7 +60,7 @@ def digest(*arrays: np.ndarray) -> str:
     return h.hexdigest()[:16]
 
 
-def _cv_task(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
+def _cv_task(config: dict, seed: int, data: dict) -> dict:
     X, Y = data["X"], data["Y"]
     folds = np.random.default_rng(seed).permutation(len(X)) % N_FOLDS
     mean, std = np.empty_like(Y), np.empty_like(Y)
@@ -71,7 +72,7 @@ def _cv_task(config: dict, seed: int, checkpoint=None, data: dict | None = None)
     return {"observed": Y, "mean": mean, "std": std}
 
 
-def _compare_task(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
+def _compare_task(config: dict, seed: int, profile: Profile, data: dict) -> dict:
     X, C, d, Y = (data[k] for k in ("X", "C", "distance", "Y"))
     targets = np.array(config["targets"])
     cbo = ContextualBO(PARAM_BOUNDS, np.array(config["context_bounds"]), seed=seed, kernel=CBO_KERNEL,
@@ -83,8 +84,7 @@ def _compare_task(config: dict, seed: int, checkpoint=None, data: dict | None = 
     theta_prim = np.array([s[0] for s in shots])
     out = {"theta_cbo": theta_cbo, "theta_prim": theta_prim, "predicted_prim": np.array([s[1] for s in shots])}
     for name, theta in (("cbo", theta_cbo), ("prim", theta_prim)):
-        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=config["trial_s"], n_threads=1,
-                                profile=task_profile(config))
+        trials = evaluate_batch(curving_cbo.GAIT, theta, duration=config["trial_s"], n_threads=1, profile=profile)
         out[f"reached_{name}"] = np.array([[t.dx_m, t.dy_m] for t in trials])
     return out
 
@@ -100,8 +100,7 @@ class PrimitivesResult:
         reached: "cbo" | "prim" → (R, K, 2) displacements reached in simulation (m).
         theta: "cbo" | "prim" → (R, K, 4) the θ each method chose.
         n_train: evaluations of notebook 05 used (diverged trials dropped).
-        budget, seed, wall_time_s, profile: provenance.
-        trial_s: the length of every trial (s), notebook 05's.
+        provenance: what ran it (budget, profile, seed, trial length — notebook 05's —, wall time).
     """
 
     cv: dict
@@ -110,11 +109,7 @@ class PrimitivesResult:
     reached: dict
     theta: dict
     n_train: int
-    budget: str
-    seed: int
-    wall_time_s: float
-    profile: str = "authors"
-    trial_s: float = 1.0
+    provenance: Provenance
 
     def errors(self, method: str) -> np.ndarray:
         """(R, K) distance from the reached displacement to each target (m)."""
@@ -129,15 +124,13 @@ class PrimitivesResult:
         return np.mean(np.abs(self.cv["mean"] - self.cv["observed"]) <= k * self.cv["std"], axis=0)
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        profile: "Profile | str | None" = None) -> PrimitivesResult:
+def run(ctx: RunContext) -> PrimitivesResult:
     """Run (or resume) experiment 6 — and 05 if its results are missing — and write its summary."""
-    b, prof = resolve_budget(budget), notebook_profile(profile)
     start = time.perf_counter()
-    curving = curving_cbo.run(b, seed, n_jobs, root, record=False, profile=prof)
+    curving = curving_cbo.run(ctx.of(curving_cbo.EXPERIMENT), record=False)
     grid = grid_targets(curving.radius_m)
     reps = curving.data["X"].shape[0]
-    n_shooting, max_fit = b.n_shooting, b.model_fit_points
+    n_shooting, max_fit = ctx.budget.n_shooting, ctx.budget.model_fit_points
     per_rep, data = {}, {}
     for r in range(reps):
         s = {k: v[r] for k, v in curving.data.items()}
@@ -147,40 +140,37 @@ def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None 
         data[key] = {"X": X, "C": C, "distance": d, "Y": Y}
         per_rep[key] = {"data": digest(X, C, d, Y), "n_shooting": n_shooting, "max_fit_points": max_fit,
                         "targets": grid.tolist(), "context_bounds": curving.context_bounds_m.tolist(),
-                        "trial_s": curving.trial_s}
+                        "trial_s": curving.provenance.trial_s}
     X, _, _, Y = _clean(curving.samples())
     data["cv"] = {"X": X, "Y": Y}
     tasks = {"cv": {"data": digest(X, Y), "max_fit_points": max_fit}, **per_rep}
     by_digest = {tasks[key]["data"]: arrays for key, arrays in data.items()}
-    out = run_tasks(NAME, tasks, functools.partial(_dispatch, data=by_digest), b, seed, units=1, desc=NAME,
-                    n_jobs=n_jobs, root=root, profile=prof)
+    out = ctx.run_tasks(tasks, functools.partial(_dispatch, data=by_digest))
     keys = list(per_rep)
     trained = np.isclose(grid[:, None, :], curving.targets[None], rtol=0, atol=1e-9).all(axis=2).any(axis=1)
     result = PrimitivesResult(
         cv=out["cv"], targets=grid, trained=trained,
         reached={m: np.stack([out[k][f"reached_{m}"] for k in keys]) for m in ("cbo", "prim")},
         theta={m: np.stack([out[k][f"theta_{m}"] for k in keys]) for m in ("cbo", "prim")},
-        n_train=len(X), budget=b.name, seed=seed, wall_time_s=time.perf_counter() - start, profile=prof.name,
-        trial_s=curving.trial_s)
-    write_summary(NAME, summary(result), b, seed, [out], root=root, profile=prof)
+        n_train=len(X), provenance=ctx.provenance(start))
+    ctx.write_summary(summary(result), [out])
     return result
 
 
-def _dispatch(config: dict, seed: int, checkpoint=None, data: dict | None = None) -> dict:
+def _dispatch(config: dict, seed: int, checkpoint, profile: Profile, data: dict) -> dict:
     """A task of :func:`run`: its config names its data by digest (:func:`digest`); ``data`` maps digests to
     the arrays."""
-    if not data or config["data"] not in data:
-        raise ValueError(f"no data with digest {config['data']!r} for this task; have {sorted(data or {})}")
+    if config["data"] not in data:
+        raise ValueError(f"no data with digest {config['data']!r} for this task; have {sorted(data)}")
     mine = data[config["data"]]
-    return _compare_task(config, seed, data=mine) if "C" in mine else _cv_task(config, seed, data=mine)
+    return _compare_task(config, seed, profile, mine) if "C" in mine else _cv_task(config, seed, mine)
 
 
-def pooled_model(budget: "str | Budget | None" = None, seed: int = 0, root=None,
-                 profile: "Profile | str | None" = None) -> LocomotionPrimitives:
-    """The primitive model fitted on every (non-diverged) evaluation of notebook 05."""
-    b = resolve_budget(budget)
-    X, _, _, Y = _clean(curving_cbo.run(b, seed, root=root, record=False, profile=profile).samples())
-    return LocomotionPrimitives(max_fit_points=b.model_fit_points, seed=seed, periodic=curving_cbo.PERIODIC).fit(X, Y)
+def pooled_model(ctx: RunContext) -> LocomotionPrimitives:
+    """The primitive model fitted on every (non-diverged) evaluation of notebook 05 (of ``ctx``'s run)."""
+    X, _, _, Y = _clean(curving_cbo.run(ctx.of(curving_cbo.EXPERIMENT), record=False).samples())
+    return LocomotionPrimitives(max_fit_points=ctx.budget.model_fit_points, seed=ctx.seed,
+                                periodic=curving_cbo.PERIODIC).fit(X, Y)
 
 
 def median_errors(result: PrimitivesResult) -> dict[str, dict[str, float]]:
@@ -207,7 +197,7 @@ def claims(result: PrimitivesResult) -> list[Claim]:
         return (f"{where} {better} more accurate (primitives {1e3 * e[k]['prim']:.2f} mm vs cBO {1e3 * e[k]['cbo']:.2f} mm, "
                 f"ratio {ratio[k]:.2f})")
 
-    return [Claim.of(7, f"median final error with the same data, {count(R, 'repetition')}, {result.trial_s:g} s trials: "
+    return [Claim.of(7, f"median final error with the same data, {count(R, 'repetition')}, {result.provenance.trial_s:g} s trials: "
                         f"{part('all', f'over all {len(result.targets)} grid targets')}; "
                         f"{part('trained', f'on the {n_trained} targets cBO was trained on')}; "
                         f"{part('new', f'on the {n_new} new targets')} [holds if the ratio over all targets is below 1]",
@@ -216,8 +206,7 @@ def claims(result: PrimitivesResult) -> list[Claim]:
 
 def summary(result: PrimitivesResult) -> dict:
     """Headline figures and the claim."""
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed, "trial_s": result.trial_s,
-            "n_train": result.n_train,
+    return {**result.provenance.summary(), "n_train": result.n_train,
             "outputs": list(OUTPUTS), "cv_rmse": dict(zip(OUTPUTS, result.cv_rmse().tolist())),
             "cv_coverage_1sd": dict(zip(OUTPUTS, result.cv_coverage(1.0).tolist())),
             "cv_coverage_2sd": dict(zip(OUTPUTS, result.cv_coverage(2.0).tolist())),

@@ -12,17 +12,17 @@ from dataclasses import dataclass
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hexlib.budget import Budget, resolve_budget
-from hexlib.experiments.objectives import trial_lengths
-from hexlib.experiments.tasks import run_tasks, task_profile
+from hexlib.experiments.context import RunContext
+from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import GAITS, NAMED_GAITS, OMEGA_BOUNDS, PHASE_VH_BOUNDS, default_params
-from hexlib.profiles import LEGACY_CONTACT, PROFILES, Profile, resolve_profile
+from hexlib.profiles import LEGACY_CONTACT, PROFILES, Profile
 from hexlib.robot import constants as C
 from hexlib.robot import model_info
 from hexlib.robot.scene import Scene
 from hexlib.sim import Trial, evaluate, evaluate_batch
 
-NAME = "00_robot_and_cpg"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 
 
 @dataclass(frozen=True)
@@ -39,13 +39,10 @@ class GaitRow:
         return self.trial.speed_m_s / model_info()["length_m"]
 
 
-def default_gaits(duration: float | None = None, profile: "Profile | str | None" = None,
-                  budget: "str | Budget | None" = None) -> list[GaitRow]:
-    """One trial per named gait at its default parameters, on flat ground; ``duration`` defaults to the
-    profile's walking trial (notebook 01's, capped by the budget)."""
-    prof = resolve_profile(profile)
-    T = trial_lengths(resolve_budget(budget), prof).walk_s if duration is None else duration
-    return [GaitRow(g, default_params(g), evaluate(g, duration=T, profile=prof)) for g in NAMED_GAITS]
+def default_gaits(ctx: RunContext) -> list[GaitRow]:
+    """One trial per named gait at its default parameters, on flat ground, under the run's profile and for its
+    trial length (notebook 01's, capped by the budget)."""
+    return [GaitRow(g, default_params(g), evaluate(g, duration=ctx.trial_s, profile=ctx.profile)) for g in NAMED_GAITS]
 
 
 def gait_table(rows: list[GaitRow]) -> str:
@@ -88,7 +85,7 @@ def plot_trajectories(rows: list[GaitRow], ax=None):
     return ax
 
 
-def figure_oscillators(gaits=NAMED_GAITS, seconds: float = 0.4, profile: "Profile | str | None" = None):
+def figure_oscillators(profile: Profile, gaits=NAMED_GAITS, seconds: float = 0.4):
     """Oscillator outputs and joint targets of each gait at its defaults (2 rows per gait)."""
     from hexlib.plots import plot_oscillators
 
@@ -99,7 +96,7 @@ def figure_oscillators(gaits=NAMED_GAITS, seconds: float = 0.4, profile: "Profil
     return fig
 
 
-def figure_gait_diagrams(gaits=NAMED_GAITS, seconds: float = 0.4, profile: "Profile | str | None" = None):
+def figure_gait_diagrams(profile: Profile, gaits=NAMED_GAITS, seconds: float = 0.4):
     """Stance/swing diagrams of each gait at its defaults."""
     from hexlib.plots import plot_gait_diagram
 
@@ -110,13 +107,13 @@ def figure_gait_diagrams(gaits=NAMED_GAITS, seconds: float = 0.4, profile: "Prof
     return fig
 
 
-def figure_foot_paths(gait: str = "tripod", profiles=tuple(PROFILES)):
+def figure_foot_paths(gait: str = "tripod", profiles: tuple[Profile, ...] = tuple(PROFILES.values())):
     """One foot's commanded path relative to the chassis under each profile's mapping (and joint law)."""
     from hexlib.plots import plot_foot_path
 
     fig, axes = plt.subplots(1, len(profiles), figsize=(3.6 * len(profiles), 3.4))
-    for ax, name in zip(np.atleast_1d(axes), profiles):
-        plot_foot_path(gait, default_params(gait), ax=ax, profile=name)
+    for ax, prof in zip(np.atleast_1d(axes), profiles):
+        plot_foot_path(gait, default_params(gait), ax=ax, profile=prof)
     np.atleast_1d(axes)[0].legend(fontsize=7, loc="lower left")
     fig.tight_layout()
     return fig
@@ -155,9 +152,9 @@ class Landscape:
         return float(self.phase_vh_rad[np.argmax(self.speed_x_m_s)])
 
 
-def _landscape_task(config: dict, seed: int, checkpoint=None) -> dict:
+def _landscape_task(config: dict, seed: int, checkpoint, profile: Profile) -> dict:
     """One gait's sweeps: speed over ω (default X, R = 1), then over X at the fastest ω."""
-    g, n, prof, T = config["gait"], config["n_points"], task_profile(config), config["trial_s"]
+    g, n, prof, T = config["gait"], config["n_points"], profile, config["trial_s"]
     omegas = np.linspace(OMEGA_BOUNDS[1] / n, OMEGA_BOUNDS[1], n)
     xs = np.linspace(*PHASE_VH_BOUNDS, n, endpoint=False)
     theta = np.column_stack([omegas, np.full(n, GAITS[g].phase_vh_rad), np.ones((n, 2))])
@@ -167,8 +164,7 @@ def _landscape_task(config: dict, seed: int, checkpoint=None) -> dict:
     return {"omega_rad_s": omegas, "speed_omega_m_s": speed, "phase_vh_rad": xs, "speed_x_m_s": speed_x}
 
 
-def landscapes(budget: "str | Budget | None" = None, profiles=tuple(PROFILES), gaits=NAMED_GAITS, root=None,
-               n_jobs: int | None = None) -> list[Landscape]:
+def landscapes(ctx: RunContext, profiles: tuple[Profile, ...] | None = None, gaits=NAMED_GAITS) -> list[Landscape]:
     """Speed against ω, then against X at the best ω, for every gait and profile (flat ground, R = 1, trials of
     the profile's ``walk_s``: notebook 01's length, whose landscape this is).
 
@@ -176,20 +172,17 @@ def landscapes(budget: "str | Budget | None" = None, profiles=tuple(PROFILES), g
     kept with the results (``00_robot_and_cpg``), like every experiment's trials.
 
     Args:
-        budget: sets the number of points per sweep.
-        profiles: profile names or :class:`~hexlib.profiles.Profile` variants.
+        ctx: the run (its budget sets the number of points per sweep).
+        profiles: the profiles, or variants of them (default: every profile of :data:`hexlib.profiles.PROFILES`).
         gaits: gait names.
-        root, n_jobs: as for every experiment (:func:`hexlib.experiments.tasks.run_tasks`).
     """
-    b = resolve_budget(budget)
     out = []
-    for p in profiles:
-        prof = resolve_profile(p)
-        T = trial_lengths(b, prof).walk_s
-        tasks = {f"landscape_{g}": {"gait": g, "n_points": b.landscape_points, "trial_s": T} for g in gaits}
-        done = run_tasks(NAME, tasks, _landscape_task, b, seed=0, desc=f"{NAME} landscapes ({prof.name})", n_jobs=n_jobs,
-                         root=root, profile=prof)
-        out += [Landscape(g, prof.name, **done[f"landscape_{g}"], trial_s=T) for g in gaits]
+    for prof in profiles or tuple(PROFILES.values()):
+        run = ctx.with_profile(prof)
+        tasks = {f"landscape_{g}": {"gait": g, "n_points": run.budget.landscape_points, "trial_s": run.trial_s}
+                 for g in gaits}
+        done = run.run_tasks(tasks, _landscape_task, desc=f"{NAME} landscapes ({prof.name})")
+        out += [Landscape(g, prof.name, **done[f"landscape_{g}"], trial_s=run.trial_s) for g in gaits]
     return out
 
 
@@ -254,7 +247,7 @@ class StandingCheck:
 
 def standing_check(angles_deg=(0.0, 5.0, 15.0, 20.0, 25.0), duration: float = 1.0) -> StandingCheck:
     """The robot standing with R = 0 under both profiles, and under hexlib 0.1's contact for contrast."""
-    variants = {name: resolve_profile(name) for name in PROFILES}
+    variants = dict(PROFILES)
     variants["robot, hexlib 0.1 contact"] = PROFILES["robot"].replace(contact=LEGACY_CONTACT)
     out = {}
     for label, prof in variants.items():

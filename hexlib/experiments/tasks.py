@@ -1,8 +1,10 @@
 """Running an experiment's tasks: in parallel, cached, checkpointed, and keyed on the code they run.
 
 An experiment is a set of independent *tasks* (a repetition of one optimiser on one gait, say), each a
-top-level function ``fn(config, seed, checkpoint) -> dict of arrays``. :func:`run_tasks` runs the
-missing ones in parallel on the machine's cores (joblib; a Dask cluster with ``$HEXLIB_DASK_SCHEDULER``),
+top-level function ``fn(config, seed, checkpoint, profile) -> dict of arrays``, given the run's
+:class:`~hexlib.profiles.Profile` object (its config carries the profile's description, for the key).
+:func:`run_tasks` runs the missing ones of a :class:`~hexlib.experiments.context.RunContext` in parallel on
+the machine's cores (joblib; a Dask cluster when the context names one),
 saves each to ``<root>/results/<profile>/<experiment>/<key>.npz`` as soon as it finishes, and on a
 rerun loads the finished ones instead of recomputing them. Inside a task, :func:`resumable_loop`
 checkpoints after every evaluation (``<key>.partial.npz``: the rows so far and the optimiser's full
@@ -38,13 +40,9 @@ from joblib import Parallel, delayed, parallel_config
 
 import hexlib
 from hexlib import progress, timing
-from hexlib.budget import BUDGETS, Budget
-from hexlib.experiments.paths import results_dir
-from hexlib.profiles import Profile, notebook_profile
+from hexlib.budget import Budget
+from hexlib.experiments.context import RunContext
 from hexlib.storage import ResultFileError, code_fingerprint, load_npz, module_fingerprint, provenance, save_npz
-
-#: A Dask scheduler address here sends every experiment's tasks to that cluster (joblib's dask backend).
-DASK_ENV = "HEXLIB_DASK_SCHEDULER"
 
 
 def _dask_client(address: str):
@@ -52,7 +50,7 @@ def _dask_client(address: str):
     try:
         from distributed import Client, default_client
     except ImportError as err:
-        raise ValueError(f"{DASK_ENV}={address!r} needs dask.distributed: pip install 'hexlib[cluster]'") from err
+        raise ValueError(f"cluster {address!r} needs dask.distributed: pip install 'hexlib[cluster]'") from err
     try:
         client = default_client()
         if client.scheduler.address == address:
@@ -98,18 +96,17 @@ def _new_client(address: str, client_class):
     return client_class(address)
 
 
-def _backend(n_jobs: int | None):
-    """Dask when ``$HEXLIB_DASK_SCHEDULER`` names a scheduler (and the tasks may leave this process).
+def _backend(n_jobs: int | None, cluster: str | None):
+    """Dask when the run names a scheduler (and the tasks may leave this process).
 
     Locally, loky's worker processes die with the process that started them (see
     :func:`_die_with_parent`): a killed run leaves no orphan computing and writing results.
     """
-    address = os.environ.get(DASK_ENV)
     if n_jobs == 1:
         return contextlib.nullcontext()
-    if not address:
+    if not cluster:
         return parallel_config(backend="loky", initializer=_die_with_parent)
-    _dask_client(address)
+    _dask_client(cluster)
     return parallel_config(backend="dask")
 
 
@@ -127,11 +124,6 @@ def _die_with_parent(poll_s: float = 0.5) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="hexlib-die-with-parent", daemon=True).start()
-
-
-def task_profile(config: dict) -> Profile:
-    """The simulator profile a task runs under (put into its config by :func:`run_tasks`)."""
-    return Profile.from_dict(config["profile"])
 
 
 def task_seed(seed: int, key: str) -> int:
@@ -157,8 +149,8 @@ def task_code(fn: Callable) -> str:
         return hashlib.sha256((code_fingerprint() + source).encode()).hexdigest()[:16]
 
 
-def _expected_meta(name: str, key: str, budget: "Budget | str", seed: int, config: dict, code: str) -> dict:
-    meta = {"experiment": name, "key": key, "budget": getattr(budget, "name", budget), "seed": int(seed),
+def _expected_meta(name: str, key: str, budget: str, seed: int, config: dict, code: str) -> dict:
+    meta = {"experiment": name, "key": key, "budget": budget, "seed": int(seed),
             "config": config, "hexlib": hexlib.__version__, "code": code}
     return json.loads(json.dumps(meta))  # as it reads back from a file: tuples become lists
 
@@ -203,36 +195,29 @@ class TaskResults(dict):
         self.meta = meta
 
 
-def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict], budget: Budget, seed: int,
-              units: "int | dict[str, int]" = 1, desc: str | None = None, n_jobs: int | None = None,
-              root: "str | Path | None" = None, profile: "Profile | str | None" = None) -> TaskResults:
-    """Run (or load) every task of an experiment.
+def run_tasks(ctx: RunContext, tasks: dict[str, dict], fn: Callable[..., dict], units: "int | dict[str, int]" = 1,
+              desc: str | None = None) -> TaskResults:
+    """Run (or load) every task of an experiment run.
 
     Args:
-        name: experiment name, e.g. "01_bo_walk".
-        tasks: key → JSON-able configuration passed to ``fn`` (with "profile" added, see
-            :func:`task_profile`).
-        fn: top-level function ``fn(config, seed) -> {name: array}``.
-        budget: the budget (recorded with every file).
-        seed: the experiment's seed; task seeds derive from it and the key.
+        ctx: the run: its experiment names the results folder, its budget and seed are recorded with every
+            file (task seeds derive from the seed and the key), its profile is given to every task (and its
+            description added to every config as "profile"), its workers or cluster run them.
+        tasks: key → JSON-able configuration passed to ``fn``.
+        fn: top-level function ``fn(config, seed, checkpoint, profile) -> {name: array}``.
         units: iterations per task, for the progress bar (a dict: per task key).
-        desc: progress bar label.
-        n_jobs: parallel workers (default: all cores).
-        root: output root (default :func:`output_root` of the budget).
-        profile: the simulator profile the tasks run under (default: the notebook's, see
-            :func:`hexlib.profiles.notebook_profile`).
+        desc: progress bar label (default: the experiment's name).
 
     Returns:
         key → arrays, in the order of ``tasks``, and each file's metadata.
     """
-    prof = notebook_profile(profile)
-    tasks = {key: {**config, "profile": prof.as_dict()} for key, config in tasks.items()}
-    out_dir = results_dir(name, budget, root, prof)
+    name, budget, seed = ctx.name, ctx.budget, ctx.seed
+    tasks = {key: {**config, "profile": ctx.profile.as_config()} for key, config in tasks.items()}
+    out_dir, reuse_dir = ctx.results_dir, ctx.reused_results_dir
     code = task_code(fn)
-    reuse_dir = results_dir(name, BUDGETS[budget.reuses], None, prof) if budget.reuses and root is None else None
     done, metas, todo = {}, {}, []
     for key, config in tasks.items():
-        loaded = _load_if_current(out_dir / f"{key}.npz", _expected_meta(name, key, budget, seed, config, code),
+        loaded = _load_if_current(out_dir / f"{key}.npz", _expected_meta(name, key, budget.name, seed, config, code),
                                   with_meta=True)
         if loaded is None and reuse_dir is not None:  # the same task of the budget this one extends
             loaded = _load_if_current(reuse_dir / f"{key}.npz", _expected_meta(name, key, budget.reuses, seed, config,
@@ -245,14 +230,14 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
     bar = progress.bar(total=sum(size(k) for k in tasks), initial=sum(size(k) for k in done), desc=desc or name, unit="it")
     bar.set_postfix_str(f"{len(done)}/{len(tasks)} tasks")
     if todo:
-        jobs = (delayed(_run_one)(key, tasks[key], fn, task_seed(seed, key),
+        jobs = (delayed(_run_one)(key, tasks[key], fn, task_seed(seed, key), ctx.profile,
                                   Checkpoint(out_dir / f"{key}.partial.npz",
-                                             _expected_meta(name, key, budget, seed, tasks[key], code)))
+                                             _expected_meta(name, key, budget.name, seed, tasks[key], code)))
                 for key in todo)
-        with _backend(n_jobs):
-            finished = Parallel(n_jobs=n_jobs or -1, return_as="generator_unordered")(jobs)
+        with _backend(ctx.n_jobs, ctx.cluster):
+            finished = Parallel(n_jobs=ctx.n_jobs or -1, return_as="generator_unordered")(jobs)
             for key, arrays, seconds in finished:
-                meta = {**_expected_meta(name, key, budget, seed, tasks[key], code), "task_seed": task_seed(seed, key),
+                meta = {**_expected_meta(name, key, budget.name, seed, tasks[key], code), "task_seed": task_seed(seed, key),
                         "wall_time_s": seconds, "provenance": provenance()}
                 save_npz(out_dir / f"{key}.npz", meta, **arrays)
                 (out_dir / f"{key}.partial.npz").unlink(missing_ok=True)
@@ -263,10 +248,10 @@ def run_tasks(name: str, tasks: dict[str, dict], fn: Callable[[dict, int], dict]
     return TaskResults({key: done[key] for key in tasks}, {key: metas[key] for key in tasks})
 
 
-def _run_one(key: str, config: dict, fn, seed: int, checkpoint: "Checkpoint"):
+def _run_one(key: str, config: dict, fn, seed: int, profile, checkpoint: "Checkpoint"):
     start = time.perf_counter()
     with timing.timed("task"):
-        arrays = fn(config, seed, checkpoint)
+        arrays = fn(config, seed, checkpoint, profile)
     return key, arrays, time.perf_counter() - start
 
 

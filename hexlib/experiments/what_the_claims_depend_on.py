@@ -35,6 +35,7 @@ at this budget (:func:`dependences`). The notebook and the README state only wha
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -42,16 +43,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib import progress
-from hexlib.budget import Budget, ablation_budget
+from hexlib.budget import ablation_budget
 from hexlib.experiments import bo_walk, free_gait, incline_cbo, parego_fronts, robot_and_cpg
 from hexlib.experiments.claims import PAPER_CLAIMS, Claim
 from hexlib.experiments.common import save_json_if_changed
+from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.parego_fronts import crossover
-from hexlib.experiments.paths import output_root
+from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import NAMED_GAITS
 from hexlib.profiles import AUTHORS, AUTHORS_1S, LEGACY_CONTACT, ROBOT, JointLaw, Profile
 
-NAME = "08_what_the_claims_depend_on"
+EXPERIMENT = REGISTRY.of_module(__name__)
+NAME = EXPERIMENT.name
 #: The variants, in the order the parts are switched on (module docstring).
 VARIANTS: dict[str, Profile] = {
     "robot-0.1": ROBOT.replace(name="robot-0.1", contact=LEGACY_CONTACT),
@@ -75,9 +78,9 @@ PARTS = {
     "the authors' trial lengths": ("authors-1s", "authors"),
     "the whole authors' loop": ("robot", "authors-1s"),
 }
-#: The experiments each variant reruns (their results folders, for ``reproduce --fresh``).
-EXPERIMENTS = [robot_and_cpg.NAME, bo_walk.NAME, parego_fronts.NAME, free_gait.NAME, incline_cbo.NAME]
-CLAIMS = (1, 2, 3, 4, 5)
+#: The experiments each variant reruns (the registry's: what this notebook reads), and the claims they decide.
+EXPERIMENTS = [REGISTRY[name] for name in EXPERIMENT.reads]
+CLAIMS = tuple(c for e in EXPERIMENTS for c in e.claims)
 
 
 @dataclass(frozen=True)
@@ -103,14 +106,11 @@ class AblationResult:
 
     Attributes:
         variants: name → :class:`VariantResult`, in :data:`VARIANTS` order.
-        budget: the budget the experiments ran at.
-        seed, wall_time_s: provenance.
+        provenance: what ran it (the ablation budget, the seed, wall time; its profile is "variants").
     """
 
     variants: dict
-    budget: str
-    seed: int
-    wall_time_s: float
+    provenance: Provenance
 
     def table(self) -> dict[int, dict[str, tuple[str, str]]]:
         """claim → variant → (verdict, short measured value with the primary statistic's interval)."""
@@ -172,30 +172,35 @@ def _interval(dep: dict, k: int) -> str:
     return f"{fmt(dep['statistic'][k])} [{fmt(lo)}, {fmt(hi)}]"
 
 
-def run(budget: "str | Budget | None" = None, seed: int = 0, n_jobs: int | None = None, root=None,
-        variants: dict[str, Profile] | None = None) -> AblationResult:
+def results_root(ctx: RunContext) -> RunContext:
+    """The run of the experiments notebook 08 reruns: ``ctx`` at :func:`~hexlib.budget.ablation_budget` of its budget
+    (``data/ablation/`` for the paper budget, so they never mix with the curriculum's own)."""
+    return ctx.with_budget(ablation_budget(ctx.budget))
+
+
+def run(ctx: RunContext, variants: dict[str, Profile] | None = None) -> AblationResult:
     """Run (or load) experiments 00–04 under every variant at :func:`~hexlib.budget.ablation_budget`.
 
-    Results go to ``<root>/results/<variant>/`` with the root of that budget (``data/ablation/`` for
-    the paper budget, so they never mix with the curriculum's own), and the table to
-    ``<root>/results/08_what_the_claims_depend_on/summary.json``.
+    Results go to ``<root>/results/<variant>/`` with the root of that budget (:func:`results_root`), and the
+    table to ``<root>/results/08_what_the_claims_depend_on/summary.json``.
     """
-    b = ablation_budget(budget)
+    base = results_root(ctx)
     start = time.perf_counter()
     out = {}
-    with progress.grouped(NAME[:2]):  # 8 variants x 11 experiment runs: one bar (see progress.grouped)
+    with progress.grouped(EXPERIMENT.number):  # 8 variants x 11 experiment runs: one bar (see progress.grouped)
         for name, prof in (variants or VARIANTS).items():
+            run = base.with_profile(prof)
             with progress.grouped(name):
-                walk = bo_walk.run(b, seed, n_jobs, root, profile=prof)
-                fronts = parego_fronts.run(b, seed, n_jobs, root, profile=prof)
-                free = free_gait.run(b, seed, n_jobs, root, profile=prof)
-                incline = incline_cbo.run(b, seed, n_jobs, root, profile=prof)
-                landscapes = robot_and_cpg.landscapes(b, profiles=(prof,), root=root, n_jobs=n_jobs)
+                walk = bo_walk.run(run.of(bo_walk.EXPERIMENT))
+                fronts = parego_fronts.run(run.of(parego_fronts.EXPERIMENT))
+                free = free_gait.run(run.of(free_gait.EXPERIMENT))
+                incline = incline_cbo.run(run.of(incline_cbo.EXPERIMENT))
+                landscapes = robot_and_cpg.landscapes(run.of(robot_and_cpg.EXPERIMENT), profiles=(prof,))
             claims = {c.number: c for c in bo_walk.claims(walk) + parego_fronts.claims(fronts)
                       + free_gait.claims(free) + incline_cbo.claims(incline)}
             out[name] = VariantResult(name, landscapes, claims, _values(walk, fronts, free, incline))
-    result = AblationResult(out, b.name, seed, time.perf_counter() - start)
-    save_json_if_changed(output_root(b, root) / "results" / NAME / "summary.json", summary(result))
+    result = AblationResult(out, dataclasses.replace(base.provenance(start), profile="variants"))
+    save_json_if_changed(base.root / "results" / NAME / "summary.json", summary(result))
     return result
 
 
@@ -228,7 +233,7 @@ def _values(walk, fronts, free, incline) -> dict[int, str]:
 
 def summary(result: AblationResult) -> dict:
     """The table, per variant, with each claim's verdict, interval and full measured text, and the dependences."""
-    return {"experiment": NAME, "budget": result.budget, "seed": result.seed,
+    return {"experiment": NAME, "budget": result.provenance.budget, "seed": result.provenance.seed,
             "variants": {name: {"profile": VARIANTS[name].as_dict() if name in VARIANTS else None,
                                 "best_omega_rad_s": {r.gait: r.best_omega for r in v.landscapes},
                                 "claims": {str(c): {"value": v.values[c], "primary": _primary_text(v.claims[c]),
@@ -256,7 +261,7 @@ def table_text(result: AblationResult) -> str:
     """The table as plain text, one block per claim."""
     lines = []
     for c, row in result.table().items():
-        lines.append(f"Claim {c}: {PAPER_CLAIMS[c][0]}")
+        lines.append(f"Claim {c}: {PAPER_CLAIMS[c]}")
         lines += [f"  {name:22s} {verdict:9s} {value}" for name, (verdict, value) in row.items()]
     return "\n".join(lines)
 

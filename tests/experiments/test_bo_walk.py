@@ -13,16 +13,16 @@ TINY = dataclasses.replace(BUDGETS["smoke"], walk_reps=2, walk_iters=6, n_initia
 @pytest.fixture(scope="module")
 def result(tmp_path_factory):
     root = tmp_path_factory.mktemp("walk")
-    return bo_walk.run(TINY, seed=0, root=root), root
+    return bo_walk.run(bo_walk.EXPERIMENT.context(TINY, seed=0, root=root)), root
 
 
 def test_every_evaluation_is_kept(result):
     r, _ = result
     assert r.data["bo"]["X"].shape == (4, 2, 6, 4)
     assert r.data["random"]["objective"].shape == (4, 2, 6)
-    assert r.trial_s == 1.0  # the paper's 1 s (the smoke budget caps any longer trial at 1 s)
+    assert r.provenance.trial_s == 1.0  # the paper's 1 s (the smoke budget caps any longer trial at 1 s)
     np.testing.assert_allclose(r.data["bo"]["objective"],
-                               r.data["bo"]["speed_m_s"] - 0.1 * np.abs(r.data["bo"]["dy_m"]) / r.trial_s)
+                               r.data["bo"]["speed_m_s"] - 0.1 * np.abs(r.data["bo"]["dy_m"]) / r.provenance.trial_s)
     assert np.all(np.diff(r.best_so_far("bo"), axis=2) >= 0)
 
 
@@ -30,7 +30,7 @@ def test_resume_after_an_interruption_gives_the_uninterrupted_result(result, tmp
     full, root = result
     for f in list((root / "results" / "authors" / bo_walk.NAME).glob("bo_*_rep01.npz")):
         f.unlink()  # as if the run was killed before these repetitions finished
-    resumed = bo_walk.run(TINY, seed=0, root=root)
+    resumed = bo_walk.run(bo_walk.EXPERIMENT.context(TINY, seed=0, root=root))
     for method in bo_walk.METHODS:
         for field, arr in full.data[method].items():
             assert np.array_equal(arr, resumed.data[method][field]), (method, field)

@@ -15,7 +15,7 @@ TINY = dataclasses.replace(BUDGETS["smoke"], curve_reps=1, curve_iters=30, curve
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     root = tmp_path_factory.mktemp("curve")
-    return cc.run(TINY, seed=0, root=root), root
+    return cc.run(cc.EXPERIMENT.context(TINY, seed=0, root=root)), root
 
 
 def test_targets_lie_at_the_radius_at_the_original_angles():
@@ -56,13 +56,13 @@ def test_the_reach_search_climbs_to_the_far_end_of_a_direction_the_scan_barely_s
     dist, ang = fake(P, None, 1.0)
     scan = cc._farthest(dist, ang, np.radians(5.0))[-np.pi / 4]
     assert scan == pytest.approx(2e-4)  # only the slow θ turns that far
-    Q, d2, a2 = cc.refine_reach(P, dist, ang, generations=12, seed=0)
+    Q, d2, a2 = cc.refine_reach(P, dist, ang, generations=12, seed=0, profile=None, duration=1.0)
     assert len(Q) == len(P) + 5 * cc.REFINE_STARTS * (1 + 12 * cc.REFINE_OFFSPRING)  # the mirrors, then 12 generations
     np.testing.assert_array_equal(Q[len(P):len(P) + 2], [[20, 1, 1, 1], [10, 1, 1, 1]])  # 0°'s best two, mirrored
     np.testing.assert_array_equal(Q[len(P) + 6:len(P) + 8], [[2, 1, 0.75, 0], [5, 1, 1, 1]])  # +45°: −45°'s best
     found = cc._farthest(d2, a2, np.radians(5.0))
     assert found[-np.pi / 4] > 5 * scan and found[np.pi / 4] > 5 * scan and all(found[a] >= v for a, v in cc._farthest(dist, ang, np.radians(5.0)).items())
-    again = cc.refine_reach(P, dist, ang, generations=12, seed=0)
+    again = cc.refine_reach(P, dist, ang, generations=12, seed=0, profile=None, duration=1.0)
     np.testing.assert_array_equal(again[0], Q)  # deterministic from its seed
     assert cc.refine_generations(2048) == 13 and cc.refine_generations(32) == 1
 
@@ -100,5 +100,5 @@ def test_recommendation_at_an_unseen_target_beats_random_parameters(run):
 def test_resume_gives_identical_results(run):
     r, root = run
     (root / "results" / "authors" / cc.NAME / "rep00.npz").unlink()
-    again = cc.run(TINY, seed=0, root=root)
+    again = cc.run(cc.EXPERIMENT.context(TINY, seed=0, root=root))
     assert np.array_equal(r.data["X"], again.data["X"]) and np.array_equal(r.rec["rec_X"], again.rec["rec_X"])

@@ -11,7 +11,7 @@ TINY = dataclasses.replace(BUDGETS["smoke"], walk_reps=1, walk_iters=4, parego_r
 
 
 def test_free_gait_run_compares_with_the_named_gaits(tmp_path):
-    r = free_gait.run(TINY, seed=0, root=tmp_path)
+    r = free_gait.run(free_gait.EXPERIMENT.context(TINY, seed=0, root=tmp_path))
     assert r.data["X"].shape == (1, 6, 8)
     assert set(r.named_best) == set(GAITS)
     fastest = r.fastest()

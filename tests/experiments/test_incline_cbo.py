@@ -6,6 +6,7 @@ import pytest
 from hexlib.bo import ContextualBO
 from hexlib.budget import BUDGETS
 from hexlib.experiments import incline_cbo as ic
+from hexlib.profiles import AUTHORS
 
 TINY = dataclasses.replace(BUDGETS["smoke"], incline_reps=2, incline_train_iters=15, incline_transfer_iters=4,
                            incline_angles_deg=(8.0, 12.0, 20.0), incline_bo_angles_deg=(12.0,), n_initial=5)
@@ -14,7 +15,7 @@ TINY = dataclasses.replace(BUDGETS["smoke"], incline_reps=2, incline_train_iters
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     root = tmp_path_factory.mktemp("incline")
-    return ic.run(TINY, seed=0, root=root), root
+    return ic.run(ic.EXPERIMENT.context(TINY, seed=0, root=root)), root
 
 
 def test_shapes_and_params(run):
@@ -28,7 +29,8 @@ def test_recommendation_at_an_unseen_incline_is_inside_the_bounds_and_beats_rand
     r, _ = run
     assert np.all((r.rec_X >= ic.BOUNDS[:, 0]) & (r.rec_X <= ic.BOUNDS[:, 1]))
     rng = np.random.default_rng(1)
-    random_speed = np.mean([ic.uphill_speed(rng.uniform(ic.BOUNDS[:, 0], ic.BOUNDS[:, 1]), 8.0, r.trial_s)[0]
+    random_speed = np.mean([ic.uphill_speed(rng.uniform(ic.BOUNDS[:, 0], ic.BOUNDS[:, 1]), 8.0, r.provenance.trial_s,
+                                             AUTHORS)[0]
                             for _ in range(16)])
     assert np.median(r.rec_objective[:, 0]) > random_speed  # 8 degrees: between training inclines, never tried
 
@@ -44,7 +46,7 @@ def test_resume_gives_identical_results(run):
     r, root = run
     for f in (root / "results" / "authors" / ic.NAME).glob("transfer_20deg_*.npz"):
         f.unlink()
-    again = ic.run(TINY, seed=0, root=root)
+    again = ic.run(ic.EXPERIMENT.context(TINY, seed=0, root=root))
     for a in r.transfer:
         assert np.array_equal(r.transfer[a], again.transfer[a])
     assert np.array_equal(r.rec_objective, again.rec_objective)

@@ -19,12 +19,12 @@ SCRIPT = textwrap.dedent("""
     from hexlib.budget import BUDGETS
     from hexlib.experiments import bo_walk
     b = dataclasses.replace(BUDGETS["smoke"], walk_reps=1, walk_iters=14, n_initial=4)
-    bo_walk.run(b, seed=3, n_jobs=1, root=sys.argv[1])
+    bo_walk.run(bo_walk.EXPERIMENT.context(b, seed=3, n_jobs=1, root=sys.argv[1]))
 """)
 
 
 def test_kill_and_rerun_gives_the_uninterrupted_result(tmp_path, monkeypatch):
-    uninterrupted = bo_walk.run(TINY, seed=3, n_jobs=1, root=tmp_path / "a")
+    uninterrupted = bo_walk.run(bo_walk.EXPERIMENT.context(TINY, seed=3, n_jobs=1, root=tmp_path / "a"))
     root = tmp_path / "b"
     out = root / "results" / "authors" / bo_walk.NAME
     proc = subprocess.Popen([sys.executable, "-c", SCRIPT, str(root)], stdout=subprocess.DEVNULL,
@@ -47,7 +47,7 @@ def test_kill_and_rerun_gives_the_uninterrupted_result(tmp_path, monkeypatch):
     calls = []
     real = bo_walk.evaluate
     monkeypatch.setattr(bo_walk, "evaluate", lambda *a, **k: calls.append(1) or real(*a, **k))
-    resumed = bo_walk.run(TINY, seed=3, n_jobs=1, root=root)
+    resumed = bo_walk.run(bo_walk.EXPERIMENT.context(TINY, seed=3, n_jobs=1, root=root))
     # only the evaluations that were not checkpointed are simulated again
     assert len(calls) == 14 * (4 - finished) - sum(done.values())
     for method in bo_walk.METHODS:

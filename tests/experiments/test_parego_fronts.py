@@ -12,7 +12,7 @@ TINY = dataclasses.replace(BUDGETS["smoke"], parego_reps=1, parego_iters=6, n_in
 
 @pytest.fixture(scope="module")
 def result(tmp_path_factory):
-    return pf.run(TINY, seed=0, root=tmp_path_factory.mktemp("fronts"))
+    return pf.run(pf.EXPERIMENT.context(TINY, seed=0, root=tmp_path_factory.mktemp("fronts")))
 
 
 def test_fronts_are_non_dominated_and_sorted(result):

@@ -16,7 +16,7 @@ def root(tmp_path_factory):
 
 
 def test_the_comparison_uses_each_repetitions_own_data(root):
-    r = pm.run(TINY, seed=0, root=root)
+    r = pm.run(pm.EXPERIMENT.context(TINY, seed=0, root=root))
     assert r.targets.shape == (25, 2) and r.reached["cbo"].shape == r.reached["prim"].shape == (2, 25, 2)
     assert r.cv["mean"].shape == r.cv["observed"].shape == (r.n_train, 3)
     assert np.all(r.cv["std"] > 0)
@@ -28,7 +28,7 @@ def test_the_comparison_uses_each_repetitions_own_data(root):
 
 
 def test_maze_experiment_runs_and_reports_both_executions(root):
-    r = maze.run(TINY, seed=0, root=root)
+    r = maze.run(maze.EXPERIMENT.context(TINY, seed=0, root=root))
     assert set(r.mazes) == {"paper", "paper_rep00", "paper_rep01", "gen00"}  # a realisation per repetition of 05
     for m in r.mazes.values():
         assert m["open_poses"].shape[0] == len(m["plan_params"]) + 1

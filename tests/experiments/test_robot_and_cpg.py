@@ -2,12 +2,13 @@ import dataclasses
 
 from hexlib.budget import BUDGETS
 from hexlib.experiments import robot_and_cpg as ex
-from hexlib.experiments.common import save_figure
 from hexlib.gaits import NAMED_GAITS
+from hexlib.profiles import AUTHORS, ROBOT
 
 
 def test_every_gait_has_a_row_and_the_table_shows_it():
-    rows = ex.default_gaits(duration=0.3)
+    short = dataclasses.replace(BUDGETS["smoke"], max_trial_s=0.3)
+    rows = ex.default_gaits(ex.EXPERIMENT.context(short))
     assert [r.gait for r in rows] == list(NAMED_GAITS)
     table = ex.gait_table(rows)
     for g in NAMED_GAITS:
@@ -16,17 +17,18 @@ def test_every_gait_has_a_row_and_the_table_shows_it():
 
 
 def test_figures_are_saved_under_data_figures(tmp_path):
-    fig = ex.figure_gait_diagrams(gaits=("tripod",), seconds=0.1)
-    path = save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path)
+    fig = ex.figure_gait_diagrams(AUTHORS, gaits=("tripod",), seconds=0.1)
+    ctx = ex.EXPERIMENT.context("smoke", profile=AUTHORS, root=tmp_path)
+    path = ctx.save_figure(fig, "test")
     assert path == tmp_path / "figures" / "authors" / "00_robot_and_cpg_test.png" and path.stat().st_size > 1000
     mtime = path.stat().st_mtime_ns
-    assert save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path) == path and path.stat().st_mtime_ns == mtime  # same image: untouched
-    assert save_figure(fig, ex.NAME, "test", "smoke", root=tmp_path, profile="robot").parent.name == "robot"
+    assert ctx.save_figure(fig, "test") == path and path.stat().st_mtime_ns == mtime  # same image: untouched
+    assert ctx.with_profile(ROBOT).save_figure(fig, "test").parent.name == "robot"
 
 
 def test_the_authors_landscape_peaks_inside_the_box_and_the_robots_at_its_edge(tmp_path):
     tiny = dataclasses.replace(BUDGETS["smoke"], landscape_points=6)  # ω = 10, 20, ..., 60
-    rows = {(r.gait, r.profile): r for r in ex.landscapes(tiny, root=tmp_path)}
+    rows = {(r.gait, r.profile): r for r in ex.landscapes(ex.EXPERIMENT.context(tiny, root=tmp_path))}
     for gait in NAMED_GAITS:  # the 20 Hz hold: at the ω bound the authors' robot barely walks
         authors = rows[gait, "authors"]
         assert authors.speed_omega_m_s[-1] < 0.5 * authors.speed_omega_m_s.max()

@@ -6,13 +6,21 @@ import pytest
 
 import hexlib
 from hexlib.budget import BUDGETS
+from hexlib.experiments.context import resolve
+from hexlib.experiments.registry import REGISTRY, Experiment
 from hexlib.experiments.tasks import Checkpoint, _difference, resumable_loop, run_tasks, task_code, task_seed
 from hexlib.storage import load_npz, module_fingerprint, save_npz
 
 SMOKE = BUDGETS["smoke"]
+#: An experiment of the tests' own (not in the registry).
+EXP = Experiment("90_exp", "exp")
 
 
-def _draw(config, seed, checkpoint=None):
+def _ctx(root=None, seed=1, n_jobs=1, budget=SMOKE, profile=None):
+    return resolve(EXP, budget, profile, seed, root, n_jobs)
+
+
+def _draw(config, seed, checkpoint, profile):
     return {"x": np.random.default_rng(seed).random(config["n"])}
 
 
@@ -22,26 +30,26 @@ def test_task_seeds_depend_on_the_key_and_the_seed_only():
 
 def test_tasks_resume_and_parallel_equals_serial(tmp_path):
     tasks = {f"t{k}": {"n": 5} for k in range(4)}
-    serial = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=1, root=tmp_path / "a")
-    parallel = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=2, root=tmp_path / "b")
-    (tmp_path / "b" / "results" / "authors" / "exp" / "t2.npz").unlink()  # as if killed before t2 finished
-    resumed = run_tasks("exp", tasks, _draw, SMOKE, seed=7, n_jobs=2, root=tmp_path / "b")
+    serial = run_tasks(_ctx(tmp_path / "a", seed=7, n_jobs=1, budget=SMOKE), tasks, _draw)
+    parallel = run_tasks(_ctx(tmp_path / "b", seed=7, n_jobs=2, budget=SMOKE), tasks, _draw)
+    (tmp_path / "b" / "results" / "authors" / "90_exp" / "t2.npz").unlink()  # as if killed before t2 finished
+    resumed = run_tasks(_ctx(tmp_path / "b", seed=7, n_jobs=2, budget=SMOKE), tasks, _draw)
     for key in tasks:
         assert np.array_equal(serial[key]["x"], parallel[key]["x"]) and np.array_equal(serial[key]["x"], resumed[key]["x"])
 
 
 def test_a_file_from_another_run_is_not_mixed_in(tmp_path):
     tasks = {"t0": {"n": 3}}
-    first = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
-    path = tmp_path / "results" / "authors" / "exp" / "t0.npz"
+    first = run_tasks(_ctx(tmp_path, seed=1, n_jobs=1, budget=SMOKE), tasks, _draw)
+    path = tmp_path / "results" / "authors" / "90_exp" / "t0.npz"
     meta, arrays = load_npz(path)
     save_npz(path, {**meta, "seed": 99}, x=arrays["x"] + 1)  # written by another seed
     with pytest.warns(UserWarning, match="another run.*seed"):
-        again = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+        again = run_tasks(_ctx(tmp_path, seed=1, n_jobs=1, budget=SMOKE), tasks, _draw)
     assert np.array_equal(first["t0"]["x"], again["t0"]["x"])
     path.write_bytes(b"garbage")
     with pytest.warns(UserWarning, match="t0.npz is corrupt") as caught:
-        run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+        run_tasks(_ctx(tmp_path, seed=1, n_jobs=1, budget=SMOKE), tasks, _draw)
     says = str(caught[0].message)
     assert says.endswith("recomputing it") and "delete it" not in says  # says what happens, once
 
@@ -81,9 +89,9 @@ def test_a_result_of_another_profile_or_code_is_never_reused(tmp_path, monkeypat
     from hexlib.experiments import tasks as tasks_module
 
     tasks = {"t0": {"n": 3}}
-    authors = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
-    robot = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path, profile="robot")
-    assert (tmp_path / "results" / "robot" / "exp" / "t0.npz").exists()  # side by side, never mixed
+    authors = run_tasks(_ctx(tmp_path, seed=1, n_jobs=1, budget=SMOKE), tasks, _draw)
+    robot = run_tasks(_ctx(tmp_path, seed=1, n_jobs=1, budget=SMOKE, profile="robot"), tasks, _draw)
+    assert (tmp_path / "results" / "robot" / "90_exp" / "t0.npz").exists()  # side by side, never mixed
     assert authors.meta["t0"]["config"]["profile"]["name"] == "authors" and robot.meta["t0"]["config"]["profile"]["name"] == "robot"
     from hexlib.experiments.bo_walk import _bo_task
 
@@ -91,7 +99,7 @@ def test_a_result_of_another_profile_or_code_is_never_reused(tmp_path, monkeypat
         "hexlib.experiments.bo_walk")
     monkeypatch.setattr(tasks_module, "task_code", lambda fn: "another-simulator")
     with pytest.warns(UserWarning, match="written by another run.*code: file '[0-9a-f]{16}' vs run 'another-simulator'"):
-        again = run_tasks("exp", tasks, _draw, SMOKE, seed=1, n_jobs=1, root=tmp_path)
+        again = run_tasks(_ctx(tmp_path, seed=1, n_jobs=1, budget=SMOKE), tasks, _draw)
     assert again.meta["t0"]["code"] == "another-simulator"
 
 
@@ -101,12 +109,12 @@ def test_a_budget_that_extends_another_reuses_its_identical_tasks(tmp_path, monk
     monkeypatch.setenv("HEXLIB_HOME", str(tmp_path))
     paper, more = BUDGETS["paper"], dataclasses.replace(BUDGETS["paper"], name="more", reuses="paper")
     monkeypatch.setitem(BUDGETS, "more", more)
-    first = run_tasks("exp", {"t0": {"n": 3}}, _draw, paper, seed=1, n_jobs=1)
-    both = run_tasks("exp", {"t0": {"n": 3}, "t1": {"n": 3}}, _draw, more, seed=1, n_jobs=1)
+    first = run_tasks(_ctx(None, seed=1, n_jobs=1, budget=paper), {"t0": {"n": 3}}, _draw)
+    both = run_tasks(_ctx(None, seed=1, n_jobs=1, budget=more), {"t0": {"n": 3}, "t1": {"n": 3}}, _draw)
     assert np.array_equal(both["t0"]["x"], first["t0"]["x"]) and both.meta["t0"]["budget"] == "paper"  # loaded
-    assert not (tmp_path / "data" / "more" / "results" / "authors" / "exp" / "t0.npz").exists()
-    assert both.meta["t1"]["budget"] == "more" and (tmp_path / "data" / "more" / "results" / "authors" / "exp" / "t1.npz").exists()
-    other = run_tasks("exp", {"t0": {"n": 4}}, _draw, more, seed=1, n_jobs=1)  # another config: computed anew
+    assert not (tmp_path / "data" / "more" / "results" / "authors" / "90_exp" / "t0.npz").exists()
+    assert both.meta["t1"]["budget"] == "more" and (tmp_path / "data" / "more" / "results" / "authors" / "90_exp" / "t1.npz").exists()
+    other = run_tasks(_ctx(None, seed=1, n_jobs=1, budget=more), {"t0": {"n": 4}}, _draw)  # another config: computed anew
     assert other.meta["t0"]["budget"] == "more"
 
 
@@ -115,13 +123,13 @@ def test_a_stale_file_is_named_with_what_differs_briefly():
         "config: X differs, iters: file 8 vs run 6"
 
 
-#: The module each notebook's tasks live in: what their results are keyed on (02 and 03 share ParEGO's task).
-EXPERIMENTS = {"00": "robot_and_cpg", "01": "bo_walk", "02": "mo_search", "03": "mo_search", "04": "incline_cbo",
-               "05": "curving_cbo", "06": "primitive_model", "07": "maze"}
+#: The module each notebook's tasks live in, by the registry: what their results are keyed on (02 and 03 share
+#: ParEGO's task).
+EXPERIMENTS = {e.number: e.task_module for e in REGISTRY.per_profile()}
 
 
 def _fingerprints(package: Path) -> dict[str, str]:
-    return {nb: module_fingerprint(f"hexlib.experiments.{m}", package) for nb, m in EXPERIMENTS.items()}
+    return {nb: module_fingerprint(m, package) for nb, m in EXPERIMENTS.items()}
 
 
 @pytest.fixture(scope="module")
@@ -148,6 +156,7 @@ def _edit(path: Path) -> str:
     ("sim.py", set(EXPERIMENTS)),
     ("robot/assets/hexapod.xml", set(EXPERIMENTS)),
     ("robot/mazes/paper.json", set()),  # a layout is an input: the maze tasks carry its digest
+    ("experiments/registry.py", set()),  # declaring a notebook 09 recomputes nothing
 ])
 def test_an_edit_invalidates_the_results_of_the_experiments_that_run_it_and_no_others(package, module, changed):
     base = _fingerprints(package)
@@ -164,7 +173,7 @@ def test_an_edit_invalidates_the_results_of_the_experiments_that_run_it_and_no_o
 
 def test_the_report_and_the_cli_compute_nothing(package):
     base = _fingerprints(package)
-    for presentation in ("report.py", "cli.py", "plots.py", "bench/sim.py"):
+    for presentation in ("report/tables.py", "claims_file.py", "cli.py", "plots.py", "bench/sim.py"):
         before = _edit(package / presentation)
         try:
             assert _fingerprints(package) == base, presentation

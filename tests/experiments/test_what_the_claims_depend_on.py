@@ -4,6 +4,7 @@ import pytest
 from hexlib import sim
 from hexlib.experiments import what_the_claims_depend_on as ex
 from hexlib.experiments.claims import Claim, Criterion
+from hexlib.experiments.context import Provenance
 from hexlib.gaits import NAMED_GAITS, check_params
 from hexlib.profiles import AUTHORS, PAPER_TRIALS, ROBOT, PROFILES
 
@@ -57,7 +58,7 @@ def _claims(low: float) -> dict:
 def test_the_table_shows_every_claim_and_variant_with_its_interval():
     variants = {"a": ex.VariantResult("a", [], _claims(1.1), {n: f"v{n}" for n in ex.CLAIMS}),
                 "b": ex.VariantResult("b", [], _claims(0.5), {n: f"v{n}" for n in ex.CLAIMS})}
-    result = ex.AblationResult(variants, "ablation", 0, 1.0)
+    result = ex.AblationResult(variants, Provenance(ex.NAME, "ablation", "variants", 0, None, 1.0))
     table = ex.table_markdown(result)
     assert table.splitlines()[0] == "| claim | `a` | `b` |"
     assert "| 2 | **holds** — v2; 1.2 [1.1, 1.3] | fails — v2; 0.6 [0.5, 0.7] |" in table
@@ -68,7 +69,7 @@ def test_a_part_changes_a_claim_only_where_the_intervals_separate(monkeypatch):
     monkeypatch.setattr(ex, "PARTS", {"the hold": ("a", "b"), "the law": ("a", "c")})
     variants = {"a": ex.VariantResult("a", [], _claims(1.1), {}), "b": ex.VariantResult("b", [], _claims(0.5), {}),
                 "c": ex.VariantResult("c", [], _claims(1.2), {})}  # [1.2, 1.4] overlaps a's [1.1, 1.3]
-    result = ex.AblationResult(variants, "ablation", 0, 1.0)
+    result = ex.AblationResult(variants, Provenance(ex.NAME, "ablation", "variants", 0, None, 1.0))
     deps = {(d["part"], d["claim"]): d["resolved"] for d in ex.dependences(result)}
     assert deps[("the hold", 1)] and not deps[("the law", 1)]
     text = ex.findings_markdown(result)
