@@ -182,10 +182,14 @@ def _claim_learned(result: BOWalkResult) -> Claim:
                   for g in range(G)]
         return min(ratios)
 
+    def smallest_mark(*idx):  # the ratios' denominators: each gait's two marks
+        return min(min((1 - LEARNED_WITHIN) * ref[g], (1 + BEATS_RANDOM_BY) * np.median(rnd[g, idx[G + g]]))
+                   for g in range(G))
+
     test = bootstrap_criterion("worst gait's ratio min(median / (0.9 × best found), median / (1.05 × random median))",
-                          [R] * G + [rnd.shape[1]] * G, worst, (1.0, np.inf), 1,
-                          method=f"percentile bootstrap over BO's and random search's repetitions, "
-                                 f"B = 2000, 90%; the best found is a fixed reference")
+                               [R] * G + [rnd.shape[1]] * G, worst, (1.0, np.inf), 1,
+                               method=f"percentile bootstrap over BO's and random search's repetitions, "
+                                      f"B = 2000, 90%; the best found is a fixed reference", denominator=smallest_mark)
     parts = []
     for g, gait in enumerate(result.gaits):
         med, med_rnd = np.median(bo[g]), np.median(rnd[g])
@@ -216,7 +220,8 @@ def _claim_fastest(result: BOWalkResult) -> Claim:
     lo, hi = ABOUT_1_CM_S
     tests = [
         bootstrap_criterion("slower of wave and ripple over the faster of tripod and four-two (medians)", [R] * G,
-                       lambda *idx: min(med(idx, g) for g in ours) / max(med(idx, g) for g in others), (1.0, np.inf), 2),
+                            lambda *idx: min(med(idx, g) for g in ours) / max(med(idx, g) for g in others), (1.0, np.inf),
+                            2, denominator=lambda *idx: max(med(idx, g) for g in others)),
         bootstrap_criterion("slower of wave and ripple, median best", [R] * G, lambda *idx: min(med(idx, g) for g in ours),
                        (lo, np.inf), 2, unit="m/s"),
         bootstrap_criterion("faster of wave and ripple, median best", [R] * G, lambda *idx: max(med(idx, g) for g in ours),

@@ -18,6 +18,10 @@ the holding side of the threshold, *fails* when it lies wholly on the other side
 otherwise, or when it rests on fewer than two repetitions. A claim holds when all its criteria hold,
 fails when any fails, and is undecided otherwise. This module was written before the results it judges.
 
+A ratio is a statistic only where its denominator cannot reach zero: each criterion that divides records its
+denominator with its own interval (``Criterion.denominator``, from the same resamples), and a claim whose
+denominator could be zero is stated as a difference instead (claim 5's speeds, in mm/s).
+
 Statistics that are a maximum over repetitions ("the best any repetition found") are biased under a
 bootstrap: a resample can only lose the best run. Where a claim's threshold is relative to such a best
 value, the best value is a fixed *reference* (the best known value of that landscape, from every
@@ -83,6 +87,8 @@ class Criterion:
         n: repetitions behind the interval (the smallest group's, for several groups).
         method: how the interval was made.
         unit: printed after the numbers ("" for ratios, "%" for fractions shown as percent).
+        denominator: for a ratio, (its denominator on all repetitions, and that denominator's interval from
+            the same resamples); None for a statistic that divides by nothing that varies.
     """
 
     name: str
@@ -92,6 +98,7 @@ class Criterion:
     n: int
     method: str
     unit: str = ""
+    denominator: tuple[float, tuple[float, float]] | None = None
 
     @property
     def verdict(self) -> str:
@@ -125,9 +132,12 @@ class Criterion:
 
     def as_dict(self) -> dict:
         """JSON-ready form (an infinite region bound is written as None)."""
+        den = None if self.denominator is None else {
+            "value": _num(self.denominator[0]), "interval": [_num(v) for v in self.denominator[1]]}
         return {"name": self.name, "statistic": _num(self.statistic), "interval": [_num(v) for v in self.interval],
                 "region": [None if math.isinf(v) else float(v) for v in self.region], "threshold": self.threshold,
-                "n": int(self.n), "method": self.method, "verdict": self.verdict, "unit": self.unit}
+                "n": int(self.n), "method": self.method, "verdict": self.verdict, "unit": self.unit,
+                "denominator": den}
 
 
 def _num(v: float) -> float | None:
@@ -184,10 +194,11 @@ class Claim:
 
     @property
     def deciding(self) -> Criterion:
-        """The criterion that decides the verdict: the first that fails, else the first undecided, else the
-        holding criterion nearest its threshold."""
+        """The criterion that decides the verdict: the first that fails, else the first undecided (one whose
+        statistic exists before one that has none on these data, such as a crossover that did not occur), else
+        the holding criterion nearest its threshold."""
         for v in ("fails", "undecided"):
-            found = [t for t in self.criteria if t.verdict == v]
+            found = sorted((t for t in self.criteria if t.verdict == v), key=lambda t: not np.isfinite(t.statistic))
             if found and self.verdict == v:
                 return found[0]
         return min(self.criteria, key=Criterion.margin)
@@ -216,14 +227,18 @@ def statistic_text(statistic, interval=None, unit: str = "", level: float | None
     if statistic is None:
         return ""
     scale, suffix = DISPLAY_UNITS.get(unit or "", (1.0, f" {unit}"))
+    if not math.isfinite(float(statistic)):  # a statistic these data do not have (no crossover): its interval alone
+        statistic = None
     if interval is None or len(interval) != 2 or None in interval or not all(map(math.isfinite, interval)):
+        if statistic is None:
+            return "–"
         return f"{scale * float(statistic):.3g}{suffix}" + ("" if interval is None else " (no interval)")
     lo, hi = (scale * float(v) for v in interval)
     width = abs(hi - lo)
     decimals = max(0, 1 - math.floor(math.log10(width))) if width > 0 else 3
     pct = "%" if suffix == "%" else ""
-    text = (f"{scale * float(statistic):.{decimals}f}{pct} [{lo:.{decimals}f}{pct}, {hi:.{decimals}f}{pct}]"
-            f"{'' if pct else suffix}")
+    value = "–" if statistic is None else f"{scale * float(statistic):.{decimals}f}{pct}"
+    text = f"{value} [{lo:.{decimals}f}{pct}, {hi:.{decimals}f}{pct}]{'' if pct else suffix}"
     return text + (f" ({100 * float(level):.0f}%)" if level is not None else "")
 
 
@@ -268,7 +283,8 @@ def bootstrap_interval(sizes: Sequence[int], statistic: Callable[..., float], cl
 
 
 def bootstrap_criterion(name: str, sizes: Sequence[int], statistic: Callable[..., float], region: tuple[float, float],
-                   claim: int, unit: str = "", method: str = BOOTSTRAP_METHOD, stream: str | None = None) -> Criterion:
+                        claim: int, unit: str = "", method: str = BOOTSTRAP_METHOD, stream: str | None = None,
+                        denominator: Callable[..., float] | None = None) -> Criterion:
     """A :class:`Criterion` of ``statistic`` (evaluated on all repetitions) with its bootstrap interval.
 
     Args:
@@ -278,10 +294,16 @@ def bootstrap_criterion(name: str, sizes: Sequence[int], statistic: Callable[...
         claim: the claim's number (seeds the resampling).
         unit, method: as :class:`Criterion`.
         stream: seeds the resampling with the claim (default: ``name``).
+        denominator: for a ratio, its denominator as a function of the same index arrays: recorded with its
+            interval over the same resamples (``Criterion.denominator``).
     """
     full = [np.arange(n) for n in sizes]
-    return Criterion(name, float(statistic(*full)), bootstrap_interval(sizes, statistic, claim, stream or name), region,
-                int(min(sizes)), method, unit)
+    stream = stream or name
+    den = None
+    if denominator is not None:
+        den = (float(denominator(*full)), bootstrap_interval(sizes, denominator, claim, stream))
+    return Criterion(name, float(statistic(*full)), bootstrap_interval(sizes, statistic, claim, stream), region,
+                     int(min(sizes)), method, unit, den)
 
 
 def binomial_interval(successes: int, trials: int) -> tuple[float, float]:

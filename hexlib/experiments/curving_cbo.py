@@ -311,11 +311,23 @@ def claims(result: CurvingResult) -> list[Claim]:
                           lambda i: np.median(per_rep[i], axis=0).max(), (-np.inf, REACHED_FRACTION), 6, unit="%")
     words = ", ".join(f"{np.degrees(a):+.1f}°: {100 * e:.1f}% (recommendation {100 * q:.0f}%, random {100 * z:.0f}%)"
                       for a, e, q, z in zip(TARGET_ANGLES_RAD, best, rec, rnd))
-    where = "the authors' radius" if np.isclose(result.radius_m, AUTHORS_RADIUS_M) else "the reach in every direction"
     return [Claim.of(6, f"{count(R, 'repetition')}, {result.provenance.trial_s:g} s trials: final error as a fraction of the target "
-                        f"distance ({1e3 * result.radius_m:.3g} mm, {where}), median over repetitions, best of cBO's "
-                        f"evaluations within {n} iterations, beside its recommendation and random search with the same "
-                        f"budget per target: {words} [reached if ≤ {100 * REACHED_FRACTION:.0f}%]", [test])]
+                        f"distance, median over repetitions, best of cBO's evaluations within {n} iterations, beside its "
+                        f"recommendation and random search with the same budget per target: {words} [reached if ≤ "
+                        f"{100 * REACHED_FRACTION:.0f}%]. {reach_text(result)}", [test])]
+
+
+def reach_text(result: CurvingResult) -> str:
+    """Where the targets lie and why: the reach in each target direction (scan and search), and which direction
+    sets the radius when it is not the authors'."""
+    reach = "; ".join(f"{np.degrees(a):+.1f}° {1e3 * v:.3g} mm" for a, v in result.reach_m.items())
+    if np.isclose(result.radius_m, AUTHORS_RADIUS_M):
+        return (f"The targets lie at the authors' radius, {1e3 * result.radius_m:.3g} mm, which the robot reaches in every "
+                f"direction in one trial (reach: {reach}).")
+    short = min(result.reach_m, key=result.reach_m.get)
+    return (f"The targets lie at {1e3 * result.radius_m:.3g} mm, not the authors' {1e3 * AUTHORS_RADIUS_M:.3g} mm: the "
+            f"farthest the robot gets in one trial within 5° of each direction is {reach}; the "
+            f"{np.degrees(short):+.1f}° direction sets the radius.")
 
 
 def summary(result: CurvingResult) -> dict:

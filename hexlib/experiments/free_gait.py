@@ -141,7 +141,8 @@ def claims(result: FreeGaitResult) -> list[Claim]:
         return np.median(free_reps[i_free]) / best - 1 if best > 0 else np.inf
 
     test = bootstrap_criterion("gain of the median free-gait repetition over the fastest named gait's median",
-                          [len(free_reps)] + [len(r) for r in named], gain, (CLAIM_MARGIN, np.inf), 4, unit="%")
+                               [len(free_reps)] + [len(r) for r in named], gain, (CLAIM_MARGIN, np.inf), 4, unit="%",
+                               denominator=lambda i_free, *i_named: max(np.median(r[i]) for r, i in zip(named, i_named)))
     medians = {g: float(np.median(r)) for g, r in zip(NAMED_GAITS, named)}
     top = max(medians, key=medians.get)
     free = result.fastest()

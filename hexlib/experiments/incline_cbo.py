@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexlib.bo import BayesOpt, ContextualBO
-from hexlib.experiments.claims import BOOTSTRAP_METHOD, Claim, bootstrap_criterion, count
+from hexlib.experiments.claims import BOOTSTRAP_METHOD, LEVEL, Claim, bootstrap_criterion, bootstrap_interval, count
 from hexlib.experiments.common import CBO_KERNEL
 from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.objectives import trial_walking_speed
@@ -202,38 +202,71 @@ def run(ctx: RunContext) -> InclineResult:
     return result
 
 
-def _ratios(result: InclineResult, reps=None) -> dict[float, float]:
-    """angle → the median recommendation (over the training runs ``reps``) over the best of BO alone there."""
-    rec = result.rec_objective if reps is None else result.rec_objective[reps]
-    k = {a: list(result.angles_deg).index(a) for a in result.bo if a in result.angles_deg}
-    return {a: float(np.median(rec[:, j])) / result.bo_best(a) for a, j in k.items() if result.bo_best(a) > 0}
+def bo_rep_best(result: InclineResult, angle: float) -> np.ndarray:
+    """(R,) each repetition's best uphill speed of BO alone at ``angle`` (m/s)."""
+    return result.bo[angle].max(axis=1)
+
+
+def _margin(result: InclineResult, angles: list[float], keep: float, i_rec, i_bo) -> float:
+    """The worst angle's median recommendation minus ``keep`` × BO alone's median best there (m/s), over the
+    training runs ``i_rec`` and each angle's BO runs ``i_bo[k]``."""
+    k = {a: list(result.angles_deg).index(a) for a in angles}
+    return min(float(np.median(result.rec_objective[i_rec, k[a]])) - keep * float(np.median(bo_rep_best(result, a)[i])) for a, i in
+               zip(angles, i_bo))
+
+
+def compared_angles(result: InclineResult) -> tuple[list[float], list[float]]:
+    """The angles where both the recommendation and BO alone were evaluated: between the training inclines, outside."""
+    lo, hi = min(TRAIN_ANGLES_DEG), max(TRAIN_ANGLES_DEG)
+    both = sorted(a for a in result.bo if a in result.angles_deg)
+    return [a for a in both if lo <= a <= hi], [a for a in both if not lo <= a <= hi]
+
+
+def speeds_text(result: InclineResult, angles: list[float]) -> str:
+    """Per angle: the median recommendation and BO alone's median best (mm/s) with their intervals, their ratio
+    where BO alone's interval lies above zero, and "neither climbs" where neither interval reaches above zero."""
+    R = result.rec_objective.shape[0]
+    parts = []
+    for a in angles:
+        j = list(result.angles_deg).index(a)
+        rec, bo = result.rec_objective[:, j], bo_rep_best(result, a)
+        i_rec = bootstrap_interval([R], lambda i: np.median(rec[i]), 5, f"recommendation at {a:g}°")
+        i_bo = bootstrap_interval([len(bo)], lambda i: np.median(bo[i]), 5, f"BO alone at {a:g}°")
+        text = (f"{a:g}°: cBO {1e3 * np.median(rec):.2f} [{1e3 * i_rec[0]:.2f}, {1e3 * i_rec[1]:.2f}], BO alone "
+                f"{1e3 * np.median(bo):.2f} [{1e3 * i_bo[0]:.2f}, {1e3 * i_bo[1]:.2f}] mm/s")
+        if i_bo[0] > 0:
+            ratio = bootstrap_interval([R, len(bo)], lambda i, k: np.median(rec[i]) / np.median(bo[k]), 5,
+                                       f"ratio at {a:g}°")
+            text += f" ({100 * np.median(rec) / np.median(bo):.0f}% [{100 * ratio[0]:.0f}%, {100 * ratio[1]:.0f}%])"
+        elif i_rec[1] <= 0 and i_bo[1] <= 0:
+            text += ": neither climbs"
+        parts.append(text)
+    return "; ".join(parts)
 
 
 def claims(result: InclineResult) -> list[Claim]:
     """Claim 5: interpolation, generalisation and transfer, each a test with a bootstrap interval.
 
-    Interpolation and generalisation: the worst ratio of the median recommendation (over the training
-    runs, resampled) to the best of BO alone at the angles between and outside the training inclines;
-    the best of BO alone is a fixed reference. Transfer, per new incline: BO's evaluations until its median
+    Interpolation and generalisation, in m/s: the worst angle's median recommendation (over the training runs)
+    minus 80% (between the training inclines) or 70% (outside) of BO alone's median best there (over its runs),
+    both resampled; each holds at ≥ 0. It asks what the paper's "high speed" asks of a ratio, without dividing
+    by a speed that may be zero where nothing climbs. Transfer, per new incline: BO's evaluations until its median
     best-so-far reaches 90% of the best found there minus cBO's ("never" counts as one more than the budget);
     it holds at ≥ 1 (cBO strictly faster). The transfer runs and BO's runs are resampled.
     """
-    ratios = _ratios(result)
+    inter, extra = compared_angles(result)
     lo, hi = min(TRAIN_ANGLES_DEG), max(TRAIN_ANGLES_DEG)
-    inter = sorted(a for a in ratios if lo <= a <= hi)
-    extra = sorted(a for a in ratios if not lo <= a <= hi)
     R = result.rec_objective.shape[0]
-    method = BOOTSTRAP_METHOD + "; the best of BO alone is a fixed reference"
+    method = BOOTSTRAP_METHOD + "; the training runs and each angle's BO runs resampled"
     tests = []
-    if inter:
-        tests.append(bootstrap_criterion(f"worst recommendation / best of BO alone between {lo:g}° and {hi:g}° "
-                                    f"({', '.join(f'{a:g}°' for a in inter)})", [R],
-                                    lambda i: min(_ratios(result, i)[a] for a in inter), (INTERPOLATION_RATIO, np.inf), 5,
-                                    unit="%", method=method))
-    if extra:
-        tests.append(bootstrap_criterion(f"worst recommendation / best of BO alone outside ({', '.join(f'{a:g}°' for a in extra)})",
-                                    [R], lambda i: min(_ratios(result, i)[a] for a in extra),
-                                    (GENERALISATION_RATIO, np.inf), 5, unit="%", method=method))
+    for angles, keep, where in ((inter, INTERPOLATION_RATIO, f"between {lo:g}° and {hi:g}°"),
+                                (extra, GENERALISATION_RATIO, "outside")):
+        if angles:
+            tests.append(bootstrap_criterion(
+                f"worst angle {where} ({', '.join(f'{a:g}°' for a in angles)}): median recommendation − "
+                f"{100 * keep:.0f}% of BO alone's median best", [R] + [len(result.bo[a]) for a in angles],
+                lambda i, *i_bo, angles=angles, keep=keep: _margin(result, angles, keep, i, i_bo), (0.0, np.inf), 5,
+                unit="m/s", method=method))
     transfer = []
     for a in TRANSFER_ANGLES_DEG:
         target, n = result.evaluations_to_reach(a)
@@ -243,18 +276,21 @@ def claims(result: InclineResult) -> list[Claim]:
             m = result.evaluations_to_reach(a, {"cBO (warm start)": i_c, "BO (scratch)": i_b})[1]
             return (m["BO (scratch)"] or never) - (m["cBO (warm start)"] or never)
 
-        tests.append(bootstrap_criterion(f"{a:g}°: BO's evaluations to 90% minus cBO's", [len(result.transfer[a]), len(result.bo[a])],
-                                    faster, (1.0, np.inf), 5, method=BOOTSTRAP_METHOD + "; the target is a fixed reference"))
+        tests.append(bootstrap_criterion(f"{a:g}°: BO's evaluations to 90% minus cBO's",
+                                         [len(result.transfer[a]), len(result.bo[a])], faster, (1.0, np.inf), 5,
+                                         method=BOOTSTRAP_METHOD + "; the target is a fixed reference"))
         c, s = n["cBO (warm start)"], n["BO (scratch)"]
         says = {k: f"{v} evaluation{'s' if v > 1 else ''}" if v else "never" for k, v in (("cBO", c), ("BO", s))}
         transfer.append(f"{a:g}° (target {1e3 * target:.2f} mm/s): cBO {says['cBO']}, BO {says['BO']}")
-    words = ", ".join(f"{a:g}°: {100 * r:.0f}%" for a, r in sorted(ratios.items()))
+    words = speeds_text(result, inter + extra)
     if not inter:  # no BO-alone run between the training inclines: interpolation is not measured
         words += f"{'; ' if words else ''}no comparison between {lo:g}° and {hi:g}°"
         tests.append(bootstrap_criterion("interpolation not measured", [1], lambda i: np.nan, (0.0, np.inf), 5))
-    return [Claim.of(5, f"{count(R, 'training run')}, {result.provenance.trial_s:g} s trials: speed of recommend(angle), median over "
-                        f"training runs, relative to the best of BO alone: {words} [holds if ≥ {100 * INTERPOLATION_RATIO:.0f}% "
-                        f"between {lo:g}° and {hi:g}°, ≥ {100 * GENERALISATION_RATIO:.0f}% outside, and cBO reaches "
+    return [Claim.of(5, f"{count(R, 'training run')}, {result.provenance.trial_s:g} s trials: uphill speed of "
+                        f"recommend(angle), median over training runs, beside the median of BO alone's best "
+                        f"({100 * LEVEL:.0f}% intervals): {words} [holds if the recommendation keeps "
+                        f"{100 * INTERPOLATION_RATIO:.0f}% of BO alone's speed between {lo:g}° and {hi:g}° and "
+                        f"{100 * GENERALISATION_RATIO:.0f}% outside, as margins in mm/s, and cBO reaches "
                         f"{100 * TRANSFER_TARGET:.0f}% of the best speed found sooner than BO on each new incline]. "
                         f"Evaluations until the median best-so-far reaches {100 * TRANSFER_TARGET:.0f}% of the best speed "
                         f"found: " + "; ".join(transfer), tests)]
@@ -267,6 +303,7 @@ def summary(result: InclineResult) -> dict:
             "objective": f"uphill speed_m_s - 0.1 * |dy_m| / {result.provenance.trial_s:g} s",
             "recommendation_speed_m_s": {f"{a:g}": result.rec_median(a) for a in result.angles_deg},
             "bo_alone_best_speed_m_s": {f"{a:g}": result.bo_best(a) for a in result.bo},
+            "bo_alone_median_best_speed_m_s": {f"{a:g}": float(np.median(bo_rep_best(result, a))) for a in result.bo},
             "transfer": {f"{a:g}": dict(zip(("target_speed_m_s", "evaluations"), result.evaluations_to_reach(a)))
                          for a in TRANSFER_ANGLES_DEG},
             "steepest_climbed_deg": steepest, "steepest_params": dict(zip(PARAM_NAMES, theta.tolist())),

@@ -10,6 +10,7 @@ least energy *dominates* at v. The paper: tripod below about 0.6 cm/s, ripple ab
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -145,6 +146,12 @@ class Crossover:
         return self.speed_m_s / self.top_m_s
 
     @property
+    def exists(self) -> bool:
+        """Whether the least-energy gait changes at all: the low gait wins some level below the split and the high
+        gait some level from it on (else the best split is only where the levels run out)."""
+        return bool(self.low_share > 0 and self.high_share > 0)
+
+    @property
     def holds(self) -> bool:
         """Claim 3's reading: both gaits dominate their side and the crossover sits where the paper's does."""
         lo, hi = CROSSOVER_RANGE
@@ -193,8 +200,11 @@ def claims(result: FrontsResult) -> list[Claim]:
     sizes = [R] * len(result.gaits)
     above = np.nextafter(MAJORITY, 1.0)
     method = BOOTSTRAP_METHOD + "; each gait's repetitions resampled and pooled"
-    tests = [bootstrap_criterion("crossover / top speed", sizes, part(lambda x: x.ratio), (lo, hi), 3, unit="%", method=method,
-                            stream="crossover"),
+    cross = bootstrap_criterion("crossover / top speed", sizes, part(lambda x: x.ratio), (lo, hi), 3, unit="%",
+                                method=method, stream="crossover", denominator=part(lambda x: x.top_m_s))
+    if c is not None and not c.exists:  # no crossover in these data: the split's place is no statistic of one
+        cross = dataclasses.replace(cross, statistic=np.nan)
+    tests = [cross,
              bootstrap_criterion(f"share of the levels below it where {LOW_GAIT} needs the least energy", sizes,
                             part(lambda x: x.low_share), (above, np.inf), 3, unit="%", method=method, stream="crossover"),
              bootstrap_criterion(f"share from it on where {HIGH_GAIT} does", sizes, part(lambda x: x.high_share),
@@ -202,12 +212,18 @@ def claims(result: FrontsResult) -> list[Claim]:
     if c is None:
         return [Claim.of(3, f"fewer than two speed levels between {1e3 * SPEED_FLOOR_M_S:.0f} mm/s and the top speed: "
                             f"no crossover {rule}", tests)]
-    return [Claim.of(3, f"{count(R, 'repetition')} per gait pooled, {result.provenance.trial_s:g} s trials: crossover at "
-                        f"{1e3 * c.speed_m_s:.2f} mm/s = {100 * c.ratio:.0f}% of the top speed "
-                        f"{1e3 * c.top_m_s:.2f} mm/s (paper: 0.6 of ~1 cm/s = {100 * PAPER_CROSSOVER_RATIO:.0f}%); "
-                        f"{LOW_GAIT} needs the least energy on {100 * c.low_share:.0f}% of the levels below it, "
-                        f"{HIGH_GAIT} on {100 * c.high_share:.0f}% from there on {rule}. Least-energy gait by speed "
-                        f"(mm/s): {words}.", tests)]
+    head = f"{count(R, 'repetition')} per gait pooled, {result.provenance.trial_s:g} s trials: "
+    if not c.exists:
+        shares = {g: sum(w == g for w in winners) / len(winners) for g in (LOW_GAIT, HIGH_GAIT)}
+        return [Claim.of(3, head + f"no crossover: up to the top speed {1e3 * c.top_m_s:.2f} mm/s {LOW_GAIT} needs the "
+                                   f"least energy on {100 * shares[LOW_GAIT]:.0f}% of the levels and {HIGH_GAIT} on "
+                                   f"{100 * shares[HIGH_GAIT]:.0f}% {rule}. Least-energy gait by speed (mm/s): {words}.",
+                         tests)]
+    return [Claim.of(3, head + f"crossover at {1e3 * c.speed_m_s:.2f} mm/s = {100 * c.ratio:.0f}% of the top speed "
+                               f"{1e3 * c.top_m_s:.2f} mm/s (paper: 0.6 of ~1 cm/s = {100 * PAPER_CROSSOVER_RATIO:.0f}%); "
+                               f"{LOW_GAIT} needs the least energy on {100 * c.low_share:.0f}% of the levels below it, "
+                               f"{HIGH_GAIT} on {100 * c.high_share:.0f}% from there on {rule}. Least-energy gait by speed "
+                               f"(mm/s): {words}.", tests)]
 
 
 def summary(result: FrontsResult) -> dict:

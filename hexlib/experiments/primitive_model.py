@@ -22,7 +22,7 @@ import numpy as np
 
 from hexlib.bo import ContextualBO
 from hexlib.experiments import curving_cbo
-from hexlib.experiments.claims import Claim, bootstrap_criterion, count
+from hexlib.experiments.claims import LEVEL, Claim, bootstrap_criterion, bootstrap_interval, count
 from hexlib.experiments.common import CBO_KERNEL
 from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.registry import REGISTRY
@@ -187,17 +187,24 @@ def claims(result: PrimitivesResult) -> list[Claim]:
     n_trained, n_new = int(result.trained.sum()), int((~result.trained).sum())
     prim, cbo = result.errors("prim"), result.errors("cbo")
     R = prim.shape[0]
+    method = "percentile bootstrap over repetitions (paired: both methods use one repetition's data), B = 2000, 90%"
     test = bootstrap_criterion("median error over all grid targets, primitives / cBO", [R],
-                          lambda i: np.median(prim[i]) / np.median(cbo[i]), (-np.inf, np.nextafter(1.0, 0.0)), 7,
-                          method="percentile bootstrap over repetitions (paired: both methods use one repetition's "
-                                 "data), B = 2000, 90%")
+                               lambda i: np.median(prim[i]) / np.median(cbo[i]), (-np.inf, np.nextafter(1.0, 0.0)), 7,
+                               method=method, denominator=lambda i: np.median(cbo[i]))
+    subsets = {"trained": result.trained, "new": ~result.trained}
+    intervals = {k: bootstrap_interval([R], lambda i, sel=sel: np.median(prim[i][:, sel]) / np.median(cbo[i][:, sel]), 7,
+                                       f"primitives / cBO on the {k} targets")
+                 for k, sel in subsets.items() if sel.any()}
 
     def part(k, where):
         better = "the primitives are" if ratio[k] < 1 else "cBO is"
+        low, high = intervals.get(k, (np.nan, np.nan))
+        between = f" [{low:.2f}, {high:.2f}]" if np.isfinite(low) and np.isfinite(high) else ""
         return (f"{where} {better} more accurate (primitives {1e3 * e[k]['prim']:.2f} mm vs cBO {1e3 * e[k]['cbo']:.2f} mm, "
-                f"ratio {ratio[k]:.2f})")
+                f"ratio {ratio[k]:.2f}{between})")
 
-    return [Claim.of(7, f"median final error with the same data, {count(R, 'repetition')}, {result.provenance.trial_s:g} s trials: "
+    return [Claim.of(7, f"median final error with the same data, {count(R, 'repetition')}, {result.provenance.trial_s:g} s "
+                        f"trials (ratios with their {100 * LEVEL:.0f}% {method.split(',')[0]} intervals): "
                         f"{part('all', f'over all {len(result.targets)} grid targets')}; "
                         f"{part('trained', f'on the {n_trained} targets cBO was trained on')}; "
                         f"{part('new', f'on the {n_new} new targets')} [holds if the ratio over all targets is below 1]",

@@ -212,22 +212,26 @@ def _values(walk, fronts, free, incline) -> dict[int, str]:
     medians = np.median(walk.final_best(), axis=1)
     top = " > ".join(f"{g} {1e3 * medians[walk.gaits.index(g)]:.1f}" for g in walk.median_ranking()[:2])
     c = crossover(*fronts.dominance())
-    cross = "no crossover" if c is None else (f"crossover at {100 * c.ratio:.0f}% of {1e3 * c.top_m_s:.1f} mm/s; "
-                                              f"tripod {100 * c.low_share:.0f}% below, ripple {100 * c.high_share:.0f}% above")
+    cross = "no crossover" if c is None or not c.exists else (
+        f"crossover at {100 * c.ratio:.0f}% of {1e3 * c.top_m_s:.1f} mm/s; tripod {100 * c.low_share:.0f}% below, ripple "
+        f"{100 * c.high_share:.0f}% above")
     free_med = float(np.median(free.rep_fastest()))
     g = max(free.named_reps, key=lambda k: np.median(free.named_reps[k]))
     named_med = float(np.median(free.named_reps[g]))
     gain = free_med / named_med - 1 if named_med > 0 else np.inf
-    ratios = incline_cbo._ratios(incline)
-    lo, hi = min(incline_cbo.TRAIN_ANGLES_DEG), max(incline_cbo.TRAIN_ANGLES_DEG)
-    inside = ", ".join(f"{a:g}° {100 * r:.0f}%" for a, r in sorted(ratios.items()) if lo <= a <= hi) or "not measured"
-    outside = ", ".join(f"{a:g}° {100 * r:.0f}%" for a, r in sorted(ratios.items()) if not lo <= a <= hi) or "not measured"
+    inter, extra = incline_cbo.compared_angles(incline)
+
+    def speeds(angles):  # the median recommendation against BO alone's median best (mm/s)
+        k = {a: list(incline.angles_deg).index(a) for a in angles}
+        return ", ".join(f"{a:g}° {1e3 * np.median(incline.rec_objective[:, k[a]]):.1f} vs "
+                         f"{1e3 * np.median(incline_cbo.bo_rep_best(incline, a)):.1f}" for a in angles) or "not measured"
+    inside, outside = speeds(inter), speeds(extra)
     reach = {a: incline.evaluations_to_reach(a)[1] for a in incline_cbo.TRANSFER_ANGLES_DEG}
     transfer = "; ".join(f"{a:g}°: cBO {n['cBO (warm start)'] or 'never'} vs BO {n['BO (scratch)'] or 'never'}"
                          for a, n in reach.items())
     return {1: f"{len(learned)}/{len(walk.gaits)} gaits learned", 2: f"median best {top} mm/s", 3: cross,
             4: f"free {1e3 * free_med:.1f} vs {g} {1e3 * named_med:.1f} mm/s ({100 * gain:+.0f}%)",
-            5: f"recommendation vs BO alone: between the training inclines {inside}; outside {outside}; "
+            5: f"recommendation vs BO alone (mm/s): between the training inclines {inside}; outside {outside}; "
                f"evaluations to 90%: {transfer}"}
 
 

@@ -75,3 +75,22 @@ def test_the_decisive_budget_reruns_only_the_notebooks_of_undecided_claims():
                       {"number": 8, "notebook": "07_maze", "profiles": {"authors": {"verdict": "fails"},
                                                                        "robot": {"verdict": "undecided"}}}]}
     assert undecided_notebooks(doc, "authors") == ["01_bo_walk"] and undecided_notebooks(doc, "robot") == ["07_maze"]
+
+
+def test_a_ratio_records_its_denominator_with_an_interval_from_the_same_resamples():
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(2.0, 0.1, 15), rng.normal(1.0, 0.1, 15)
+    t = bootstrap_criterion("median a / median b", [15, 15], lambda i, j: np.median(a[i]) / np.median(b[j]),
+                            (1.0, np.inf), 1, denominator=lambda i, j: np.median(b[j]))
+    value, (low, high) = t.denominator
+    assert value == np.median(b) and low < value < high and low > 0
+    assert t.as_dict()["denominator"] == {"value": value, "interval": [low, high]}
+    assert _ratio_test(a, b).denominator is None and _ratio_test(a, b).as_dict()["denominator"] is None
+
+
+def test_a_claim_is_decided_by_a_test_that_has_a_statistic_before_one_that_has_none():
+    """Claim 3 without a crossover in its data: the crossover's place is no number, the share of levels is."""
+    nowhere = Criterion("crossover / top speed", np.nan, (0.6, 1.0), (0.4, 0.8), 5, "m", "%")
+    share = Criterion("share from it on where ripple does", 0.0, (0.0, 1.0), (0.5, 1.0), 5, "m", "%")
+    claim = Claim.of(3, "no crossover", [nowhere, share])
+    assert claim.verdict == "undecided" and claim.deciding is share and claim.as_dict()["statistic"] == 0.0

@@ -1,4 +1,5 @@
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -52,13 +53,27 @@ def test_resume_gives_identical_results(run):
     assert np.array_equal(r.rec_objective, again.rec_objective)
 
 
-def test_claim_is_computed_from_the_data(run):
+def test_claim_is_computed_from_the_data_as_margins_in_mm_per_s(run):
     r, _ = run
     claim = ic.claims(r)[0]
-    assert f"{100 * r.rec_median(12.0) / r.bo_best(12.0):.0f}%" in claim.measured
+    bo = np.median(ic.bo_rep_best(r, 12.0))
+    assert f"12°: cBO {1e3 * r.rec_median(12.0):.2f} [" in claim.measured and f"BO alone {1e3 * bo:.2f} [" in claim.measured
     inter = claim.criteria[0]
-    assert np.isclose(inter.statistic, r.rec_median(12.0) / r.bo_best(12.0)) and inter.region[0] == ic.INTERPOLATION_RATIO
+    assert inter.unit == "m/s" and inter.region == (0.0, np.inf) and inter.denominator is None  # no division
+    assert np.isclose(inter.statistic, r.rec_median(12.0) - ic.INTERPOLATION_RATIO * bo)
+    outside = claim.criteria[1]
+    assert np.isclose(outside.statistic, min(r.rec_median(a) - ic.GENERALISATION_RATIO * np.median(ic.bo_rep_best(r, a))
+                                             for a in (20.0,)))
     assert [t.name.split(":")[0] for t in claim.criteria[-2:]] == ["12°", "20°"]  # transfer, per new incline
+
+
+def test_where_neither_climbs_the_claim_says_so_instead_of_dividing_by_a_speed_near_zero(run):
+    r, _ = run
+    downhill = dataclasses.replace(r, rec_objective=-np.abs(r.rec_objective) - 1e-3,
+                                   bo={a: -np.abs(v) - 1e-3 for a, v in r.bo.items()})
+    claim = ic.claims(downhill)[0]
+    assert "20°: cBO" in claim.measured and "neither climbs" in claim.measured
+    assert not re.search(r"\(-?\d+% \[", claim.measured)  # no ratio to BO alone's speed where it does not climb
 
 
 def test_claim_5_cannot_hold_without_a_comparison_between_the_training_inclines(run):

@@ -37,7 +37,10 @@ def test_claim_3_is_computed_from_the_winners(result):
     claim = pf.claims(result)[0]
     assert claim.verdict == "undecided"  # one repetition per gait: no interval
     if c is not None:
-        assert [t.statistic for t in claim.criteria] == [c.ratio, c.low_share, c.high_share]
+        crossing = c.ratio if c.exists else np.nan  # no crossover in these data: no place to state
+        np.testing.assert_array_equal([t.statistic for t in claim.criteria], [crossing, c.low_share, c.high_share])
+        assert claim.criteria[0].denominator[0] == c.top_m_s  # the ratio divides by the top speed
+        assert ("no crossover" in claim.measured) == (not c.exists)
     assert all(v > 0 for v in result.hypervolumes().values())
 
 
@@ -47,8 +50,10 @@ def test_the_crossover_splits_tripod_below_from_ripple_above():
     c = pf.crossover(levels, winners)
     assert c.speed_m_s == 6.0 and c.ratio == 0.6 and c.low_share == 1.0 and c.high_share == 0.8 and c.holds
     late = pf.crossover(levels, ["tripod"] * 9 + ["ripple"])  # ripple wins only at the very top
-    assert late.ratio == 1.0 and not late.holds
+    assert late.ratio == 1.0 and not late.holds and late.exists
     assert not pf.crossover(levels, ["ripple"] * 10).holds  # tripod never wins
+    never = pf.crossover(levels, ["tripod"] * 10)  # ripple never wins: the best split is no crossover
+    assert never.high_share == 0.0 and not never.exists and pf.crossover(levels, ["ripple"] * 10).exists is False
     assert pf.crossover(levels[:1], ["tripod"]) is None
 
 
