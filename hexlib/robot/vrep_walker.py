@@ -74,13 +74,14 @@ MOTOR_MAX_FORCE = 100.0    # N
 STROKE_M = 0.04
 
 # ---- numerical settings (not the scene's; each measured)
-#: The scene's Bullet substep. Halving it changes each named gait's 20 s distance by <= 2.2% (see the report).
+#: The scene's Bullet substep. Halving it (the law still every 5 ms) changes each named gait's default-θ 20 s
+#: distance by 1.2–2.2% and its heading by 0.3–2.9° (wave: 6.8°, within its start-to-start spread, sd 6–8°).
 TIMESTEP = 0.005
-#: Each drive slider's mass: 12 g in all beside the robot's 10.2 kg; its value does not move a walk beyond the
-#: run-to-run sensitivity (1e-3 vs 1e-5 kg: tripod identical, others within their noise).
+#: Each drive slider's mass: 12 g in all beside the robot's 10.2 kg (1e-3 vs 1e-5 kg: tripod and four-two
+#: within 1.6% and 1.2°; ripple and wave move within their start-to-start spread).
 DRIVE_MASS = 1e-3
 #: Holds a drive at its commanded velocity: 1e6 N s/m x 5 ms is an effective 5 t in the drive's direction, so the
-#: clutch's 100 N moves it by 1e-4 m/s (1e6 vs 1e7: tripod and four-two within 0.2% and 2 deg).
+#: clutch's 100 N moves it by 1e-4 m/s (1e6 vs 1e7: tripod, ripple and four-two within 0.8% and 1.9°).
 DRIVE_KV = 1e6
 #: The clutch (the motor's velocity constraint), the loop closures and the stops: MuJoCo's default softness. Harder
 #: rows (impedance 0.99, time constant 10–20 ms, nearer Bullet's CFM 0) shrink the loop gaps (max 3.8 -> 0.5 mm)
@@ -99,7 +100,8 @@ CONTACT_SOLIMP = (0.99, 0.99, 0.001, 0.5, 2.0)
 #: are then consistent (under implicitfast the drive formulation diverged in 20 ms), and the loop gaps are 3–4 mm
 #: instead of 20–29 mm.
 INTEGRATOR = mujoco.mjtIntegrator.mjINT_DISCRETE
-#: Newton converges in 4 iterations per step (median; max 15 over a tripod walk): 100 is a cap never reached.
+#: Newton converges in 4 iterations per step (median; p99 12, max 15 over a tripod walk): 100 (Bullet's iteration
+#: count, though of another solver) is a cap never reached.
 SOLVER = mujoco.mjtSolver.mjSOL_NEWTON
 ITERATIONS = 100
 LS_ITERATIONS = 20
@@ -341,6 +343,16 @@ def close_loops(model: mujoco.MjModel, data: mujoco.MjData, iterations: int = 20
         mujoco.mj_kinematics(model, data)
         worst = max(worst, float(math.sqrt(sum(float(x) ** 2 for x in data.site_xpos[s2] - data.site_xpos[s1]))))
     return worst
+
+
+def initial_state(model: mujoco.MjModel, spec: int = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)) -> np.ndarray:
+    """The state at t = 0: the scene's pose (every slide at 0, the robot on the floor) with the loops closed."""
+    data = mujoco.MjData(model)
+    close_loops(model, data)
+    mujoco.mj_forward(model, data)
+    state = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state, spec)
+    return state
 
 
 def _set_options(spec: mujoco.MjSpec, t: dict) -> None:

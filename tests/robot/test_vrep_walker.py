@@ -157,3 +157,12 @@ def test_the_sensor_layout(model, data):
     np.testing.assert_allclose(data.sensordata[V.SENSOR_POSITION], 0.0)
     feet = data.sensordata[V.SENSOR_FEET].reshape(6, 3)
     assert np.all(feet[:3, 1] > 0) and np.all(feet[3:, 1] < 0)  # left legs first, then right (walker.py order)
+
+
+def test_the_initial_state_is_at_rest_with_closed_loops(model):
+    state = V.initial_state(model)
+    d = mujoco.MjData(model)
+    mujoco.mj_setState(model, d, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    mujoco.mj_kinematics(model, d)
+    assert np.all(d.qvel == 0) and np.all(d.qpos[[model.jnt_qposadr[model.joint(n).id] for n in V.MOTORS]] == 0)
+    assert max(np.linalg.norm(d.site(b).xpos - d.site(a).xpos) for a, b in V.LOOP_SITES) < 2e-4
