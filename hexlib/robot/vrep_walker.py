@@ -84,8 +84,10 @@ DRIVE_MASS = 1e-3
 #: clutch's 100 N moves it by 1e-4 m/s (1e6 vs 1e7: tripod, ripple and four-two within 0.8% and 1.9°).
 DRIVE_KV = 1e6
 #: The clutch (the motor's velocity constraint), the loop closures and the stops: MuJoCo's default softness. Harder
-#: rows (impedance 0.99, time constant 10–20 ms, nearer Bullet's CFM 0) shrink the loop gaps (max 3.8 -> 0.5 mm)
-#: but move the walk (distance -5%, heading +10–18 deg over 20 s) and converge worse in the step (4.6–6.3%).
+#: rows (impedance 0.99, nearer Bullet's CFM 0) close the loops tighter but converge worse in the step: the
+#: connects alone at 0.99 / 20 ms cut the loop gaps from 3.8 to 0.8 mm (max over the named walks) and raise the
+#: step-halving change of the distance to 3.4% (ripple); every row at 0.99 / 20 ms walks 8–10% less far and
+#: changes 4.7–4.9% with the step.
 CLUTCH_SOLREF = (0.02, 1.0)
 CLUTCH_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 CONNECT_SOLREF = (0.02, 1.0)
