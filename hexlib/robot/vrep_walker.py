@@ -86,7 +86,7 @@ DRIVE_KV = 1e6
 #: The clutch (the motor's velocity constraint), the loop closures and the stops: MuJoCo's default softness. Harder
 #: rows (impedance 0.99, nearer Bullet's CFM 0) close the loops tighter but converge worse in the step: the
 #: connects alone at 0.99 / 20 ms cut the loop gaps from 3.8 to 0.8 mm (max over the named walks) and raise the
-#: step-halving change of the distance to 3.4% (ripple); every row at 0.99 / 20 ms walks 8–10% less far and
+#: step-halving change of the distance to 3.4% (ripple); every row at 0.99 / 20 ms walks 4–13% less far and
 #: changes 4.7–4.9% with the step.
 CLUTCH_SOLREF = (0.02, 1.0)
 CLUTCH_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
