@@ -13,9 +13,9 @@ Structure (per leg i; V-REP names; left legs 1/2/3 = f/m/b at +y, right 6/7/8 at
     VertLeg_i ══ equality connect at HorizJoint_i (the scene's loop closure) ══ HorizLeg_i
 
 Poses are the scene's at t = 0 with every joint at 0: the robot's front (the f-legs) along +x, the 'Walker' shape
-frame 0.48 m above the floor, the feet on it (bottoms at -0.12 … +0.30 mm). MuJoCo body frames are the V-REP shape
+frame 0.48 m above the floor, the feet on it (disc bottoms at -0.12 … +0.32 mm). MuJoCo body frames are the V-REP shape
 frames. The left legs' loops start open by 3.1 mm (their dummies are offset, so Bullet's pivot on HorizLeg is off
-the joint); :func:`close_loops` closes them (the left feet move 8.4 mm forward), as Bullet does in its first steps.
+the joint); :func:`close_loops` closes them (the left feet move 8.4–8.6 mm forward), as Bullet does in its first steps.
 
 Motors (``motor="law"``, the scene's). V-REP's position loop, every 5 ms Bullet substep: v_cmd = clamp(P (q* - q)
 / dt, ±1 m/s) = clamp(20 s⁻¹ (q* - q), ±1 m/s) from the *actual* joint position; Bullet's slider motor then drives
