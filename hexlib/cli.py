@@ -51,8 +51,10 @@ def _parser() -> argparse.ArgumentParser:
     _trial_args(ev)
     ev.add_argument("--json", action="store_true", help="print the metrics as JSON")
 
-    info = sub.add_parser("model-info", help="print the model's facts")
+    info = sub.add_parser("model-info", help="print the facts of a profile's robot model")
     info.add_argument("--json", action="store_true", help="print as JSON")
+    info.add_argument("--profile", default=DEFAULT_PROFILE, choices=tuple(PROFILES),
+                      help=f"whose robot: the authors' scene robot or the physical micro robot (default {DEFAULT_PROFILE})")
 
     vid = sub.add_parser("video", help="render a trial to an mp4", **_defaults_epilog())
     _trial_args(vid, duration=2.0)
@@ -116,7 +118,8 @@ def _evaluate(args) -> int:
     if args.json:
         print(json.dumps({"gait": args.gait, "params": params_dict(args.gait, args.params),
                           "duration_s": args.duration, "incline_deg": args.incline, **trial.metrics(),
-                          "divergence": trial.divergence, "profile": trial.profile}))
+                          "authors_energy_j": trial.authors_energy_j, "divergence": trial.divergence,
+                          "profile": trial.profile, "scale": trial.scale}))
         return 0
     ground = "flat ground" if args.incline is None else f"a {args.incline:g}° incline"
     print(f"{args.gait}, {trial.profile} profile, {args.duration:g} s on {ground}")
@@ -127,10 +130,12 @@ def _evaluate(args) -> int:
 
 
 def _model_info(args) -> int:
+    from hexlib.profiles import resolve_profile
     from hexlib.robot import model_info
 
-    info = model_info()
-    print(json.dumps(info) if args.json else "\n".join(f"{k:>14s}  {v:.6g}" for k, v in info.items()))
+    info = model_info(body=resolve_profile(args.profile).body)
+    print(json.dumps(info) if args.json else "\n".join(f"{k:>14s}  {v:.6g}" if not isinstance(v, str) else f"{k:>14s}  {v}"
+                                                        for k, v in info.items()))
     return 0
 
 

@@ -45,9 +45,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from hexlib import libm
+from hexlib.robot import constants as C
 
 MAPPINGS = ("saturated", "encode")
 AMPLITUDE_MODES = ("cpg", "multiplier")
+BODIES = ("micro", "scene")
+#: What the experiments score (:mod:`hexlib.experiments.objectives`): hexlib's objectives, or the authors' as their
+#: code computes them.
+OBJECTIVES = ("hexlib", "authors")
 
 
 @dataclass(frozen=True)
@@ -57,16 +62,18 @@ class JointLaw:
     In the authors' scenes every motor is a prismatic joint in force mode with V-REP's position
     loop, P = 0.1, I = D = 0, max velocity 1 m/s, max force 100 N (decoded from ``scenes/*.ttt``),
     under Bullet's 5 ms internal step: v = P·e/dt = 20 s⁻¹·e, a first-order lag of τ = 50 ms. A
-    command spans 0–0.08 (``cpg_gaits.py``: x = r = 0.04), so 1 m/s is 12.5 command ranges per second.
-    hexlib applies the law at the real robot's scale: one command range is a motor's full stroke.
+    command spans 0–0.08 (``cpg_gaits.py``: x = r = 0.04), so 1 m/s is 12.5 command ranges per second
+    (both from :mod:`hexlib.robot.constants`). The scene robot's motors apply the law to their actual
+    positions (:func:`hexlib.sim.control`); on the micro body hexlib applies it at the real robot's scale,
+    one command range a motor's full stroke, as the path its servos track (:meth:`follow`).
 
     Attributes:
         tau_s: time constant τ of the lag (s).
         v_max_strokes_s: velocity cap (full strokes per second).
     """
 
-    tau_s: float = 0.05
-    v_max_strokes_s: float = 12.5
+    tau_s: float = 1.0 / C.LAW_GAIN_S
+    v_max_strokes_s: float = C.LAW_MAX_VELOCITY / (2 * C.STROKE_M)
 
     def __post_init__(self):
         for name in ("tau_s", "v_max_strokes_s"):
@@ -221,8 +228,12 @@ class Profile:
         amplitude: "multiplier" (R_l, R_r scale the legs' motor commands) or "cpg" (R_l, R_r are the
             oscillators' amplitude targets, and scale the coupling).
         joint_law: the motors' law (:class:`JointLaw`), or None for the MJCF's own servos.
-        contact: the foot–ground contact, or None for the MJCF's own (see :mod:`hexlib.robot`).
+        contact: the micro body's foot–ground contact, or None for the body's own (see :mod:`hexlib.robot`).
         trials: each experiment's trial length (:class:`TrialLengths`).
+        body: the robot it drives: "micro" (the real robot's model) or "scene" (the authors' V-REP scene
+            robot, :mod:`hexlib.robot.bodies`).
+        objectives: what the experiments score: "hexlib" or "authors" (their code's: no turn penalty in free
+            gait discovery, no drift penalty uphill, their motor energy; :mod:`hexlib.experiments.objectives`).
     """
 
     name: str
@@ -236,8 +247,18 @@ class Profile:
     joint_law: JointLaw | None
     contact: Contact | None = None
     trials: TrialLengths = PAPER_TRIALS
+    body: str = "micro"
+    objectives: str = "hexlib"
 
     def __post_init__(self):
+        if self.body not in BODIES:
+            raise ValueError(f"body must be one of {', '.join(BODIES)}; got {self.body!r}")
+        if self.objectives not in OBJECTIVES:
+            raise ValueError(f"objectives must be one of {', '.join(OBJECTIVES)}; got {self.objectives!r}")
+        if self.body == "scene" and (self.joint_law is None or self.contact is not None):
+            raise ValueError("the scene robot's motors follow V-REP's law (joint_law may not be None) on the scene's "
+                             f"own contact (contact must be None); got joint_law {self.joint_law!r}, "
+                             f"contact {self.contact!r}")
         if self.mapping not in MAPPINGS:
             raise ValueError(f"mapping must be one of {', '.join(MAPPINGS)}; got {self.mapping!r}")
         if self.amplitude not in AMPLITUDE_MODES:
@@ -283,15 +304,20 @@ def _change_label(field: str, value) -> str:
     return field.replace("_", "-")
 
 
-#: The authors' experiment (module docstring): 20 Hz hold, encode(), R as multipliers, V-REP's joint law, and
-#: the trial lengths of their code (:data:`AUTHORS_TRIALS`: 20 s for 01–03, 5 s for 04–07).
+#: The authors' experiment whole (module docstring): their V-REP scene's robot (:data:`hexlib.robot.bodies.SCENE`)
+#: with its motors' law, the 20 Hz hold, encode(), R as multipliers, their objectives, and the trial lengths of
+#: their code (:data:`AUTHORS_TRIALS`: 20 s for 01–03, 5 s for 04–07).
 AUTHORS = Profile(name="authors", cpg_dt_s=0.05, hold=True, coupling=20.0 * 0.04, amplitude_from_rest=False,
                   transient_updates=1000, mapping="encode", amplitude="multiplier", joint_law=JointLaw(),
-                  trials=AUTHORS_TRIALS)
-#: The authors' control loop at the paper's stated 1 s trials (:data:`PAPER_TRIALS`), as the ``robot``
-#: profile walks: notebook 08 measures each part of the loop at 1 s, and the trial lengths as a part of
-#: their own (``authors-1s`` against ``authors``).
-AUTHORS_1S = AUTHORS.replace(name="authors-1s", trials=PAPER_TRIALS)
+                  trials=AUTHORS_TRIALS, body="scene", objectives="authors")
+#: The authors' control loop, objectives and trial lengths on the real micro robot's body (hexlib's ``authors``
+#: until the scene robot was modelled): notebook 08 measures what the body changes (``authors-micro`` against
+#: ``authors``).
+AUTHORS_MICRO = AUTHORS.replace(name="authors-micro", body="micro")
+#: The authors' loop on the micro body at the paper's stated 1 s trials (:data:`PAPER_TRIALS`), as the ``robot``
+#: profile walks: notebook 08 measures each part of the loop at 1 s, and the trial lengths as a part of their own
+#: (``authors-1s`` against ``authors-micro``).
+AUTHORS_1S = AUTHORS_MICRO.replace(name="authors-1s", trials=PAPER_TRIALS)
 #: The physical robot: 100 Hz CPG sampled at the physics rate, R as amplitudes, saturated mapping, ms servos,
 #: and the paper's 1 s trials (nothing about the physical robot asks for another length).
 ROBOT = Profile(name="robot", cpg_dt_s=0.01, hold=False, coupling=20.0, amplitude_from_rest=True,

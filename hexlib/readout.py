@@ -38,15 +38,21 @@ def theta_text(gait: str, params=None) -> str:
 
 def trial_lines(trial) -> list[tuple[str, str]]:
     """(label, value) pairs of a :class:`~hexlib.sim.Trial`: speed (mm/s), drift and displacement (mm,
-    1 µm resolution), heading change (°) and energy (µJ); signs as in :class:`~hexlib.sim.Trial`
+    1 µm resolution) at the real scale — and, for the scene robot built 100 times larger, in scene metres —,
+    heading change (°) and energy (µJ, or J of the scene); signs as in :class:`~hexlib.sim.Trial`
     (positive = to the left)."""
     diverged = f"yes ({trial.divergence})" if trial.diverged else "no"
-    return [("speed", f"{1e3 * trial.speed_m_s:.2f} mm/s"),
-            ("drift", f"{_mm(trial.drift_m)} mm (+ = left)"),
-            ("displacement", f"Δx {_mm(trial.dx_m)} mm, Δy {_mm(trial.dy_m)} mm"),
-            ("heading change", f"{_signed(math.degrees(trial.heading_change_rad), 1)}° (+ = left turn)"),
-            ("energy", f"{1e6 * trial.energy_j:.1f} µJ"),
-            ("diverged", diverged)]
+    scene = getattr(trial, "scale", 1.0) != 1  # built 100 times larger: its energy is the model's, in joules
+    lines = [("speed", f"{1e3 * trial.speed_m_s:.2f} mm/s"),
+             ("drift", f"{_mm(trial.drift_m)} mm (+ = left)"),
+             ("displacement", f"Δx {_mm(trial.dx_m)} mm, Δy {_mm(trial.dy_m)} mm")]
+    if scene:
+        lines.append(("in the scene", f"{trial.scale * trial.speed_m_s:.3f} m/s, Δx {trial.scale * trial.dx_m:.3f} m, "
+                                      f"Δy {trial.scale * trial.dy_m:.3f} m (the model is {trial.scale:g} times the "
+                                      "real size; above, the real scale)"))
+    energy = f"{trial.energy_j:.3f} J (of the scene)" if scene else f"{1e6 * trial.energy_j:.1f} µJ"
+    return lines + [("heading change", f"{_signed(math.degrees(trial.heading_change_rad), 1)}° (+ = left turn)"),
+                    ("energy", energy), ("diverged", diverged)]
 
 
 def defaults_table() -> str:

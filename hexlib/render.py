@@ -15,9 +15,9 @@ import numpy as np
 from hexlib import progress, timing
 from hexlib.gaits import check_gait, check_params, default_params
 from hexlib.profiles import AUTHORS, Profile
-from hexlib.robot import constants as C
+from hexlib.robot.bodies import body, motor_qpos
 from hexlib.robot.scene import Scene, as_scene, build_model
-from hexlib.sim import _check_duration, initial_state, trial_controls
+from hexlib.sim import _check_duration, control, initial_state, law_every, trial_controls
 
 DEFAULT_SIZE = (480, 640)  # (height, width) in pixels
 #: Frame rates a video may have (frames/s); frames are taken from a 1 kHz simulation.
@@ -42,32 +42,36 @@ def _use_bundled_ffmpeg() -> None:
     mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
 
 
-def _camera(model: mujoco.MjModel, view: str, distance: float | None = None) -> mujoco.MjvCamera:
+def _camera(model: mujoco.MjModel, view: str, distance: float | None = None, name: str = "micro") -> mujoco.MjvCamera:
+    """A view of the body ``name``: distances in units of its length (the micro robot's 13 mm: 45, 30 mm)."""
     cam = mujoco.MjvCamera()
+    root = 1  # the robot's root body: the first after the world
+    scale = body(name).length_m * body(name).scale / 0.013
     if view == "track":
         cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        cam.trackbodyid = model.body(C.ROOT_BODY).id
-        cam.distance, cam.azimuth, cam.elevation = distance or 0.045, 135.0, -28.0
+        cam.trackbodyid = root
+        cam.distance, cam.azimuth, cam.elevation = distance or 0.045 * scale, 135.0, -28.0
     elif view == "top":
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-        cam.lookat[:], cam.distance, cam.azimuth, cam.elevation = (0, 0, 0), distance or 0.03, 90.0, -90.0
+        cam.lookat[:], cam.distance, cam.azimuth, cam.elevation = (0, 0, 0), distance or 0.03 * scale, 90.0, -90.0
     elif view == "side":
         cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        cam.trackbodyid = model.body(C.ROOT_BODY).id
-        cam.distance, cam.azimuth, cam.elevation = distance or 0.03, 90.0, -2.0
+        cam.trackbodyid = root
+        cam.distance, cam.azimuth, cam.elevation = distance or 0.03 * scale, 90.0, -2.0
     else:
         raise ValueError(f"view must be one of track, top, side; got {view!r}")
     return cam
 
 
 def still(scene: "Scene | str" = "flat", view: str = "track", size=DEFAULT_SIZE,
-          distance: float | None = None) -> np.ndarray:
-    """(H, W, 3) uint8 image of the robot at rest in ``scene``."""
-    model = build_model(as_scene(scene))
+          distance: float | None = None, profile: Profile = AUTHORS) -> np.ndarray:
+    """(H, W, 3) uint8 image of the profile's robot at rest in ``scene``."""
+    model = build_model(as_scene(scene), profile.contact, profile.body)
     data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, initial_state(model, profile), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     mujoco.mj_forward(model, data)
     with renderer(model, size) as r:
-        r.update_scene(data, camera=_camera(model, view, distance))
+        r.update_scene(data, camera=_camera(model, view, distance, profile.body))
         return r.render()
 
 
@@ -91,7 +95,8 @@ def _trial_frames(gait, params, scene, duration, fps, size, view, distance, incl
     fps = check_fps(fps)
     scene = as_scene(scene, incline_deg)
     prof = profile
-    model = build_model(scene, prof.contact)
+    model = build_model(scene, prof.contact, prof.body)
+    adr, law = motor_qpos(model, prof.body), law_every(model)
     controls, _ = trial_controls(gait, p, model, _check_duration(duration), prof)
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -99,14 +104,15 @@ def _trial_frames(gait, params, scene, duration, fps, size, view, distance, incl
     frames = []
     with renderer(model, size) as r, \
             progress.bar(total=-(-len(controls[0]) // every), desc=f"rendering {gait}", unit="frame", leave=False) as bar:
-        cam = _camera(model, view, distance)
+        cam = _camera(model, view, distance, prof.body)
         for k, u in enumerate(controls[0]):
             if k % every == 0:
                 mujoco.mj_forward(model, data)
                 r.update_scene(data, camera=cam)
                 frames.append(r.render())
                 bar.update()
-            data.ctrl[:] = u
+            if k % law == 0:
+                data.ctrl[:] = control(prof, u, data.qpos[adr])
             mujoco.mj_step(model, data)
     return np.stack(frames)
 

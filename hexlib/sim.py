@@ -3,14 +3,21 @@
 A trial runs in three stages, all in one ``mujoco.rollout`` call per batch:
 
 1. the CPG runs its start-up transient (no physics; see :mod:`hexlib.cpg`);
-2. *settle*: the robot stands at rest at the origin while its motor targets ramp smoothly from the
-   neutral pose to the CPG's first command (``SETTLE_S``), so the walk starts without a jolt;
+2. *settle*: the robot stands at rest at the origin (its body's ``settle_s``): on the micro body its motor
+   targets ramp smoothly from the neutral pose to the CPG's first command, so the walk starts without a jolt;
+   the scene robot stands at rest, as the authors' saved scene did, and its motors' law starts the walk;
 3. *walk*: ``duration`` seconds of CPG commands; this is what the metrics measure.
 
-The *profile* (:mod:`hexlib.profiles`; default ``authors``) decides how the CPG becomes motor
-targets: its update rate and hold, the leg mapping, what R_l and R_r scale, and whether the targets
-pass through the authors' joint law before the MJCF's servos track them. All of it is computed in
-numpy before the rollout (the CPG has no sensory input), so a batch is still one rollout.
+The *profile* (:mod:`hexlib.profiles`; default ``authors``) decides the body and how the CPG becomes
+motor targets: its update rate and hold, the leg mapping, what R_l and R_r scale, and the motors' law.
+On the micro body (:data:`hexlib.robot.bodies.MICRO`) all of it is computed in numpy before the rollout
+(the CPG has no sensory input): the targets pass through the authors' joint law, if the profile has one,
+and the MJCF's servos track them, so a batch is one ``mujoco.rollout``. The authors' scene robot
+(:data:`hexlib.robot.bodies.SCENE`) has V-REP's motors, whose law acts on the *actual* joint positions:
+its trials are stepped together in a ``mujoco.batch.Batch``, the law evaluated from the state every 5 ms.
+
+Lengths and speeds are at the robot's real scale: the scene robot is built at 100 times the size, so its
+scene metres are reported as real centimetres (:attr:`Trial.scale` says by how much a trial was divided).
 
 Metrics are in the *start frame*: the robot's pose at the start of the walk, in the ground plane
 (on an incline x runs uphill along the slope). A trial that ends early — the robot falls (its chassis
@@ -31,17 +38,15 @@ from mujoco import rollout
 from hexlib import cpg, libm, timing
 from hexlib.gaits import as_float_array, check_gait, check_params, default_params, leg_phases_and_amps
 from hexlib.profiles import DEFAULT_PROFILE, Profile, resolve_profile
-from hexlib.robot import constants as C
+from hexlib.robot import vrep_walker
+from hexlib.robot.bodies import LAW_DT_S, Body, body, motor_qpos
 from hexlib.robot.scene import Scene, as_scene, build_model
 
-SETTLE_S = 0.1
 DURATION_RANGE_S = (0.05, 30.0)
 TRAJECTORY_HZ = 100.0
-#: Motor strokes (m) that a command of ±1 reaches: the joints' ranges in the MJCF.
+#: Motor strokes (m) that a command of ±1 reaches on the micro body: the joints' ranges in the MJCF.
 VERTICAL_STROKE_M = 0.0004
 HORIZONTAL_STROKE_M = 0.0005
-#: Beyond this chassis height (m) above the ground the robot has been thrown off.
-FLY_HEIGHT_M = 3 * C.STANDING_HEIGHT_M
 _STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
@@ -62,6 +67,10 @@ class Trial:
         max_penetration_m: deepest foot penetration into the ground during the walk (m).
         profile: name of the simulator profile that ran it (:mod:`hexlib.profiles`).
         duration_s: the measured walking time (s): what the per-second metrics divide by.
+        authors_energy_j: the motors' "energy" as the authors' code computes it (``walker.py``:
+            ``Motor.update_force`` / ``calculate_energy`` and ``objective_functions.py``'s ``/ 5``), from the
+            joint positions and forces sampled at every CPG update (model units: J of the scene for its robot).
+        scale: the model's metres per reported metre (1; 100 for the scene robot, see the module docstring).
         t_s: (T,) trajectory sample times since the start of the walk (s), at ``TRAJECTORY_HZ``.
         x_m, y_m: (T,) chassis position in the start frame (m).
         yaw_rad: (T,) chassis yaw in the start frame (rad, unwrapped).
@@ -78,6 +87,8 @@ class Trial:
     max_penetration_m: float
     profile: str
     duration_s: float
+    authors_energy_j: float
+    scale: float
     t_s: np.ndarray = field(repr=False)
     x_m: np.ndarray = field(repr=False)
     y_m: np.ndarray = field(repr=False)
@@ -134,26 +145,39 @@ def evaluate_batch(gait: str, params, scene: "Scene | str" = "flat", duration: f
 
 
 #: A batch is simulated in chunks of at most this many physics steps over all its trials (each chunk one
-#: rollout): a rollout keeps every step's full state and sensors, 87 numbers (0.7 kB), so a chunk holds
-#: 0.7 GB at most (500 trials of 20 s would need 7 GB at once). Each trial is simulated alone, so chunking
-#: changes no result.
+#: rollout or batch): a chunk keeps every step's state and sensors (about 0.7 kB of the micro body's, 0.9 kB of the
+#: scene robot's), so it holds 0.9 GB at most (500 trials of 20 s would need 7 GB at once). Each trial is simulated
+#: alone, so chunking changes no result.
 MAX_STEPS_PER_ROLLOUT = 1_000_000
 
 
 def _run(gait: str, params: np.ndarray, scene: Scene, duration: float, profile: Profile,
          n_threads: int | None) -> list[Trial]:
-    """Trials of validated inputs: controls, rollouts in chunks, metrics."""
+    """Trials of validated inputs: controls, simulations in chunks, metrics."""
     with timing.timed("simulation"):
-        model = build_model(scene, profile.contact)
-        steps = int(round(SETTLE_S / model.opt.timestep)) + int(round(duration / model.opt.timestep))
-        chunk = max(1, MAX_STEPS_PER_ROLLOUT // steps)
-        trials = []
-        for k in range(0, len(params), chunk):
-            controls, n_settle = trial_controls(gait, params[k:k + chunk], model, duration, profile)
-            states, sensors = _rollout(model, controls, n_threads, profile)
-            trials += [_measure(scene, model, s, y, n_settle, profile.name) for s, y in zip(states, sensors)]
-            del states, sensors
-        return trials
+        model = build_model(scene, profile.contact, profile.body)
+        return trials_on(model, gait, params, scene, duration, profile, n_threads)
+
+
+def trials_on(model: mujoco.MjModel, gait: str, params: np.ndarray, scene: Scene, duration: float, profile: Profile,
+              n_threads: int | None = None, state0: np.ndarray | None = None) -> list[Trial]:
+    """Trials of validated inputs on a given compiled ``model`` of the profile's body in ``scene`` (for studies
+    of the physics, e.g. another timestep or start: :mod:`hexlib.bench.sim`); :func:`evaluate_batch` builds the
+    model and starts from :func:`initial_state`.
+
+    The motors' law runs every 5 ms and the CPG every ``profile.cpg_dt_s`` whatever the step. ``state0``: the
+    start (full physics state, default :func:`initial_state`)."""
+    robot = body(profile.body)
+    steps = int(round(robot.settle_s / model.opt.timestep)) + int(round(duration / model.opt.timestep))
+    chunk = max(1, MAX_STEPS_PER_ROLLOUT // steps)
+    update = max(1, int(round(profile.cpg_dt_s / model.opt.timestep)))
+    trials = []
+    for k in range(0, len(params), chunk):
+        controls, n_settle = trial_controls(gait, params[k:k + chunk], model, duration, profile)
+        simulate = _closed_loop if robot.closed_loop else _rollout
+        for rec in zip(*simulate(model, controls, n_threads, profile, state0)):
+            trials.append(_measure(robot, scene, model, *rec, n_settle, update, profile.name))
+    return trials
 
 
 def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: float, profile: Profile,
@@ -204,7 +228,10 @@ def joint_commands(gait: str, params: np.ndarray, n_samples: int, sample_dt_s: f
 
 def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duration: float,
                    profile: Profile) -> tuple[np.ndarray, int]:
-    """Motor targets of whole trials (settle + walk), as the rollout takes them.
+    """Motor targets of whole trials (settle + walk), as the simulation takes them.
+
+    On the micro body these are the servos' controls; on the scene robot, the joint targets q* its motors'
+    law drives to (:func:`control`): at rest while it settles, then the authors' ``-dist · bias``.
 
     Args:
         gait: a gait name.
@@ -214,13 +241,20 @@ def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duratio
         profile: the simulator profile.
 
     Returns:
-        controls (n, T, 12) in joint units (m), and the number of settle steps at their start.
+        targets (n, T, 12) in joint units (m), and the number of settle steps at their start.
     """
     prof = profile
     dt = model.opt.timestep
-    n_settle = int(round(SETTLE_S / dt))
+    n_settle = int(round(body(prof.body).settle_s / dt))
     n_walk = int(round(duration / dt))
     walk = joint_commands(gait, params, n_walk, dt, prof)
+    if prof.body == "scene":
+        # The authors start from the saved scene at rest (every joint at 0) and send setPos(-dist * bias) from
+        # their first CPG update: the robot stands at rest while it settles, then its motors' law takes the joints
+        # from there (control()).
+        target = np.zeros((params.shape[0], n_settle + n_walk, walk.shape[2]))
+        target[:, n_settle:] = vrep_walker.STROKE_M * (walk - 1.0)
+        return target, n_settle
     rest = rest_command(prof)
     target = np.empty((params.shape[0], n_settle + n_walk, len(_STROKES)))
     target[:, n_settle:] = walk
@@ -241,6 +275,20 @@ def trial_controls(gait: str, params: np.ndarray, model: mujoco.MjModel, duratio
         target[:, n_settle:] = law.follow(walk, dt, start=settled, hold_steps=hold)
     target *= _STROKES
     return target, n_settle
+
+
+def control(profile: Profile, target: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The controls of the motors for joint targets ``target`` (…, 12) with the joints at ``q`` (…, 12), in m.
+
+    On the micro body the controls are the targets (its servos track them). On the scene robot they are V-REP's
+    law, the profile's :class:`~hexlib.profiles.JointLaw` acting on the actual error (V-REP's position loop at
+    Bullet's 5 ms substep: v = clamp(P e / dt, ±v_max) = clamp(e / τ, ±1 m/s), SCENE.md §3), in m/s of the motors'
+    drives (:mod:`hexlib.robot.vrep_walker`). Elementwise, so a batch gives each trial its own.
+    """
+    if profile.body != "scene":
+        return target
+    law = profile.joint_law
+    return law.velocity((target - q) / vrep_walker.STROKE_M) * vrep_walker.STROKE_M
 
 
 def rest_command(profile: Profile) -> float:
@@ -267,17 +315,18 @@ def _check_duration(duration) -> float:
 def initial_state(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
     """(nstate,) the full physics state of the robot at rest on the ground in the profile's rest pose.
 
-    The joints sit at :func:`rest_command` (the authors' robot starts crouched, its feet at the top-front
-    end of their strokes; the physical robot in its neutral pose), and the chassis stands on its feet.
-    Cached per model and rest pose.
+    The micro body's joints sit at :func:`rest_command` (the authors' robot starts crouched, its feet at the
+    top-front end of their strokes; the physical robot in its neutral pose), and the chassis stands on its feet.
+    The scene robot is as its scene saved it: every joint at 0, the feet on the floor, its loops closed
+    (:func:`hexlib.robot.vrep_walker.initial_state`). Cached per model and rest pose.
     """
-    key = (id(model), rest_command(profile))
+    key = (id(model), profile.body, rest_command(profile))
     if key not in _INITIAL:
-        _INITIAL[key] = _initial_state(model, key[1])
+        _INITIAL[key] = vrep_walker.initial_state(model) if profile.body == "scene" else _initial_state(model, key[2])
     return _INITIAL[key]
 
 
-_INITIAL: dict[tuple[int, float], np.ndarray] = {}
+_INITIAL: dict[tuple[int, str, float], np.ndarray] = {}
 
 
 def _initial_state(model: mujoco.MjModel, rest: float) -> np.ndarray:
@@ -297,33 +346,88 @@ def _initial_state(model: mujoco.MjModel, rest: float) -> np.ndarray:
 _DATA: dict[tuple[int, int], list[mujoco.MjData]] = {}
 
 
-def _rollout(model, controls, n_threads, profile: Profile):
+def _rollout(model, controls, n_threads, profile: Profile, state0: np.ndarray | None = None):
+    """The micro body's trials in one ``mujoco.rollout`` (open-loop controls): per trial (time (T,), root position
+    (T, 3), motor joint positions (T, 12), sensors (T, nsensor))."""
     n = controls.shape[0]
     n_threads = max(1, min(n, n_threads or os.cpu_count() or 1))
     key = (id(model), n_threads)
     if key not in _DATA:
         _DATA[key] = [mujoco.MjData(model) for _ in range(n_threads)]
-    state0 = np.tile(initial_state(model, profile), (n, 1))
+    state0 = np.tile(initial_state(model, profile) if state0 is None else state0, (n, 1))
     datas = _DATA[key] if n_threads > 1 else _DATA[key][0]
-    return rollout.rollout(model, datas, state0, controls, chunk_size=1 if n_threads > 1 else None)
+    states, sensors = rollout.rollout(model, datas, state0, controls, chunk_size=1 if n_threads > 1 else None)
+    return states[:, :, 0], states[:, :, 1:4], states[:, :, 1 + motor_qpos(model, "micro")], sensors
 
 
+def _closed_loop(model, targets, n_threads, profile: Profile, state0: np.ndarray | None = None):
+    """The scene robot's trials in one ``mujoco.batch.Batch``, its motors' law evaluated from the state every
+    5 ms (:func:`control`): per trial, as :func:`_rollout`. Bit-identical at any thread count and for a trial
+    alone or in a batch (the batch's threads run across trials, each trial's arithmetic is its own)."""
+    import mujoco.batch
+
+    n, T, _ = targets.shape
+    n_threads = max(1, min(n, n_threads or os.cpu_count() or 1))
+    sims = mujoco.batch.Batch(model, n, n_threads)
+    sims.state[:] = _integration_state(model, profile, state0)
+    qpos, ctrl, now, sens = sims.bind("qpos"), sims.bind("ctrl"), sims.bind("time"), sims.bind("sensordata")
+    adr = motor_qpos(model, "scene")
+    every = law_every(model)
+    time_ = np.empty((n, T))
+    pos = np.empty((n, T, 3))
+    q = np.empty((n, T, len(adr)))
+    sensors = np.empty((n, T, model.nsensordata))
+    for k in range(T):
+        if k % every == 0:
+            ctrl[:] = control(profile, targets[:, k], qpos[:, adr])
+        sims.step()
+        time_[:, k], pos[:, k], q[:, k], sensors[:, k] = now, qpos[:, :3], qpos[:, adr], sens
+    return time_, pos, q, sensors
 
 
-def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle: int, profile: str) -> Trial:
+def law_every(model: mujoco.MjModel) -> int:
+    """Physics steps between two evaluations of the scene robot's motor law (:func:`control`): its 5 ms over the
+    step (1 at the scene's own 5 ms step)."""
+    return max(1, int(round(LAW_DT_S / model.opt.timestep)))
+
+
+def _integration_state(model: mujoco.MjModel, profile: Profile, state0: np.ndarray | None = None) -> np.ndarray:
+    """The start (full physics state, default the rest state :func:`initial_state`) as the batch's rows hold it
+    (mjSTATE_INTEGRATION)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, initial_state(model, profile) if state0 is None else state0, _STATE)
+    out = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(model, data, out, mujoco.mjtState.mjSTATE_INTEGRATION)
+    return out[None]
+
+
+def _measure(robot: Body, scene: Scene, model, time: np.ndarray, position: np.ndarray, q: np.ndarray,
+             sens: np.ndarray, n_settle: int, update: int, profile: str) -> Trial:
+    """One trial's metrics from its samples after every physics step.
+
+    Args:
+        robot: the body.
+        scene: the world (its ground frame).
+        model: the compiled model (its step).
+        time: (T,) simulation time; position: (T, 3) the root frame's origin (m); q: (T, 12) the motor joints'
+            positions (m); sens: (T, nsensor) the sensors.
+        n_settle: settle steps before the walk.
+        update: physics steps per CPG update (the authors' energy samples there).
+        profile: the profile's name.
+    """
     dt = model.opt.timestep
     rot_g = scene.ground_rotation
     normal = rot_g[:, 2]
-    time = state[:, 0]
-    height = libm.dot(state[:, 1:4], normal)
+    height = libm.dot(position, normal)
     # MuJoCo resets time when unstable; every product below is written out (no BLAS: see hexlib.libm).
     start = n_settle - 1  # the sample at the end of settling: the pose where the walk starts
     checks = (
-        ("nonfinite", np.isfinite(state[start:]).all(axis=1) & np.isfinite(sens[start:]).all(axis=1)),
+        ("nonfinite", np.isfinite(time[start:]) & np.isfinite(position[start:]).all(axis=1)
+         & np.isfinite(sens[start:]).all(axis=1)),
         ("reset", np.diff(time[start - 1:]) > 0),
-        ("fell", sens[start:, C.SENSOR_BELLY.start] == 0),
-        ("flipped", libm.dot(sens[start:, C.SENSOR_ZAXIS], normal) > 0.0),
-        ("thrown", height[start:] < FLY_HEIGHT_M),
+        ("fell", sens[start:, robot.sensor["belly"].start] == 0),
+        ("flipped", libm.dot(sens[start:, robot.sensor["zaxis"]], normal) > 0.0),
+        ("thrown", height[start:] < robot.thrown_height_m),
     )
     sound = np.logical_and.reduce([ok for _, ok in checks])
     bad = np.flatnonzero(~sound)
@@ -335,25 +439,47 @@ def _measure(scene: Scene, model, state: np.ndarray, sens: np.ndarray, n_settle:
     samples = np.arange(start, end + 1, stride)
     if samples[-1] != end:
         samples = np.append(samples, end)
-    pos = libm.rotate_rows(state[samples, 1:4], rot_g)  # world → ground frame (row vectors: p_g = R^T p)
-    heading = libm.rotate_rows(sens[samples, C.SENSOR_XAXIS], rot_g)[:, :2]
+    pos = libm.rotate_rows(position[samples], rot_g)  # world → ground frame (row vectors: p_g = R^T p)
+    heading = libm.rotate_rows(sens[samples, robot.sensor["xaxis"]], rot_g)[:, :2]
     yaw = np.unwrap(libm.atan2(heading[:, 1], heading[:, 0]))
     c, s = math.cos(yaw[0]), math.sin(yaw[0])
     rel = pos[:, :2] - pos[0, :2]
-    x, y = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]
+    x, y = (c * rel[:, 0] + s * rel[:, 1]) / robot.scale, (-s * rel[:, 0] + c * rel[:, 1]) / robot.scale
     yaw = yaw - yaw[0]
 
     walk = slice(n_settle, end + 1)
-    energy = np.abs(sens[walk, C.SENSOR_FORCE] * sens[walk, C.SENSOR_VELOCITY]).sum() * dt
-    feet = sens[walk, C.SENSOR_FEET]
-    depth = C.FOOT_RADIUS_M - libm.dot(feet.reshape(-1, 3), normal).min() if feet.size else 0.0
+    force = robot.motor_forces(sens[walk])
+    energy = np.abs(force * robot.motor_velocities(sens[walk])).sum() * dt
+    feet = sens[walk, robot.sensor["feet"]]
+    depth = robot.foot_depth_m - libm.dot(feet.reshape(-1, 3), normal).min() if feet.size else 0.0
     duration = (len(time) - n_settle) * dt
     return Trial(
         speed_m_s=_finite(x[-1] / duration), drift_m=_finite(y[-1]), dx_m=_finite(x[-1]), dy_m=_finite(y[-1]),
         heading_change_rad=_finite(yaw[-1]), energy_j=_finite(energy), diverged=diverged, divergence=divergence,
-        max_penetration_m=max(0.0, _finite(depth)), profile=profile, duration_s=duration,
+        max_penetration_m=max(0.0, _finite(depth / robot.scale)), profile=profile, duration_s=duration,
+        authors_energy_j=_finite(authors_energy(q[walk][::update], force[::update])), scale=robot.scale,
         t_s=(samples - start) * dt, x_m=x, y_m=y, yaw_rad=yaw,
     )
+
+
+def authors_energy(q: np.ndarray, force: np.ndarray) -> float:
+    """The motors' "energy" as the authors' code computes it, from samples at every CPG update.
+
+    ``walker.py``: at every update, each motor adds to its distance how far its position fell since the last
+    sample (``if self.prev_pos and curr_pos <= self.prev_pos``: a previous position of exactly 0 counts as none),
+    and sums the forces that are positive with their count; its energy is the distance times the mean positive
+    force; ``objective_functions.py`` divides the motors' sum by 5 (``calculate_energy() / 5``).
+
+    Args:
+        q: (S, 12) the motors' positions at the updates (m).
+        force: (S, 12) the motors' forces there (N), positive along the joint's axis.
+    """
+    prev, cur = q[:-1], q[1:]
+    distance = np.where((prev != 0.0) & (cur <= prev), prev - cur, 0.0).sum(axis=0)
+    positive = force > 0
+    count = positive.sum(axis=0)
+    mean = np.where(count > 0, np.where(positive, force, 0.0).sum(axis=0) / np.maximum(count, 1), 0.0)
+    return float((distance * mean).sum() / 5.0)
 
 
 def _finite(v) -> float:

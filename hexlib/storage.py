@@ -152,9 +152,11 @@ NOT_IN_FINGERPRINT = frozenset({"bench", "__main__.py", "cli.py", "readout.py", 
                                 "claims_file.py", "progress.py", "timing.py", "plots.py", "render.py", "explorer.py",
                                 "registry.py"})
 DATA_SUFFIXES = (".xml", ".json")
-#: Data files that are part of the code a module runs (the MJCF). Maze layouts are inputs: a maze task's
-#: configuration carries its layout's digest instead.
-MODEL_SUFFIXES = (".xml",)
+#: Data files that are part of the code a module runs: the micro robot's MJCF and the scene robot's table of
+#: constants (``robot/assets``). Maze layouts are inputs (:data:`INPUT_FOLDERS`): a maze task's configuration
+#: carries its layout's digest instead.
+MODEL_SUFFIXES = (".xml", ".json")
+INPUT_FOLDERS = frozenset({"mazes"})
 
 
 def code_fingerprint(package: "Path | str | None" = None) -> str:
@@ -207,7 +209,8 @@ def _module_fingerprint(module: str, package: Path, _key) -> str:
     modules = _closure(module, package)
     files = {f for m in modules for f in [_module_file(m, package)] if f is not None and _counts(package, f)}
     for folder in {f.parent for f in files}:  # model files in a package's data folders (robot/assets)
-        files |= {p for sub in folder.iterdir() if sub.is_dir() and not (sub / "__init__.py").exists()
+        files |= {p for sub in folder.iterdir()
+                  if sub.is_dir() and not (sub / "__init__.py").exists() and sub.name not in INPUT_FOLDERS
                   for p in sub.rglob("*") if p.suffix in MODEL_SUFFIXES and _counts(package, p)}
     return _digest(package, sorted(files))
 

@@ -7,7 +7,6 @@ robot touched a wall; :func:`replay_frames` renders a plan walked again.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import mujoco
@@ -15,8 +14,9 @@ import numpy as np
 
 from hexlib import progress, render, timing
 from hexlib.profiles import Profile
+from hexlib.robot.bodies import body, motor_qpos
 from hexlib.robot.scene import Scene, build_model, load_maze
-from hexlib.sim import initial_state, trial_controls
+from hexlib.sim import control, initial_state, law_every, trial_controls
 
 #: The gait every primitive walks (notebook 05's).
 GAIT = "tripod"
@@ -32,8 +32,9 @@ class Walk:
 
     Attributes:
         params: (L, 4) the θ walked, in order.
-        poses: (L + 1, 3) observed [x, y, ψ] at the start and after each primitive (world frame).
-        path: (T, 2) chassis positions every 10 ms.
+        poses: (L + 1, 3) observed [x, y, ψ] at the start and after each primitive (world frame, m at the
+            real scale and rad).
+        path: (T, 2) chassis positions every 10 ms (m, at the real scale).
         wall_contact: a robot geom touched a wall.
         frames: rendered frames, if asked for.
     """
@@ -59,18 +60,21 @@ def walk(scene: Scene, choose_next, profile: Profile, duration: float, max_primi
 
 def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None, size, prof: Profile,
           duration: float) -> Walk:
-    model = build_model(scene, prof.contact)
+    robot = body(prof.body)
+    model = build_model(scene, prof.contact, robot.name)
+    adr, law = motor_qpos(model, robot.name), law_every(model)
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     mujoco.mj_forward(model, data)
     is_wall = np.array([model.geom(g).name.startswith("wall") for g in range(model.ngeom)], dtype=bool)
     dt = model.opt.timestep
     n_blend = int(round(BLEND_S / dt))
-    pose = _pose(data)
+    pose = robot.pose(data.qpos)
     poses, params, path, frames, contact, prev = [pose], [], [], [], False, None
     renderer = render.renderer(model, size) if render_fps else None
-    cam = _top_camera(scene) if renderer else None
+    cam = _top_camera(scene, robot.scale) if renderer else None
     every = int(round(1.0 / (render_fps * dt))) if render_fps else 0
+    path_every = max(1, int(round(0.01 / dt)))  # every 10 ms
     step = 0
     for k in range(max_primitives):
         theta = choose_next(k, pose)
@@ -82,18 +86,19 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
             w = np.linspace(0.0, 1.0, n_blend, endpoint=False)[:, None]
             seq[:n_blend] = (1 - w) * prev + w * seq[:n_blend]
         for u in seq:
-            data.ctrl[:] = u
+            if step % law == 0:
+                data.ctrl[:] = control(prof, u, data.qpos[adr])
             mujoco.mj_step(model, data)
             # data.contact.geom: (ncon, 2) geom ids, -1 for a flex (none in this model, and none is a wall)
             contact = contact or bool(is_wall[data.contact.geom[data.contact.geom >= 0]].any())
-            if step % 10 == 0:
-                path.append(data.qpos[:2].copy())
+            if step % path_every == 0:
+                path.append(data.qpos[:2] / robot.scale)
             if renderer and step % every == 0:
                 renderer.update_scene(data, camera=cam)
                 frames.append(renderer.render())
             step += 1
         prev = seq[-1]
-        pose = _pose(data)
+        pose = robot.pose(data.qpos)
         poses.append(pose)
         params.append(np.asarray(theta, float))
     if renderer:
@@ -105,13 +110,8 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
                 np.stack(frames) if frames else None)
 
 
-def _pose(data) -> np.ndarray:
-    w, x, y, z = data.qpos[3:7]
-    return np.array([data.qpos[0], data.qpos[1], math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))])
-
-
-def _top_camera(scene: Scene) -> mujoco.MjvCamera:
-    walls = load_maze(scene.maze)["walls"]
+def _top_camera(scene: Scene, scale: float) -> mujoco.MjvCamera:
+    walls = scale * np.asarray(load_maze(scene.maze)["walls"], dtype=float)
     lo, hi = walls.reshape(-1, 2).min(0), walls.reshape(-1, 2).max(0)
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE

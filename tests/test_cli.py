@@ -11,7 +11,7 @@ import hexlib
 from hexlib.cli import main
 
 KEYS = {"gait", "params", "duration_s", "incline_deg", "speed_m_s", "drift_m", "dx_m", "dy_m", "heading_change_rad",
-        "energy_j", "diverged", "divergence", "profile"}
+        "energy_j", "diverged", "divergence", "profile", "authors_energy_j", "scale"}
 COMMANDS = ("evaluate", "model-info", "video", "reproduce")
 
 
@@ -32,7 +32,7 @@ def test_evaluate_prints_theta_and_the_trial_in_readable_units(capsys):
     assert lines[1] == "θ = [ω 30 rad/s, X 1.571 rad, R_l 1, R_r 1]"  # the gait's defaults, as --help states
     shown = dict(line.strip().split("  ", 1) for line in lines[2:])
     assert shown["speed"] == f"{1e3 * si['speed_m_s']:.2f} mm/s"
-    assert shown["energy"] == f"{1e6 * si['energy_j']:.1f} µJ" and shown["heading change"].endswith("° (+ = left turn)")
+    assert shown["energy"] == f"{si['energy_j']:.3f} J (of the scene)" and shown["heading change"].endswith("° (+ = left turn)")
     assert "e-0" not in "".join(lines)  # no raw SI exponents
 
 
@@ -62,11 +62,12 @@ def test_evaluate_on_an_incline(capsys):
     assert set(json.loads(capsys.readouterr().out)) == KEYS
 
 
-def test_model_info(capsys):
-    assert main(["model-info", "--json"]) == 0
+@pytest.mark.parametrize("profile, timestep_s, mass_kg", [("robot", 0.001, (1e-4, 1e-3)), ("authors", 0.005, (10, 10.5))])
+def test_model_info(capsys, profile, timestep_s, mass_kg):
+    assert main(["model-info", "--json", "--profile", profile]) == 0
     info = json.loads(capsys.readouterr().out)
-    assert info["n_actuators"] == 12 and info["timestep_s"] == 0.001
-    assert {"mass_kg", "length_m", "width_m"} <= set(info)
+    assert info["n_actuators"] == 12 and info["timestep_s"] == timestep_s
+    assert {"mass_kg", "length_m", "width_m"} <= set(info) and mass_kg[0] < info["mass_kg"] < mass_kg[1]
 
 
 @pytest.mark.parametrize("argv", [

@@ -19,7 +19,7 @@ def test_without_a_front_end_one_example_shows_its_theta_numbers_and_path(monkey
     text, image = shown
     assert text.data.splitlines()[:2] == ["ripple, authors profile, 0.3 s on flat ground",
                                          "θ = [ω 25 rad/s, X 1.571 rad, R_l 1, R_r 1]"]
-    assert " mm/s" in text.data and "heading change" in text.data and "µJ" in text.data
+    assert " mm/s" in text.data and "heading change" in text.data and "J (of the scene)" in text.data
     assert image.data[:8] == b"\x89PNG\r\n\x1a\n"
 
 

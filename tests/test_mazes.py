@@ -4,6 +4,7 @@ from hexlib import mazes
 from hexlib.experiments import maze
 from hexlib.experiments.paths import home
 from hexlib.planning import path_hits_walls
+from hexlib.profiles import PROFILES
 from hexlib.robot import Scene, build_model
 from hexlib.storage import save_json
 
@@ -14,7 +15,7 @@ def test_generated_mazes_are_seeded_corridors_the_start_and_goal_fit_in(tmp_path
     walls = np.array(a["walls"])
     start, goal = np.zeros(2), np.array(a["goal_xy_m"])
     for p in (start, goal):  # both lie at least the clearance away from every wall
-        assert not path_hits_walls(np.stack([p, p]), walls, maze.CLEARANCE_M)
+        assert not path_hits_walls(np.stack([p, p]), walls, max(maze.clearance(q) for q in PROFILES.values()))
     path = save_json(tmp_path / "m.json", a)
     m = build_model(Scene("maze", maze=str(path)))
     assert sum(m.geom(k).name.startswith("wall") for k in range(m.ngeom)) == len(walls)

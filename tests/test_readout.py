@@ -22,6 +22,12 @@ def test_a_trial_reads_in_mm_degrees_and_microjoules():
     assert dict(trial_lines(_trial(diverged=True, divergence="fell")))["diverged"] == "yes (fell)"
 
 
+def test_the_scene_robot_reads_at_the_real_scale_and_in_its_own_joules():
+    shown = dict(trial_lines(_trial(speed_m_s=0.0154, dx_m=0.077, dy_m=0.001, energy_j=73.5, scale=100.0)))
+    assert shown["speed"] == "15.40 mm/s" and shown["energy"] == "73.500 J (of the scene)"
+    assert shown["in the scene"].startswith("1.540 m/s, Δx 7.700 m, Δy 0.100 m")
+
+
 def test_what_rounds_to_zero_shows_no_minus_sign():
     shown = dict(trial_lines(_trial(drift_m=-2e-7, heading_change_rad=-1e-4)))
     assert shown["drift"].startswith("0.000 mm") and shown["heading change"].startswith("0.0°")

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from hexlib import render
-from hexlib.sim import SETTLE_S
+from hexlib.profiles import PROFILES
+from hexlib.robot.bodies import body
 
 
 def test_a_still_is_an_rgb_image_of_the_robot():
@@ -11,9 +12,11 @@ def test_a_still_is_an_rgb_image_of_the_robot():
     assert img.std() > 5  # not a blank frame
 
 
-def test_frames_cover_settle_and_walk():
-    frames = render.trial_frames("wave", duration=0.3, fps=20, size=(60, 80))
-    assert frames.shape == (int(round((SETTLE_S + 0.3) * 20)), 60, 80, 3)
+@pytest.mark.parametrize("profile", ["robot", "authors"])
+def test_frames_cover_settle_and_walk(profile):
+    prof = PROFILES[profile]
+    frames = render.trial_frames("wave", duration=0.3, fps=20, size=(60, 80), profile=prof)
+    assert frames.shape == (int(round((body(prof.body).settle_s + 0.3) * 20)), 60, 80, 3)
     assert np.abs(frames[-1].astype(int) - frames[0].astype(int)).mean() > 0.1  # the robot moved
 
 

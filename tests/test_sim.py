@@ -7,13 +7,11 @@ from scipy.stats import qmc
 import hexlib
 from hexlib import sim
 from hexlib.gaits import ALL_GAITS, GAITS, NAMED_GAITS, param_bounds
-from hexlib.profiles import AUTHORS, LEGACY_CONTACT, PROFILES
+from hexlib.profiles import LEGACY_CONTACT, PROFILES
 from hexlib.robot import Scene, build_model
 from hexlib.robot import constants as C
+from hexlib.robot.bodies import SCENE, body
 from hexlib.robot.scene import as_scene
-
-BODY_LENGTH_M = 13e-3
-
 
 def _sobol(gait, n, seed=0):
     b = param_bounds(gait)
@@ -28,16 +26,24 @@ def _same(a: sim.Trial, b: sim.Trial) -> bool:
 def test_the_tripod_walks_forward_at_its_defaults(profile, body_lengths_s):
     t = hexlib.evaluate("tripod", profile=profile)
     assert not t.diverged
-    assert t.speed_m_s >= body_lengths_s * BODY_LENGTH_M
+    assert t.speed_m_s >= body_lengths_s * body(PROFILES[profile].body).length_m
     assert abs(t.drift_m) < 0.05 * abs(t.dx_m)
     assert abs(t.heading_change_rad) < np.radians(3)
 
 
-def test_a_trial_reports_every_metric_in_si_units():
-    t = hexlib.evaluate("ripple", duration=0.5)
+#: What a motor's work in 0.5 s of ripple is on each body: micro-joules for the 200 mg robot; tens of joules for the
+#: 10 kg scene robot, whose energy stays at its own (model) scale, as the authors' code measured it.
+ENERGY_RANGE_J = {"robot": (0.0, 1e-3), "authors": (1.0, 1e3)}
+
+
+@pytest.mark.parametrize("profile", ["robot", "authors"])
+def test_a_trial_reports_every_metric_in_si_units(profile):
+    t = hexlib.evaluate("ripple", duration=0.5, profile=profile)
     assert t.speed_m_s == pytest.approx(t.dx_m / 0.5)
     assert t.drift_m == t.dy_m
-    assert 0 < t.energy_j < 1e-3  # micro-joules for a 200 mg robot
+    lo, hi = ENERGY_RANGE_J[profile]
+    assert lo < t.energy_j < hi and lo / 10 < t.authors_energy_j < hi
+    assert t.scale == (100.0 if profile == "authors" else 1.0)
     assert t.t_s[0] == 0 and t.t_s[-1] == pytest.approx(0.5)
     assert t.x_m.shape == t.y_m.shape == t.yaw_rad.shape == t.t_s.shape
     assert t.x_m[0] == t.y_m[0] == t.yaw_rad[0] == 0
@@ -51,10 +57,20 @@ def test_turning_one_side_down_turns_the_robot(profile):
     assert left_weak.heading_change_rad > 0.05 and right_weak.heading_change_rad < -0.05  # turns toward the weak side
 
 
-@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("profile", [p for p in PROFILES if PROFILES[p].body == "micro"])
 def test_x_sets_the_walking_direction(profile):
     back, forth = (hexlib.evaluate("tripod", [30, x, 1, 1], profile=profile).speed_m_s for x in (-np.pi / 2, np.pi / 2))
     assert back < 0 < forth
+
+
+def test_the_scene_robot_walks_front_first_at_every_phase_and_x_sets_its_speed():
+    # Measured (notebook 00): in 5 s its speed is ~7.7 (1 + sin X) mm/s, 15.4 mm/s at X = π/2 and ~0 at −π/2;
+    # the closed linkage pushes it front first whatever the phase, so X sets how fast, not which way.
+    xs = np.linspace(-np.pi, np.pi, 9)
+    speed = np.array([t.speed_m_s for t in hexlib.evaluate_batch("tripod", [[30, x, 1, 1] for x in xs], duration=5.0,
+                                                                     profile="authors")])
+    assert speed.min() > -1e-3 and abs(speed[2]) < 0.1 * speed[6]  # X = −π/2: it barely moves; π/2: fastest
+    assert speed.argmax() == 6
 
 
 #: Falls allowed per 256 random parameter vectors: none on flat ground or 15°; on 25° a random gait may
@@ -88,6 +104,22 @@ def test_a_standing_robot_holds_on_a_slope(angle, profile):
         assert np.hypot(t.dx_m, t.dy_m) < 2e-5, (gait, np.hypot(t.dx_m, t.dy_m))  # < 0.02 mm in 1 s
 
 
+@pytest.mark.parametrize("angle", [0.0, 5.0, 15.0, 25.0])
+def test_the_scene_robot_stands_still_on_a_slope_for_5_s(angle):
+    # Issue 29: constant commands on 0–25°, drift under 1% of a body length in 5 s (the authors' incline trial).
+    scene = Scene("incline", angle) if angle else Scene("flat")
+    rest = [[GAITS[g].omega_rad_s, GAITS[g].phase_vh_rad, 0.0, 0.0] for g in NAMED_GAITS]
+    for gait, p in zip(NAMED_GAITS, rest):
+        t = hexlib.evaluate(gait, p, scene=scene, duration=5.0, profile="authors")
+        assert not t.diverged and np.hypot(t.dx_m, t.dy_m) < 0.01 * SCENE.length_m, gait
+
+
+def test_the_scene_robot_walks_at_the_papers_speed():
+    # The paper: "about 1 cm/s" (Sec. 5) for the gaits at their defaults, over the authors' 20 s trials.
+    trials = [hexlib.evaluate(g, duration=20.0, profile="authors") for g in NAMED_GAITS]
+    assert all(not t.diverged and 0.005 < t.speed_m_s < 0.02 for t in trials), [t.speed_m_s for t in trials]
+
+
 def test_the_old_contact_let_the_robot_creep_downhill():
     legacy = PROFILES["robot"].replace(contact=LEGACY_CONTACT)
     t = hexlib.evaluate("tripod", [30, np.pi / 2, 0.0, 0.0], scene=Scene("incline", 25.0), profile=legacy)
@@ -111,7 +143,8 @@ def test_same_inputs_same_results():
 
 
 def test_a_steep_slope_can_topple_the_robot_and_that_is_data():
-    trials = hexlib.evaluate_batch("free", _sobol("free", 32, seed=2), scene="incline", incline_deg=30.0)
+    trials = hexlib.evaluate_batch("free", _sobol("free", 32, seed=2), scene="incline", incline_deg=30.0,
+                                   profile="robot")
     fallen = [t for t in trials if t.diverged]
     assert fallen, "expected some trials to topple on a 30 degree slope"
     assert {t.divergence for t in fallen} <= {"fell", "flipped"}
@@ -120,17 +153,21 @@ def test_a_steep_slope_can_topple_the_robot_and_that_is_data():
         assert t.t_s[-1] < 1.0  # measured up to the fall
 
 
-def test_a_nan_state_is_flagged_and_metrics_stay_finite():
-    model = build_model("flat")
+@pytest.mark.parametrize("profile", ["robot", "authors"])
+def test_a_nan_state_is_flagged_and_metrics_stay_finite(profile):
+    prof = PROFILES[profile]
+    robot = body(prof.body)
+    model = build_model("flat", prof.contact, robot.name)
     params = np.array([hexlib.default_params("tripod")])
-    controls, n_settle = sim.trial_controls("tripod", params, model, 0.5, AUTHORS)
-    states, sensors = sim._rollout(model, controls, 1, AUTHORS)
-    state, sens = states[0].copy(), sensors[0].copy()
-    state[n_settle + 200:, 1] = np.nan
-    t = sim._measure(as_scene("flat"), model, state, sens, n_settle, "authors")
+    controls, n_settle = sim.trial_controls("tripod", params, model, 0.5, prof)
+    simulate = sim._closed_loop if robot.closed_loop else sim._rollout
+    time, pos, q, sens = (a[0].copy() for a in simulate(model, controls, 1, prof))
+    bad = n_settle + int(round(0.2 / model.opt.timestep))
+    pos[bad:, 1] = np.nan
+    t = sim._measure(robot, as_scene("flat"), model, time, pos, q, sens, n_settle, 1, profile)
     assert t.diverged and t.divergence == "nonfinite"
     assert np.isfinite(list(t.metrics().values())).all()
-    assert t.t_s[-1] == pytest.approx(0.199, abs=0.002)  # measured up to the last sound sample
+    assert t.t_s[-1] == pytest.approx(0.2, abs=1e-9)  # measured up to the last sound sample, from the walk's start
 
 
 @pytest.mark.parametrize("call, message", [

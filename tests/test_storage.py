@@ -89,10 +89,23 @@ def test_the_fingerprint_follows_the_code_that_computes_results(tmp_path):
     assert code_fingerprint(package) == base  # docstrings and comments compute nothing
     sim.write_text(documented + "SOMETHING = 1\n")
     assert code_fingerprint(package) != base
-    for computing in ("robot/mazes/paper.json", "robot/assets/hexapod.xml", "../environment.lock"):
+    for computing in ("robot/mazes/paper.json", "robot/assets/hexapod.xml", "robot/assets/vrep_walker.json",
+                      "../environment.lock"):
         before = code_fingerprint(package)
         (package / computing).write_text((package / computing).read_text() + "\n ")
         assert code_fingerprint(package) != before, computing
+
+
+def test_a_modules_fingerprint_holds_both_bodies_model_files_but_no_maze_layout(tmp_path):
+    from hexlib.storage import module_fingerprint
+
+    package = tmp_path / "hexlib"
+    shutil.copytree(Path(hexlib.__file__).parent, package, ignore=shutil.ignore_patterns("__pycache__"))
+    for model_file, changes in (("robot/assets/vrep_walker.json", True), ("robot/assets/hexapod.xml", True),
+                                ("robot/mazes/paper.json", False)):
+        before = module_fingerprint("hexlib.sim", package)
+        (package / model_file).write_text((package / model_file).read_text() + "\n ")
+        assert (module_fingerprint("hexlib.sim", package) != before) is changes, model_file
 
 
 def test_only_changed_code_makes_a_commit_dirty(tmp_path):

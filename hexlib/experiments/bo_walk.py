@@ -35,7 +35,6 @@ from hexlib.sim import Trial, evaluate, evaluate_batch
 
 EXPERIMENT = REGISTRY.of_module(__name__)
 NAME = EXPERIMENT.name
-BODY_LENGTH_M = 0.013
 METHODS = ("bo", "random")
 #: "Learned to walk": the median best-so-far at the last iteration within this fraction of the best
 #: any repetition found for the gait...
@@ -46,7 +45,7 @@ BEATS_RANDOM_BY = 0.05
 ABOUT_1_CM_S = (0.005, 0.02)
 #: The optimiser's periodic inputs: X, a phase (−π and π are one gait).
 PERIODIC = PHASE_DIMS["tripod"]
-FIELDS = ("objective", "speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "diverged")
+FIELDS = ("objective", "speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "authors_energy_j", "diverged")
 
 
 def objective(trial: Trial) -> float:
@@ -245,7 +244,7 @@ def summary(result: BOWalkResult) -> dict:
         per_gait[gait] = {
             "best_params": dict(zip(param_names(gait), best["params"].tolist())),
             "best_objective_m_s": best["objective_m_s"], "best_speed_m_s": best["speed_m_s"],
-            "best_speed_body_lengths_s": best["speed_m_s"] / BODY_LENGTH_M,
+            "best_speed_body_lengths_s": best["speed_m_s"] / result.provenance.body_length_m,
             "median_best_so_far_final_m_s": float(np.median(bo[g, :, -1])),
             "random_median_best_final_m_s": float(np.median(rnd[g, :, -1])),
             "diverged_fraction": float(result.data["bo"]["diverged"][g].mean()),
@@ -264,7 +263,7 @@ def best_table(result: BOWalkResult) -> str:
     for gait in result.ranking():
         b = result.best(gait)
         theta = ", ".join(f"{v:.3f}" for v in b["params"])
-        lines.append(f"{gait:9s} {1e3 * b['speed_m_s']:10.2f} {b['speed_m_s'] / BODY_LENGTH_M:6.2f} "
+        lines.append(f"{gait:9s} {1e3 * b['speed_m_s']:10.2f} {b['speed_m_s'] / result.provenance.body_length_m:6.2f} "
                      f"{1e3 * b['objective_m_s']:9.2f} {1e3 * medians[result.gaits.index(gait)]:11.2f}   [{theta}]")
     return "\n".join(lines)
 

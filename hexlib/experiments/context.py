@@ -47,6 +47,7 @@ class Provenance:
         seed: the experiment's seed.
         trial_s: the length of its trials (s), None for an experiment that walks none of its own.
         wall_time_s: the time its run took (s; a few milliseconds when it loaded finished tasks).
+        body_length_m: the length of the profile's robot at the real scale (m): speeds in body lengths per second.
     """
 
     experiment: str
@@ -55,6 +56,7 @@ class Provenance:
     seed: int
     trial_s: float | None
     wall_time_s: float
+    body_length_m: float = 0.013
 
     def summary(self) -> dict:
         """The fields a summary.json heads with (not the wall time: a rerun on cached results writes the same file)."""
@@ -125,8 +127,10 @@ class RunContext:
 
     def provenance(self, start: float) -> Provenance:
         """This run's :class:`Provenance`, its wall time counted from ``start`` (``time.perf_counter()``)."""
+        from hexlib.robot.bodies import body
+
         return Provenance(self.name, self.budget.name, self.profile.name, self.seed, self.trial_s,
-                          time.perf_counter() - start)
+                          time.perf_counter() - start, body(self.profile.body).length_m)
 
     def run_tasks(self, tasks: dict[str, dict], fn, units=1, desc: str | None = None):
         """Run (or load) the experiment's tasks: :func:`hexlib.experiments.tasks.run_tasks`."""

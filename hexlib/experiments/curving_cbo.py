@@ -8,7 +8,8 @@ original code used: 0, ±π/8, ±π/4, taken in turn. Every evaluation records �
 observed Δx, Δy and heading change: notebook 06 learns its locomotion primitives from exactly these data.
 
 The radius: the authors' targets lie 4 scene units from the start (``turning.py``), 2.2 lengths of
-their scene robot (1.8 m long), which is :data:`AUTHORS_RADIUS_M` at the real robot's 13 mm. The robot
+their scene robot (1.8 m long): 40 mm of the scene robot at the real scale (:mod:`hexlib.robot.bodies`), 28.9 mm
+of the 13 mm micro robot (:data:`AUTHORS_RADIUS_LENGTHS` body lengths, :func:`authors_radius`). The robot
 turns only by walking its sides at different amplitudes, so its reach in one trial shrinks with the
 direction, and it depends on the profile. The reach task measures it — on Sobol θ over the whole box and
 on a scan of the turning corner (:func:`reach_samples`), where one side's R is weakened and the other's is 1,
@@ -28,7 +29,6 @@ from dataclasses import dataclass
 
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy.stats import qmc
 
 from hexlib.bo import ContextualBO
 from hexlib.experiments.claims import Claim, bootstrap_criterion, count
@@ -36,23 +36,20 @@ from hexlib.experiments.common import CBO_KERNEL
 from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.registry import REGISTRY
 from hexlib.experiments.tasks import resumable_loop
+from hexlib.experiments.turning import (AUTHORS_RADIUS_LENGTHS, CORNER_SAMPLES_PER_SIDE,  # noqa: F401 (re-exported)
+                                        TARGET_ANGLES_RAD, authors_radius, reach_samples, targets)
 from hexlib.gaits import PARAM_BOUNDS, PARAM_NAMES, PHASE_DIMS
 from hexlib.profiles import Profile
+from hexlib.robot.bodies import body
 from hexlib.sim import evaluate, evaluate_batch
 
 EXPERIMENT = REGISTRY.of_module(__name__)
 NAME = EXPERIMENT.name
 GAIT = "tripod"
-TARGET_ANGLES_RAD = (0.0, np.pi / 8, -np.pi / 8, np.pi / 4, -np.pi / 4)
 #: Contexts the model may be asked about — the targets and notebook 06's grid — in units of the radius.
 CONTEXT_BOUNDS_RADII = np.array([[-2 / 3, 8 / 3], [-2.0, 2.0]])
 #: A target counts as reached when the final error is at most this fraction of its distance.
 REACHED_FRACTION = 0.1
-#: The authors' target radius: 4 scene units (``turning.py``) for a scene robot 1.8 m long
-#: (REPRODUCTION: about 1.8 × 0.67 × 0.7 m), i.e. 2.2 body lengths, at the real robot's 13 mm.
-AUTHORS_RADIUS_M = 4.0 / 1.8 * 0.013
-#: The turning corner of the reach scan: one side's R in [0, 1], the other's 1, ω and X over their bounds.
-CORNER_SAMPLES_PER_SIDE = 0.25  # × budget.curve_reach_samples per side
 #: The reach's local search (:func:`refine_reach`): starts per target direction, offspring per start and
 #: generation, and the first step (fraction of each parameter's range, halved after a generation without gain).
 REFINE_STARTS, REFINE_OFFSPRING, REFINE_STEP = 2, 8, 0.05
@@ -62,35 +59,18 @@ PERIODIC = PHASE_DIMS[GAIT]
 FIELDS = ("dx_m", "dy_m", "heading_change_rad", "speed_m_s", "energy_j", "diverged")
 
 
-def targets(radius: float) -> np.ndarray:
-    """(5, 2) target displacements [Δx, Δy] (m) at ``radius`` (m)."""
-    a = np.asarray(TARGET_ANGLES_RAD)
-    return radius * np.column_stack([np.cos(a), np.sin(a)])
-
-
 def context_bounds(radius: float) -> np.ndarray:
     """(2, 2) bounds of the contexts [Δx, Δy] (m) for targets at ``radius`` (m)."""
     return radius * CONTEXT_BOUNDS_RADII
 
 
-def radius_from_reach(reach_m: dict) -> float:
-    """The authors' radius if reached in every target direction; else the largest whole millimetre reached in
-    every direction, below 1 mm the largest tenth (m; ≥ 0.1 mm)."""
-    if min(reach_m.values()) >= AUTHORS_RADIUS_M:
-        return AUTHORS_RADIUS_M
+def radius_from_reach(reach_m: dict, authors_m: float) -> float:
+    """The authors' radius ``authors_m`` if reached in every target direction; else the largest whole millimetre
+    reached in every direction, below 1 mm the largest tenth (m, at the real scale; ≥ 0.1 mm)."""
+    if min(reach_m.values()) >= authors_m:
+        return authors_m
     mm = 1e3 * min(reach_m.values()) + 1e-9
     return 1e-3 * (np.floor(mm) if mm >= 1.0 else max(0.1, np.floor(10 * mm) / 10))
-
-
-def reach_samples(n_samples: int, seed: int = 0) -> np.ndarray:
-    """(n, 4) θ of the reach scan: ``n_samples`` Sobol θ over the box, and as many again on the turning corner
-    (:data:`CORNER_SAMPLES_PER_SIDE` of them per side: that side's R over [0, 1], the other's 1)."""
-    box = qmc.scale(qmc.Sobol(4, seed=seed).random(n_samples), PARAM_BOUNDS[:, 0], PARAM_BOUNDS[:, 1])
-    k = int(round(CORNER_SAMPLES_PER_SIDE * n_samples))
-    corner = qmc.scale(qmc.Sobol(3, seed=seed + 1).random(k), PARAM_BOUNDS[:3, 0], PARAM_BOUNDS[:3, 1])
-    left = np.column_stack([corner[:, :2], corner[:, 2], np.ones(k)])   # left side weakened: turns left
-    right = np.column_stack([corner[:, :2], np.ones(k), corner[:, 2]])  # right side weakened: turns right
-    return np.vstack([box, left, right])
 
 
 def _displacements(P: np.ndarray, profile: Profile, duration: float) -> tuple[np.ndarray, np.ndarray]:
@@ -229,6 +209,8 @@ class CurvingResult:
         reach_m: target angle → farthest reach measured (m), by the scan and its local search.
         random: "X", "C", "distance_m" → (R, N) arrays of random search with the same budget.
         scan_reach_m: target angle → the reach by the scan alone (m), before :func:`refine_reach`.
+        authors_radius_m: the authors' target radius for this body (:func:`authors_radius`).
+        body_length_m: the body's length (m, at the real scale).
         provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
@@ -238,6 +220,8 @@ class CurvingResult:
     reach_m: dict
     random: dict
     scan_reach_m: dict
+    authors_radius_m: float
+    body_length_m: float
     provenance: Provenance
 
     @property
@@ -274,7 +258,7 @@ def run(ctx: RunContext, record: bool = True) -> CurvingResult:
     reached = ctx.run_tasks({"reach": {"n_samples": b.curve_reach_samples, "trial_s": trial_s}}, _reach_task,
                             desc=f"{NAME} reach")
     reach_m = dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["reach_m"].tolist()))
-    radius = radius_from_reach(reach_m)
+    radius = radius_from_reach(reach_m, authors_radius(ctx.profile))
     tg = targets(radius)
     config = {"method": "cbo", "iters": b.curve_iters, "n_initial": b.n_initial, "targets": tg.tolist(),
               "trial_s": trial_s, "context_bounds": context_bounds(radius).tolist()}
@@ -291,7 +275,7 @@ def run(ctx: RunContext, record: bool = True) -> CurvingResult:
                            {f: np.stack([out[k][f] for k in keys]) for f in rec_fields}, reach_m,
                            {f: np.stack([rnd[k][f] for k in rnd]) for f in ("X", "C", "distance_m")},
                            dict(zip(reached["reach"]["angle_rad"].tolist(), reached["reach"]["scan_reach_m"].tolist())),
-                           ctx.provenance(start))
+                           authors_radius(ctx.profile), body(ctx.profile.body).length_m, ctx.provenance(start))
     if record:  # a later experiment that only needs these results leaves the summary as it was
         ctx.write_summary(summary(result), [reached, both])
     return result
@@ -321,11 +305,11 @@ def reach_text(result: CurvingResult) -> str:
     """Where the targets lie and why: the reach in each target direction (scan and search), and which direction
     sets the radius when it is not the authors'."""
     reach = "; ".join(f"{np.degrees(a):+.1f}° {1e3 * v:.3g} mm" for a, v in result.reach_m.items())
-    if np.isclose(result.radius_m, AUTHORS_RADIUS_M):
+    if np.isclose(result.radius_m, result.authors_radius_m):
         return (f"The targets lie at the authors' radius, {1e3 * result.radius_m:.3g} mm, which the robot reaches in every "
                 f"direction in one trial (reach: {reach}).")
     short = min(result.reach_m, key=result.reach_m.get)
-    return (f"The targets lie at {1e3 * result.radius_m:.3g} mm, not the authors' {1e3 * AUTHORS_RADIUS_M:.3g} mm: the "
+    return (f"The targets lie at {1e3 * result.radius_m:.3g} mm, not the authors' {1e3 * result.authors_radius_m:.3g} mm: the "
             f"farthest the robot gets in one trial within 5° of each direction is {reach}; the "
             f"{np.degrees(short):+.1f}° direction sets the radius.")
 
@@ -333,7 +317,8 @@ def reach_text(result: CurvingResult) -> str:
 def summary(result: CurvingResult) -> dict:
     """Headline figures and the claim."""
     rec_err = np.median(result.rec_error(), axis=0)
-    return {**result.provenance.summary(), "gait": GAIT, "params": list(PARAM_NAMES), "radius_m": result.radius_m, "authors_radius_m": AUTHORS_RADIUS_M,
+    return {**result.provenance.summary(), "gait": GAIT, "params": list(PARAM_NAMES), "radius_m": result.radius_m,
+            "authors_radius_m": result.authors_radius_m, "body_length_m": result.body_length_m,
             "targets_m": result.targets.tolist(),
             "reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.reach_m.items()},
             "scan_reach_m": {f"{np.degrees(a):+.1f}deg": v for a, v in result.scan_reach_m.items()},

@@ -2,7 +2,8 @@
 
 θ = [ω, X, R] (one amplitude for both sides, as the original code; X periodic to the optimisers)
 drives the tripod; the context is the incline angle (deg), climbed along +x. The objective is the
-uphill walking speed, speed − 0.1|Δy|/T along the slope (as notebook 01), over trials of the profile's
+uphill speed along the slope — the walking speed, speed − 0.1|Δy|/T (as notebook 01), under hexlib's
+objectives, the speed alone under the authors' (their ``incline_obj_f``) — over trials of the profile's
 ``incline_s`` (5 s under ``authors``, as the authors' ``incline.py``; 1 s under ``robot``).
 
 * **Training**: one cBO (Krause & Ong 2011) over (θ, angle) with the three training inclines 5°, 10°,
@@ -25,7 +26,7 @@ from hexlib.bo import BayesOpt, ContextualBO
 from hexlib.experiments.claims import BOOTSTRAP_METHOD, LEVEL, Claim, bootstrap_criterion, bootstrap_interval, count
 from hexlib.experiments.common import CBO_KERNEL
 from hexlib.experiments.context import Provenance, RunContext
-from hexlib.experiments.objectives import trial_walking_speed
+from hexlib.experiments.objectives import SPEED_TEXT, trial_speed, uphill_speed_name
 from hexlib.experiments.registry import REGISTRY
 from hexlib.experiments.tasks import resumable_loop
 from hexlib.gaits import PARAM_BOUNDS
@@ -55,10 +56,11 @@ def tripod_params(theta) -> np.ndarray:
 
 
 def uphill_speed(theta, angle_deg: float, duration: float, profile: Profile) -> tuple[float, dict]:
-    """One trial of ``duration`` s on the incline: (objective m/s, metrics)."""
+    """One trial of ``duration`` s on the incline: (objective m/s — the profile's uphill speed,
+    :func:`~hexlib.experiments.objectives.uphill_speed_name` —, metrics)."""
     t = evaluate(GAIT, tripod_params(theta), scene="incline", incline_deg=float(angle_deg), duration=duration,
                  profile=profile)
-    return trial_walking_speed(t), t.metrics()
+    return trial_speed(t, uphill_speed_name(profile.objectives)), t.metrics()
 
 
 def _contextual_step(angle_of, config: dict, profile: Profile):
@@ -122,6 +124,7 @@ class InclineResult:
         rec_X: (R, A, 3) the recommended θ.
         transfer: angle → (R, T) uphill speeds of warm-started cBO on that new incline.
         bo: angle → (R, T) uphill speeds of BO from scratch at that angle.
+        speed: the uphill speed objective (:data:`~hexlib.experiments.objectives.SPEEDS`).
         provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
@@ -131,6 +134,7 @@ class InclineResult:
     rec_X: np.ndarray
     transfer: dict
     bo: dict
+    speed: str
     provenance: Provenance
 
     def bo_best(self, angle: float) -> float:
@@ -197,7 +201,7 @@ def run(ctx: RunContext) -> InclineResult:
         rec_X=np.stack([train[f"train_rep{r:02d}"]["rec_X"] for r in reps]),
         transfer={a: np.stack([both[f"transfer_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in TRANSFER_ANGLES_DEG},
         bo={a: np.stack([both[f"bo_{a:g}deg_rep{r:02d}"]["objective"] for r in reps]) for a in bo_angles},
-        provenance=ctx.provenance(start))
+        speed=uphill_speed_name(ctx.profile.objectives), provenance=ctx.provenance(start))
     ctx.write_summary(summary(result), [train, both])
     return result
 
@@ -300,7 +304,7 @@ def summary(result: InclineResult) -> dict:
     """Headline figures and the claim."""
     steepest, theta = result.steepest()
     return {**result.provenance.summary(), "gait": GAIT, "params": list(PARAM_NAMES),
-            "objective": f"uphill speed_m_s - 0.1 * |dy_m| / {result.provenance.trial_s:g} s",
+            "objective": "uphill " + SPEED_TEXT[result.speed].replace("T", f"{result.provenance.trial_s:g} s"),
             "recommendation_speed_m_s": {f"{a:g}": result.rec_median(a) for a in result.angles_deg},
             "bo_alone_best_speed_m_s": {f"{a:g}": result.bo_best(a) for a in result.bo},
             "bo_alone_median_best_speed_m_s": {f"{a:g}": float(np.median(bo_rep_best(result, a))) for a in result.bo},

@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
+import math
 import re
 import time
 from dataclasses import dataclass, field
@@ -45,12 +46,21 @@ from hexlib.mazes import generated_layouts
 from hexlib.planning import Library, distance_field, horizon, plan
 from hexlib.primitives import LocomotionPrimitives, sobol_candidates
 from hexlib.profiles import Profile
+from hexlib.robot.bodies import body
 from hexlib.robot.scene import DEFAULT_MAZE, Scene, load_maze
 
 EXPERIMENT = REGISTRY.of_module(__name__)
 NAME = EXPERIMENT.name
-#: The chassis reaches 8.1 mm from its centre at its corners (13 × 9.6 mm), whatever its heading; plus 0.4 mm.
-CLEARANCE_M = 0.0085
+#: The planner keeps a path this far beyond the chassis's reach from its centre (its half-diagonal, whatever its
+#: heading), and rounds the clearance up to half a millimetre: 8.1 + 0.4 → 8.5 mm for the micro robot (13 × 9.6 mm),
+#: 9.6 + 0.4 → 10 mm for the scene robot at the real scale (18 × 6.65 mm).
+CLEARANCE_MARGIN_M = 0.0004
+
+
+def clearance(profile: Profile) -> float:
+    """How far from every wall the planner keeps the robot's path (m, at the real scale): see
+    :data:`CLEARANCE_MARGIN_M`."""
+    return math.ceil((body(profile.body).half_diagonal_m + CLEARANCE_MARGIN_M) / 0.0005 - 1e-9) * 0.0005
 #: Claim 8 holds when the pipeline solves the paper-like maze open loop in more than half its
 #: realisations: the success rate's interval lies wholly at or above this share.
 NAVIGATES_RATE = 0.5
@@ -108,9 +118,9 @@ def _maze_task(config: dict, seed: int, checkpoint, profile: Profile, sources: d
     layout = load_maze(where)
     walls, goal, radius = layout["walls"], np.asarray(layout["goal_xy_m"]), float(layout["goal_radius_m"])
     scene = Scene("maze", maze=str(where))
-    T = config["trial_s"]
-    field = distance_field(walls, goal, CLEARANCE_M)
-    planner = functools.partial(plan, lib, goal=goal, goal_radius=radius, walls=walls, clearance=CLEARANCE_M,
+    T, keep = config["trial_s"], config["clearance_m"]
+    field = distance_field(walls, goal, keep)
+    planner = functools.partial(plan, lib, goal=goal, goal_radius=radius, walls=walls, clearance=keep,
                                 n_candidates=config["candidates"], field=field)
     start = np.array([0.0, 0.0, 0.0])
     p = planner(start=start, seed=seed)
@@ -154,6 +164,7 @@ class MazeResult:
             paper-like layout with the pooled model, "paper_rep00" ... its independent realisations (one
             per repetition of 05), "gen00" ... the generated layouts with the pooled model.
         library_size: primitives in the pooled model's library.
+        clearance_m: how far from the walls the planner kept the paths (:func:`clearance`).
         profile: the simulator profile it walked under.
         provenance: what ran it (budget, profile, seed, the primitives' length — notebook 05's trials —,
             wall time).
@@ -161,6 +172,7 @@ class MazeResult:
 
     mazes: dict
     library_size: int
+    clearance_m: float
     profile: Profile
     provenance: Provenance
 
@@ -213,11 +225,12 @@ def run(ctx: RunContext) -> MazeResult:
             **{f"paper_rep{r:02d}": (DEFAULT_MAZE, f"rep{r:02d}") for r in range(curving.data["X"].shape[0])},
             **{name: (path, "pooled") for name, path in generated.items()}}
     tasks = {name: {**maze_task_config(path, b.plan_candidates, ctx.home), "library": lib,
-                    "library_digest": sources[lib].key(), "trial_s": curving.provenance.trial_s}
+                    "library_digest": sources[lib].key(), "trial_s": curving.provenance.trial_s,
+                    "clearance_m": clearance(ctx.profile)}
              for name, (path, lib) in runs.items()}
     out = ctx.run_tasks(tasks, functools.partial(_maze_task, sources=sources, home=ctx.home))
     result = MazeResult({k: {**v, "layout": str(runs[k][0])} for k, v in out.items()},
-                        len(sources["pooled"].built.params), ctx.profile, ctx.provenance(start))
+                        len(sources["pooled"].built.params), clearance(ctx.profile), ctx.profile, ctx.provenance(start))
     ctx.write_summary(summary(result), [out])
     return result
 
@@ -269,7 +282,7 @@ def summary(result: MazeResult) -> dict:
     rates = {f"{kind}_{mode}": dict(zip(("successes", "mazes"), result.successes(mode, kind)),
                                    interval=list(binomial_interval(*result.successes(mode, kind))))
              for kind in ("realisations", "generated") for mode in ("open", "closed")}
-    return {**result.provenance.summary(), "library_size": result.library_size, "clearance_m": CLEARANCE_M, "success": rates,
+    return {**result.provenance.summary(), "library_size": result.library_size, "clearance_m": result.clearance_m, "success": rates,
             "success_rate_open": result.success_rate("open"), "success_rate_closed": result.success_rate("closed"),
             "median_final_distance_open_m": float(np.median(result.final_distances("open"))),
             "median_final_distance_closed_m": float(np.median(result.final_distances("closed"))),

@@ -1,6 +1,6 @@
 """Shared by experiments 2 and 3: ParEGO on (speed ↑, motor energy ↓) for one gait.
 
-A task runs ParEGO (Knowles 2006) on the two objectives [−speed, energy_j] and records every
+A task runs ParEGO (Knowles 2006) on the two objectives [−speed, energy] and records every
 evaluation's metrics, so fronts can be recomputed for any speed definition afterwards.
 """
 from __future__ import annotations
@@ -8,20 +8,18 @@ from __future__ import annotations
 import numpy as np
 
 from hexlib.bo import ParEGO, pareto_front
-from hexlib.experiments.objectives import straight_speed, walking_speed
+from hexlib.experiments.objectives import SPEEDS
 from hexlib.experiments.tasks import resumable_loop
 from hexlib.gaits import PHASE_DIMS, param_bounds
 from hexlib.sim import evaluate
 
-FIELDS = ("speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "diverged")
+FIELDS = ("speed_m_s", "dy_m", "dx_m", "heading_change_rad", "energy_j", "authors_energy_j", "diverged")
 PAREGO_MODEL = "scalarized"
-#: Speed definitions (m/s) from the recorded metrics ``d`` of trials of ``T`` seconds.
-SPEEDS = {"walking": lambda d, T: walking_speed(d["speed_m_s"], d["dy_m"], T),
-          "straight": lambda d, T: straight_speed(d["speed_m_s"], d["dy_m"], d["heading_change_rad"], T)}
 
 
 def parego_task(config: dict, seed: int, checkpoint, profile) -> dict:
-    """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``."""
+    """ParEGO for ``config["iters"]`` evaluations of ``config["gait"]``; speed defined by ``config["speed"]``
+    (:data:`~hexlib.experiments.objectives.SPEEDS`), the energy by ``config["energy"]`` (a Trial field)."""
     T = config["trial_s"]
 
     def step(opt, i):
@@ -29,7 +27,7 @@ def parego_task(config: dict, seed: int, checkpoint, profile) -> dict:
         t = evaluate(config["gait"], x, duration=T, profile=profile)
         row = {f: getattr(t, f) for f in FIELDS}
         speed = float(SPEEDS[config["speed"]]({k: np.asarray(v) for k, v in row.items()}, T))
-        opt.tell(x, [-speed, t.energy_j])
+        opt.tell(x, [-speed, getattr(t, config["energy"])])
         return {"X": x, **row}
 
     # The authors' optimiser (moo.py, discovery.py): opto.PAREGO, Knowles's ParEGO with EI on one GP of the

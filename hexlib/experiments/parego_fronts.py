@@ -20,7 +20,8 @@ import numpy as np
 from hexlib.bo import hypervolume
 from hexlib.experiments.claims import BOOTSTRAP_METHOD, Claim, bootstrap_criterion, count
 from hexlib.experiments.context import Provenance, RunContext
-from hexlib.experiments.mo_search import FIELDS, SPEEDS, energy_to_reach, front, parego_task
+from hexlib.experiments.mo_search import FIELDS, energy_to_reach, front, parego_task
+from hexlib.experiments.objectives import ENERGY_FIELD, ENERGY_TEXT, SPEED_TEXT, SPEEDS, energy_unit
 from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import NAMED_GAITS, param_names
 
@@ -48,11 +49,14 @@ class FrontsResult:
     Attributes:
         gaits: the G gait names.
         data: field → (G, R, N) array (X: (G, R, N, 4)).
+        energy: the field of ``data`` that is the energy objective (the profile's objectives:
+            :data:`~hexlib.experiments.objectives.ENERGY_FIELD`).
         provenance: what ran it (budget, profile, seed, trial length, wall time).
     """
 
     gaits: tuple[str, ...]
     data: dict
+    energy: str
     provenance: Provenance
 
     def points(self, gait: str, reps=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -60,7 +64,7 @@ class FrontsResult:
         g = self.gaits.index(gait)
         sel = slice(None) if reps is None else np.asarray(reps)
         speed = SPEEDS[SPEED]({k: v[g][sel] for k, v in self.data.items()}, self.provenance.trial_s).reshape(-1)
-        return speed, self.data["energy_j"][g][sel].reshape(-1), self.data["X"][g][sel].reshape(-1, 4)
+        return speed, self.data[self.energy][g][sel].reshape(-1), self.data["X"][g][sel].reshape(-1, 4)
 
     def front(self, gait: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The pooled Pareto front of ``gait``, sorted by speed: speed, energy, θ."""
@@ -70,7 +74,7 @@ class FrontsResult:
 
     def reference_point(self) -> np.ndarray:
         """Hypervolume reference in (−speed, energy): zero speed and 1.1 × the largest energy seen."""
-        return np.array([0.0, 1.1 * float(self.data["energy_j"].max())])
+        return np.array([0.0, 1.1 * float(self.data[self.energy].max())])
 
     def hypervolumes(self) -> dict[str, float]:
         """Hypervolume of each gait's pooled front (m/s · J), against :meth:`reference_point`."""
@@ -112,12 +116,13 @@ def run(ctx: RunContext, record: bool = True) -> FrontsResult:
     """Run (or resume) experiment 2 and write its summary."""
     start = time.perf_counter()
     b = ctx.budget
-    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED, "trial_s": ctx.trial_s}
+    energy = ENERGY_FIELD[ctx.profile.objectives]
+    config = {"iters": b.parego_iters, "n_initial": b.n_initial, "speed": SPEED, "energy": energy, "trial_s": ctx.trial_s}
     tasks = {f"{g}_rep{r:02d}": {"gait": g, **config} for g in NAMED_GAITS for r in range(b.parego_reps)}
     out = ctx.run_tasks(tasks, parego_task, units=b.parego_iters)
     data = {f: np.stack([np.stack([out[f"{g}_rep{r:02d}"][f] for r in range(b.parego_reps)]) for g in NAMED_GAITS])
             for f in ("X",) + FIELDS}
-    result = FrontsResult(NAMED_GAITS, data, ctx.provenance(start))
+    result = FrontsResult(NAMED_GAITS, data, energy, ctx.provenance(start))
     if record:  # a later experiment that only needs these results leaves the summary as it was
         ctx.write_summary(summary(result), [out])
     return result
@@ -183,7 +188,7 @@ def claims(result: FrontsResult) -> list[Claim]:
     words = "; ".join(f"{g} {1e3 * a:.2f}–{1e3 * z:.2f}" for g, a, z in segs)
     c = crossover(levels, winners)
     lo, hi = CROSSOVER_RANGE
-    R = result.data["energy_j"].shape[1]
+    R = result.data[result.energy].shape[1]
     rule = (f"[holds if {LOW_GAIT} needs the least energy on most levels below the crossover, {HIGH_GAIT} on most "
             f"from there on, and the crossover lies within {100 * lo:.0f}–{100 * hi:.0f}% of the top speed]")
     memo = {}
@@ -235,18 +240,20 @@ def summary(result: FrontsResult) -> dict:
         gaits[gait] = {"front_speed_m_s": s.tolist(), "front_energy_j": e.tolist(),
                        "fastest_params": dict(zip(param_names(gait), x[-1].tolist())), "fastest_speed_m_s": float(s[-1]),
                        "hypervolume_m_s_j": hv[gait]}
-    return {**result.provenance.summary(), "speed": f"speed_m_s - 0.1 * |dy_m| / {result.provenance.trial_s:g} s",
-            "energy": "integral of sum |tau * qdot| dt over the trial (J)",
+    return {**result.provenance.summary(), "speed": SPEED_TEXT[SPEED].replace("T", f"{result.provenance.trial_s:g} s"),
+            "energy": ENERGY_TEXT[result.energy],
             "reference_point": {"speed_m_s": 0.0, "energy_j": float(result.reference_point()[1])},
             "gaits": gaits, "claims": [c.as_dict() for c in claims(result)]}
 
 
 def hypervolume_table(result: FrontsResult) -> str:
-    """Hypervolume per gait, in mm/s · µJ, with the reference point."""
+    """Hypervolume per gait, in mm/s · µJ (mm/s · J for the scene robot), with the reference point."""
     ref = result.reference_point()
-    lines = [f"reference point: speed 0 mm/s, energy {1e6 * ref[1]:.2f} µJ", f"{'gait':9s} {'hypervolume (mm/s·µJ)':>22s}"]
+    k, unit = energy_unit(ref[1])
+    lines = [f"reference point: speed 0 mm/s, energy {k * ref[1]:.2f} {unit}",
+             f"{'gait':9s} {f'hypervolume (mm/s·{unit})':>22s}"]
     for gait, v in sorted(result.hypervolumes().items(), key=lambda kv: -kv[1]):
-        lines.append(f"{gait:9s} {1e9 * v:22.2f}")
+        lines.append(f"{gait:9s} {1e3 * k * v:22.2f}")
     return "\n".join(lines)
 
 
@@ -254,13 +261,14 @@ def plot_fronts(result: FrontsResult, ax=None):
     """Fig. 3: every evaluation (dots) and each gait's pooled front (line), speed vs energy."""
     if ax is None:
         _, ax = plt.subplots(figsize=(6.5, 4.2))
+    scale, unit = energy_unit(result.reference_point()[1])
     for k, gait in enumerate(result.gaits):
         s, e, _ = result.points(gait)
         fs, fe, _ = result.front(gait)
-        ax.scatter(1e3 * s, 1e6 * e, s=6, alpha=0.3, color=f"C{k}")
-        ax.step(1e3 * fs, 1e6 * fe, where="post", color=f"C{k}", lw=2, label=gait)
+        ax.scatter(1e3 * s, scale * e, s=6, alpha=0.3, color=f"C{k}")
+        ax.step(1e3 * fs, scale * fe, where="post", color=f"C{k}", lw=2, label=gait)
     ax.set_xlabel("speed − 0.1|Δy|/T (mm/s)")
-    ax.set_ylabel(f"motor energy (µJ per {result.provenance.trial_s:g} s trial)")
+    ax.set_ylabel(f"motor energy ({unit} per {result.provenance.trial_s:g} s trial)")
     ax.set_xlim(left=min(0.0, ax.get_xlim()[0]))
     ax.grid(alpha=0.3)
     ax.legend()

@@ -1,12 +1,15 @@
 """Notebook 08: which of the paper's findings belong to the robot, and which to the authors' simulator.
 
-The ``authors`` profile differs from the ``robot`` profile in four parts of the command path — the
-20 Hz hold, V-REP's joint law, the authors' ``encode()`` mapping and R as command multipliers — and
-both differ from hexlib 0.1 in the contact that holds a robot on a slope. This ablation switches the
-parts on one at a time, from hexlib 0.1's robot to the authors' experiment, and reruns experiments
-01–04 under each variant at a stated budget (:data:`hexlib.budget.ABLATION` for the paper budget). Every
-variant walks the paper's 1 s trials, as ``robot`` does, except the last, which adds the authors' trial
-lengths; so each part is measured at one trial length, and the lengths as a part of their own:
+The ``authors`` profile differs from the ``robot`` profile in the body — the authors' V-REP scene robot
+against the real micro robot (:mod:`hexlib.robot.bodies`) — and in five parts of the command path: the
+20 Hz hold, V-REP's joint law, the authors' ``encode()`` mapping, R as command multipliers and the authors'
+objectives (:mod:`hexlib.experiments.objectives`); both differ from hexlib 0.1 in the contact that holds the
+micro robot on a slope. This ablation switches the parts on one at a time, from hexlib 0.1's robot to the
+authors' experiment, and reruns experiments 01–04 under each variant at a stated budget
+(:data:`hexlib.budget.ABLATION` for the paper budget). Every variant walks the micro body and the paper's 1 s
+trials, as ``robot`` does, except the last two: ``authors-micro`` adds the authors' trial lengths, and
+``authors`` their scene robot; so each part is measured on one body at one trial length, and the lengths and
+the body as parts of their own:
 
 ==========================  ==================================================================
 variant                     what it is
@@ -16,11 +19,13 @@ variant                     what it is
 ``robot+hold``              + the 20 Hz CPG update with held commands
 ``robot+joint-law``         + V-REP's joint law (50 ms lag, 12.5 strokes/s)
 ``robot+encode``            + the authors' ``encode()`` quadrant mapping
-``authors-1s``              all of them, and R as multipliers: the authors' loop at the paper's 1 s trials
+``authors-1s``              all of them, R as multipliers and the authors' objectives: the authors' loop on the
+                            micro body at the paper's 1 s trials
 ``authors-R-amplitudes``    ``authors-1s`` with R as oscillator amplitudes instead of multipliers
 ``authors-0.1-contact``     ``authors-1s`` with hexlib 0.1's contact (no slope fix)
-``authors``                 ``authors-1s`` with the trial lengths of the authors' code (20 s, 5 s): the
-                            ``authors`` profile
+``authors-micro``           ``authors-1s`` with the trial lengths of the authors' code (20 s, 5 s): their loop
+                            on the micro body (hexlib's ``authors`` profile before the scene robot)
+``authors``                 ``authors-micro`` on the authors' scene robot: the ``authors`` profile
 ==========================  ==================================================================
 
 R as multipliers is not switched on alone: with the robot's saturated mapping, which is symmetric
@@ -51,7 +56,7 @@ from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.parego_fronts import crossover
 from hexlib.experiments.registry import REGISTRY
 from hexlib.gaits import NAMED_GAITS
-from hexlib.profiles import AUTHORS, AUTHORS_1S, LEGACY_CONTACT, ROBOT, JointLaw, Profile
+from hexlib.profiles import AUTHORS, AUTHORS_1S, AUTHORS_MICRO, LEGACY_CONTACT, ROBOT, JointLaw, Profile
 
 EXPERIMENT = REGISTRY.of_module(__name__)
 NAME = EXPERIMENT.name
@@ -65,6 +70,7 @@ VARIANTS: dict[str, Profile] = {
     "authors-1s": AUTHORS_1S,
     "authors-R-amplitudes": AUTHORS_1S.replace(name="authors-R-amplitudes", amplitude="cpg"),
     "authors-0.1-contact": AUTHORS_1S.replace(name="authors-0.1-contact", contact=LEGACY_CONTACT),
+    "authors-micro": AUTHORS_MICRO,
     "authors": AUTHORS,
 }
 #: The parts of the simulator, each as the pair of variants that differ in it alone: (without, with).
@@ -75,7 +81,8 @@ PARTS = {
     "encode()": ("robot", "robot+encode"),
     "R as multipliers": ("authors-R-amplitudes", "authors-1s"),
     "the slope fix, under the authors' loop": ("authors-0.1-contact", "authors-1s"),
-    "the authors' trial lengths": ("authors-1s", "authors"),
+    "the authors' trial lengths": ("authors-1s", "authors-micro"),
+    "the scene robot's body": ("authors-micro", "authors"),
     "the whole authors' loop": ("robot", "authors-1s"),
 }
 #: The experiments each variant reruns (the registry's: what this notebook reads), and the claims they decide.

@@ -1,4 +1,7 @@
-"""The six-legged silicon micro walker (Contreras & Pister) in MuJoCo.
+"""The robots in MuJoCo: the six-legged silicon micro walker (Contreras & Pister), and the authors' V-REP scene
+robot (:mod:`hexlib.robot.vrep_walker`); :mod:`hexlib.robot.bodies` says what the simulator asks of each.
+
+The micro walker:
 
 The model is data: ``assets/hexapod.xml`` (MJCF, SI units). Scenes around it — flat ground, an
 incline of 0–30° climbed along +x, a maze from a layout in ``robot/mazes/`` (package data) — are composed with
@@ -63,13 +66,18 @@ from hexlib.robot.scene import SCENES, Scene, as_scene, build_model, build_spec,
 __all__ = ["SCENES", "Scene", "as_scene", "build_model", "build_spec", "load_maze", "model_info"]
 
 
-def model_info(scene: "Scene | str" = "flat") -> dict:
-    """The model's headline facts, measured from the compiled model (SI units)."""
+def model_info(scene: "Scene | str" = "flat", body: str = "micro") -> dict:
+    """The headline facts of a body's model (``"micro"`` or ``"scene"``, :mod:`hexlib.robot.bodies`), measured from
+    the compiled model (SI units of the model: the scene robot's metres are scene metres)."""
     import mujoco
     import numpy as np
 
     from hexlib.robot import constants as C
 
+    if body == "scene":
+        from hexlib.robot import vrep_walker
+
+        return {**vrep_walker.model_info(build_model(scene, body="scene")), "body": "scene", "scale": 100.0}
     model = build_model(scene)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
@@ -83,6 +91,8 @@ def model_info(scene: "Scene | str" = "flat") -> dict:
         "n_actuators": int(model.nu),
         "timestep_s": float(model.opt.timestep),
         "leg_length_m": float(C.LEG_LENGTH_M),
+        "body": "micro",
+        "scale": 1.0,
     }
 
 

@@ -130,6 +130,36 @@ def build_spec(scene: Scene, contact: "Contact | None" = None) -> mujoco.MjSpec:
     return spec
 
 
+def build_scene_robot_spec(scene: Scene, contact: "Contact | None" = None) -> mujoco.MjSpec:
+    """The authors' scene robot (:mod:`hexlib.robot.vrep_walker`) in ``scene``, as a spec.
+
+    The ground is the scene's (friction 1, the robot facing uphill on an incline); a maze's layout, drawn in metres
+    at the real scale, is built at the scene's 100 times (:data:`hexlib.robot.bodies.SCENE`'s scale).
+
+    Args:
+        scene: the world.
+        contact: must be None: the contact is the scene's (the micro body's ablations replace its own).
+    """
+    from hexlib.robot import bodies
+    from hexlib.robot import vrep_walker as V
+
+    if contact is not None:
+        raise ValueError(f"contact is for the micro body's ablations; the scene robot has the scene's; got {contact!r}")
+    spec = V.walker_spec()
+    V.add_ground(spec, scene.incline_deg)
+    _add_looks(spec)
+    spec.geom(V.GROUND).material = "grid"
+    spec.worldbody.add_light(name="sun", pos=[0, 0, 30.0], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+                             diffuse=[0.5] * 3)
+    if scene.kind == "maze":
+        _add_walls(spec.worldbody, load_maze(scene.maze), bodies.SCENE.scale)
+    belly = spec.add_sensor(name=C.BELLY_SENSOR, type=mujoco.mjtSensor.mjSENS_CONTACT, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                            objname=V.ROOT_BODY, reftype=mujoco.mjtObj.mjOBJ_GEOM, refname=V.GROUND)
+    belly.intprm[0] = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+    belly.intprm[2] = 1
+    return spec
+
+
 def _set_contact(spec: mujoco.MjSpec, contact) -> None:
     spec.option.cone = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}[contact.cone]
     spec.option.noslip_iterations = int(contact.noslip_iterations)
@@ -140,29 +170,37 @@ def _set_contact(spec: mujoco.MjSpec, contact) -> None:
 
 
 @functools.lru_cache(maxsize=64)
-def _compiled(scene: Scene, contact) -> mujoco.MjModel:
-    return build_spec(scene, contact).compile()
+def _compiled(scene: Scene, contact, body: str) -> mujoco.MjModel:
+    spec = build_spec(scene, contact) if body == "micro" else build_scene_robot_spec(scene, contact)
+    return spec.compile()
 
 
-def build_model(scene: "Scene | str" = "flat", contact: "Contact | None" = None) -> mujoco.MjModel:
-    """The compiled model of ``scene`` (cached per scene and contact; treat it as read-only)."""
-    return _compiled(as_scene(scene), contact)
+def build_model(scene: "Scene | str" = "flat", contact: "Contact | None" = None, body: str = "micro") -> mujoco.MjModel:
+    """The compiled model of ``body`` ("micro" or "scene") in ``scene`` (cached per scene, contact and body; treat it
+    as read-only)."""
+    from hexlib.robot.bodies import BODIES
+
+    if body not in BODIES:
+        raise ValueError(f"body must be one of {', '.join(BODIES)}; got {body!r}")
+    return _compiled(as_scene(scene), contact, body)
 
 
 def _add_looks(spec: mujoco.MjSpec) -> None:
     spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                      rgb1=[0.92, 0.92, 0.9], rgb2=[0.82, 0.83, 0.85], width=256, height=256)
-    # One checker square = 5 mm: a ruler in every frame.
+    # 100 checker pairs across the ground: one square = 5 mm on the micro robot's 1 m plane, 0.5 m (5 real mm) on the
+    # scene robot's 100 m plane: a ruler in every frame.
     spec.add_material(name="grid", textures=["", "grid"], texrepeat=[100, 100], reflectance=0.05)
     spec.add_material(name="wall", rgba=[0.75, 0.45, 0.3, 1.0])
     spec.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
                      rgb1=[0.55, 0.65, 0.8], rgb2=[0.1, 0.12, 0.16], width=128, height=128)
 
 
-def _add_walls(world, layout: dict) -> None:
-    half_t = 0.5 * float(layout.get("wall_thickness_m", 0.0015))
-    half_h = 0.5 * float(layout.get("wall_height_m", 0.008))
-    for k, (x0, y0, x1, y1) in enumerate(layout["walls"]):
+def _add_walls(world, layout: dict, scale: float = 1.0) -> None:
+    """The layout's walls (real-scale metres) at ``scale`` model metres per real metre."""
+    half_t = 0.5 * scale * float(layout.get("wall_thickness_m", 0.0015))
+    half_h = 0.5 * scale * float(layout.get("wall_height_m", 0.008))
+    for k, (x0, y0, x1, y1) in enumerate(scale * np.asarray(layout["walls"], dtype=float)):
         length = math.hypot(x1 - x0, y1 - y0)
         yaw = math.atan2(y1 - y0, x1 - x0)
         world.add_geom(name=f"wall{k}", type=mujoco.mjtGeom.mjGEOM_BOX,

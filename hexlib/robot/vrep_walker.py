@@ -45,6 +45,7 @@ import math
 import mujoco
 import numpy as np
 
+from hexlib.robot import constants as C
 from hexlib.robot.constants import ASSET_DIR
 
 TABLE_JSON = ASSET_DIR / "vrep_walker.json"
@@ -65,13 +66,10 @@ CHASSIS_GEOMS = ("Walker/BodyLeft", "Walker/Walker", "Walker/BodyRight")
 LOOP_SITES = tuple((f"HorizJoint{i}", f"HorizJoint{i}/HorizLeg{i}") for i in VREP_INDEX)
 GROUND = "ground"
 
-# ---- the scene's motor law (every prismatic joint: P = 0.1 at Bullet's 5 ms substep, 1 m/s, 100 N)
-LAW_GAIN_S = 20.0          # P / dt = 0.1 / 0.005 s: v_cmd = LAW_GAIN_S * (q* - q)
-LAW_MAX_VELOCITY = 1.0     # m/s
-MOTOR_MAX_FORCE = 100.0    # N
-#: Joint target q* = STROKE_M (u - 1) for hexlib's authors-profile command u (1 = rest, -1 = full stroke): the
-#: authors send setPos(-dist * bias) with dist = x + r cos θ in [0, 0.08] (x = r = 0.04, cpg_gaits.py).
-STROKE_M = 0.04
+# ---- the scene's motor law (every prismatic joint: P = 0.1 at Bullet's 5 ms substep, 1 m/s, 100 N), and the
+# metres of a command unit: hexlib.robot.constants, where hexlib.profiles.JointLaw takes them from too.
+LAW_GAIN_S, LAW_MAX_VELOCITY, MOTOR_MAX_FORCE, STROKE_M = (C.LAW_GAIN_S, C.LAW_MAX_VELOCITY, C.MOTOR_MAX_FORCE,
+                                                           C.STROKE_M)
 
 # ---- numerical settings (not the scene's; each measured)
 #: The scene's Bullet substep. Halving it (the law still every 5 ms) changes each named gait's default-θ 20 s

@@ -1,10 +1,30 @@
+import pytest
+
 from hexlib.bench.sim import report, run
 
 
-def test_the_benchmark_prints_every_contender_side_by_side():
-    text = report(run(repeats=1, batch=2))
-    for row in ("raw mujoco.rollout", "hexlib.evaluate", "evaluate_batch, 1 thread", "overhead", "real-time"):
+@pytest.mark.parametrize("profile, raw", [("robot", "raw mujoco.rollout"), ("authors", "raw mujoco.batch + motor law")])
+def test_the_benchmark_prints_every_contender_side_by_side(profile, raw):
+    text = report(run(repeats=1, batch=2, profile=profile))
+    for row in (raw, "hexlib.evaluate", "evaluate_batch, 1 thread", "overhead", "real-time"):
         assert row in text
+
+
+def test_the_body_cost_compares_the_authors_loop_on_both_bodies_in_one_run():
+    from hexlib.bench.sim import body_cost, body_cost_report
+
+    r = body_cost(repeats=1, duration=0.5)
+    assert r["authors"] > 0 and r["authors-micro"] > 0
+    assert "scene robot / micro body" in body_cost_report(r)
+
+
+def test_the_convergence_check_compares_successive_steps_with_its_criteria():
+    from hexlib.bench.sim import convergence, convergence_report
+
+    rows = convergence(timesteps_s=(0.005, 0.0025), duration=1.0, starts=2)
+    assert len(rows) == 2 * 4 and all(r["sd"].shape == (3,) for r in rows)
+    text = convergence_report(rows)
+    assert "5 ms against 2.5 ms" in text and "distance within 3%" in text and "heading within 5°" in text
 
 
 def test_halving_the_timestep_does_not_stop_the_old_contact_creeping():

@@ -6,6 +6,7 @@ import pytest
 from hexlib.bo import ContextualBO
 from hexlib.budget import BUDGETS
 from hexlib.experiments import curving_cbo as cc
+from hexlib.profiles import AUTHORS, ROBOT
 from hexlib.gaits import PARAM_BOUNDS
 from hexlib.sim import evaluate
 
@@ -25,12 +26,16 @@ def test_targets_lie_at_the_radius_at_the_original_angles():
 
 
 def test_the_radius_is_the_whole_millimetres_reached_in_every_direction(run):
-    assert cc.radius_from_reach({0.0: 0.0072, 0.4: 0.0061, -0.4: 0.0069}) == 0.006
-    assert cc.radius_from_reach({0.0: 0.05, 0.4: 0.04}) == cc.AUTHORS_RADIUS_M  # reached: the authors' 4 scene units
-    assert cc.radius_from_reach({0.0: 0.00042, 1.0: 0.003}) == 0.0004  # under a millimetre: tenths
-    assert cc.radius_from_reach({0.0: 0.0}) == 0.0001  # never zero
+    authors = cc.authors_radius(AUTHORS)
+    assert authors == pytest.approx(0.04)  # the scene robot: 4 scene metres, 40 mm at the real scale
+    assert cc.authors_radius(ROBOT) == pytest.approx(4.0 / 1.8 * 0.013)  # 2.2 of the micro robot's 13 mm
+    assert cc.radius_from_reach({0.0: 0.0072, 0.4: 0.0061, -0.4: 0.0069}, authors) == 0.006
+    assert cc.radius_from_reach({0.0: 0.05, 0.4: 0.041}, authors) == authors  # reached: the authors' radius
+    assert cc.radius_from_reach({0.0: 0.00042, 1.0: 0.003}, authors) == 0.0004  # under a millimetre: tenths
+    assert cc.radius_from_reach({0.0: 0.0}, authors) == 0.0001  # never zero
     r, _ = run
-    assert r.radius_m == cc.radius_from_reach(r.reach_m) and r.radius_m <= max(1e-4, min(r.reach_m.values())) + 1e-9
+    assert r.radius_m == cc.radius_from_reach(r.reach_m, r.authors_radius_m)
+    assert r.radius_m <= max(1e-4, min(r.reach_m.values())) + 1e-9
     samples = cc.reach_samples(32)
     assert samples.shape == (48, 4) and np.all(samples[32:40, 3] == 1.0) and np.all(samples[40:, 2] == 1.0)  # the corner
     np.testing.assert_allclose(r.context_bounds_m, r.radius_m * cc.CONTEXT_BOUNDS_RADII)

@@ -155,6 +155,8 @@ def _edit(path: Path) -> str:
     ("bo/gp.py", {"01", "02", "03", "04", "05", "06", "07"}),
     ("sim.py", set(EXPERIMENTS)),
     ("robot/assets/hexapod.xml", set(EXPERIMENTS)),
+    ("robot/assets/vrep_walker.json", set(EXPERIMENTS)),  # the scene robot's table of constants
+    ("experiments/turning.py", {"00", "05", "06", "07"}),  # the targets' geometry: 05 and notebook 00's check
     ("robot/mazes/paper.json", set()),  # a layout is an input: the maze tasks carry its digest
     ("experiments/registry.py", set()),  # declaring a notebook 09 recomputes nothing
 ])

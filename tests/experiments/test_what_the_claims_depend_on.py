@@ -11,7 +11,7 @@ from hexlib.profiles import AUTHORS, PAPER_TRIALS, ROBOT, PROFILES
 
 def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
     names = list(ex.VARIANTS)
-    assert names[0] == "robot-0.1" and names[-4] == "authors-1s" and names[-1] == "authors"
+    assert names[0] == "robot-0.1" and names[-5] == "authors-1s" and names[-2:] == ["authors-micro", "authors"]
     assert ex.VARIANTS["robot"] is ROBOT and ex.VARIANTS["authors"] is AUTHORS
     for name, prof in ex.VARIANTS.items():
         assert prof.name == name and (name in PROFILES or name not in ("robot", "authors"))
@@ -23,13 +23,15 @@ def test_the_variants_run_from_hexlib_0_1_to_the_authors_experiment():
     # ... and every part's pair of variants differs in that part alone
     fields = {"the slope fix": {"contact"}, "the 20 Hz hold": {"cpg_dt_s", "hold"}, "V-REP's joint law": {"joint_law"},
               "encode()": {"mapping"}, "R as multipliers": {"amplitude"},
-              "the slope fix, under the authors' loop": {"contact"}, "the authors' trial lengths": {"trials"}}
+              "the slope fix, under the authors' loop": {"contact"}, "the authors' trial lengths": {"trials"},
+              "the scene robot's body": {"body"}}
     for part, (a, b) in ex.PARTS.items():
         da, db = ex.VARIANTS[a].as_dict(), ex.VARIANTS[b].as_dict()
         diff = {k for k in da if da[k] != db[k] and k != "name"}
         assert diff == fields[part] if part in fields else len(diff) > 1, (part, diff)
-    # every variant but the authors' own walks the paper's 1 s trials
-    assert all(v.trials == PAPER_TRIALS for n, v in ex.VARIANTS.items() if n != "authors")
+    # every variant but the authors' own (on either body) walks the paper's 1 s trials
+    assert all(v.trials == PAPER_TRIALS for n, v in ex.VARIANTS.items() if n not in ("authors", "authors-micro"))
+    assert ex.VARIANTS["authors-micro"].trials == AUTHORS.trials and ex.VARIANTS["authors-micro"].body == "micro"
     assert AUTHORS.trials.walk_s == 20.0 and AUTHORS.trials.curve_s == 5.0
 
 
