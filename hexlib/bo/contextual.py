@@ -35,15 +35,15 @@ class ContextualBO(BaseOptimizer):
     Args:
         bounds: Box of the optimised parameters theta, shape (d, 2).
         context_bounds: Box of the contexts c, shape (d_c, 2).
-        acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts,
-            seed: As in :class:`~hexlib.bo.optimizer.BayesOpt`. The first
-            ``n_initial`` asks return a Sobol design in theta (while fewer
-            than ``n_initial`` evaluations are known).
         kernel: The GP's kernel, ``"auto"`` (chosen by evidence),
             ``"matern52"`` or ``"rbf"`` (see
             :class:`~hexlib.bo.gp.GPSurrogate`).
-        periodic: Indices of the optimised inputs (rows of ``bounds``) that
-            are periodic, as in :class:`~hexlib.bo.optimizer.BayesOpt`.
+        **kwargs: The shared arguments of
+            :class:`~hexlib.bo.optimizer.BaseOptimizer` (``acquisition``,
+            ``n_initial``, ``seed``, ``periodic``: indices of rows of
+            ``bounds``, ...). The first ``n_initial`` asks return a Sobol
+            design in theta (while fewer than ``n_initial`` evaluations are
+            known).
 
     Example:
         >>> cbo = ContextualBO([[0, 1], [0, 1]], [[0, 1]], seed=0)
@@ -55,27 +55,13 @@ class ContextualBO(BaseOptimizer):
 
     _legacy_params = {"kernel": "matern52", "periodic": ()}  # saves from before the options: Matern-5/2, no periodic
 
-    def __init__(
-        self,
-        bounds,
-        context_bounds,
-        acquisition: str = "ei",
-        n_initial: int = 10,
-        kappa: float = 2.0,
-        n_candidates: int = 1024,
-        n_polish: int = 5,
-        gp_restarts: int = 3,
-        seed=None,
-        kernel: str = "auto",
-        periodic: tuple[int, ...] = (),
-    ) -> None:
+    def __init__(self, bounds, context_bounds, *, kernel: str = "auto", **kwargs) -> None:
         if kernel not in ("auto", "matern52", "rbf"):
             raise ValueError(f"kernel must be one of ('auto', 'matern52', 'rbf'); got {kernel!r}")
         self.kernel = kernel
         self.context_bounds = check_bounds(context_bounds, "context_bounds")
         self._context_bounds = self.context_bounds
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
-        self._reset()
+        super().__init__(bounds, **kwargs)
 
     @property
     def context_dim(self) -> int:

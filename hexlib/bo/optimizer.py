@@ -138,10 +138,32 @@ class Trace:
 
 
 class BaseOptimizer:
-    """Shared ask/tell machinery; not used directly.
+    """Shared constructor arguments and ask/tell machinery of every optimiser; not used directly.
 
-    Subclasses define the targets the GP sees (:meth:`_targets`) and may fix
-    context dimensions during acquisition optimisation.
+    Subclasses set their own arguments, then call ``super().__init__`` with
+    the shared ones (which validates them and resets the state), define the
+    targets the GP sees (:meth:`_targets`) and may fix context dimensions
+    during acquisition optimisation.
+
+    Args:
+        bounds: Box of the optimised inputs, shape (d, 2), one ``[low, high]`` row per input.
+        acquisition: ``"ei"`` (log expected improvement below the best
+            posterior mean at an evaluated point), ``"nei"`` (log noisy EI,
+            averaged over joint fantasies of the evaluated points: for
+            strong noise) or ``"ucb"`` (lower confidence bound
+            ``mu - kappa * sigma``).
+        n_initial: Size of the scrambled Sobol initial design.
+        kappa: Exploration weight of UCB.
+        n_candidates: Size of the Sobol sweep over the acquisition.
+        n_polish: Number of sweep points polished with L-BFGS-B.
+        gp_restarts: Marginal-likelihood restarts on the first GP fits.
+        seed: None, an integer, or a numpy Generator (copied).
+        periodic: Indices of the inputs that are periodic over their row of
+            ``bounds``, whose two ends are one point (a phase on
+            [-pi, pi]): the GP sees them on a circle (a valid kernel, one
+            length scale each; see :func:`~hexlib.bo.gp.embed`), local
+            search wraps around them, and distances are measured around the
+            circle. Default: none.
     """
 
     _n_objectives = 1  # length of one observation
@@ -150,8 +172,18 @@ class BaseOptimizer:
     _legacy_params: dict[str, Any] = {"periodic": ()}
 
     # --------------------------------------------------------------- config
-    def _init_common(self, bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
-                     gp_restarts, seed, periodic=()) -> None:
+    def __init__(
+        self,
+        bounds,
+        acquisition: str = "ei",
+        n_initial: int = 10,
+        kappa: float = 2.0,
+        n_candidates: int = 1024,
+        n_polish: int = 5,
+        gp_restarts: int = 3,
+        seed=None,
+        periodic: tuple[int, ...] = (),
+    ) -> None:
         self.bounds = check_bounds(bounds, "bounds")
         self.periodic = check_periodic(periodic, self.bounds.shape[0])
         if acquisition not in ACQUISITIONS:
@@ -164,11 +196,19 @@ class BaseOptimizer:
         self.gp_restarts = check_positive_int(gp_restarts, "gp_restarts", 0)
         as_generator(seed)  # validates
         self.seed = seed
+        self._reset()
 
     @classmethod
     def _param_names(cls) -> list[str]:
-        sig = inspect.signature(cls.__init__)
-        return [p for p in sig.parameters if p != "self"]
+        """Constructor arguments: each class's own (subclass first), then the shared ones of this base."""
+        names: list[str] = []
+        for klass in cls.__mro__:
+            if "__init__" not in vars(klass) or klass is object:
+                continue
+            for p in inspect.signature(klass.__init__).parameters.values():
+                if p.name != "self" and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD) and p.name not in names:
+                    names.append(p.name)
+        return names
 
     def get_params(self) -> dict[str, Any]:
         """Constructor arguments (scikit-learn style)."""
@@ -684,24 +724,9 @@ class BayesOpt(BaseOptimizer):
     """Bayesian optimisation of a black-box function over a box (minimisation).
 
     Args:
-        bounds: Box of shape (d, 2), one ``[low, high]`` row per input.
-        acquisition: ``"ei"`` (log expected improvement below the best
-            posterior mean at an evaluated point), ``"nei"`` (log noisy EI,
-            averaged over joint fantasies of the evaluated points: for
-            strong noise) or ``"ucb"`` (lower confidence bound
-            ``mu - kappa * sigma``).
-        n_initial: Size of the scrambled Sobol initial design.
-        kappa: Exploration weight of UCB.
-        n_candidates: Size of the Sobol sweep over the acquisition.
-        n_polish: Number of sweep points polished with L-BFGS-B.
-        gp_restarts: Marginal-likelihood restarts on the first GP fits.
-        seed: None, an integer, or a numpy Generator (copied).
-        periodic: Indices of the inputs that are periodic over their row of
-            ``bounds``, whose two ends are one point (a phase on
-            [-pi, pi]): the GP sees them on a circle (a valid kernel, one
-            length scale each; see :func:`~hexlib.bo.gp.embed`), local
-            search wraps around them, and distances are measured around the
-            circle. Default: none.
+        bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
+            gp_restarts, seed, periodic: The shared arguments of
+            :class:`BaseOptimizer` (all of BayesOpt's).
 
     The first ``n_initial`` asks (while fewer evaluations are known) return
     the Sobol design; later asks maximise the acquisition of the GP fitted to
@@ -725,21 +750,6 @@ class BayesOpt(BaseOptimizer):
         design_: Initial design on the unit cube (n_initial x d).
         X_, Y_: Observed points (n x d) and values (n,).
     """
-
-    def __init__(
-        self,
-        bounds,
-        acquisition: str = "ei",
-        n_initial: int = 10,
-        kappa: float = 2.0,
-        n_candidates: int = 1024,
-        n_polish: int = 5,
-        gp_restarts: int = 3,
-        seed=None,
-        periodic: tuple[int, ...] = (),
-    ) -> None:
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
-        self._reset()
 
     def ask(self, n: int | None = None) -> np.ndarray:
         """Next point to evaluate, or a batch of ``n`` distinct points for parallel workers.

@@ -152,17 +152,17 @@ class ParEGO(BaseOptimizer):
             ``weights="lattice"`` (default 10 for k = 2, 4 for k = 3, 3
             beyond).
         rho: Augmentation coefficient of the Chebyshev scalarisation.
-        acquisition: ``"ei"`` (as in ParEGO) or ``"ucb"``; with
-            ``model="objectives"`` the acquisition is always the
-            scalarisation's EI.
         model: ``"objectives"`` (one GP per objective) or ``"scalarized"``
             (one GP on the scalarised values, Knowles 2006).
         weights: ``"sobol"`` (successive scrambled-Sobol points on the
             simplex) or ``"lattice"`` (random lattice vectors, Knowles 2006).
         normalize: ``"front"`` (ideal point to the observed front's nadir)
             or ``"range"`` (each objective's observed range, Knowles 2006).
-        n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic:
-            As in :class:`~hexlib.bo.optimizer.BayesOpt`.
+        **kwargs: The shared arguments of
+            :class:`~hexlib.bo.optimizer.BaseOptimizer`; ``acquisition`` is
+            ``"ei"`` (as in ParEGO) or ``"ucb"``, and with
+            ``model="objectives"`` the acquisition is always the
+            scalarisation's EI.
 
     Attributes:
         weights_: Lattice of weight vectors (n_weights x k) (used with
@@ -174,24 +174,8 @@ class ParEGO(BaseOptimizer):
     # saves from before the options ran Knowles's ParEGO, without periodic inputs
     _legacy_params = {"weights": "lattice", "normalize": "range", "periodic": ()}
 
-    def __init__(
-        self,
-        bounds,
-        n_objectives: int = 2,
-        n_divisions: int | None = None,
-        rho: float = 0.05,
-        acquisition: str = "ei",
-        n_initial: int = 10,
-        kappa: float = 2.0,
-        n_candidates: int = 1024,
-        n_polish: int = 5,
-        gp_restarts: int = 3,
-        seed=None,
-        model: str = "objectives",
-        weights: str = "sobol",
-        normalize: str = "front",
-        periodic: tuple[int, ...] = (),
-    ) -> None:
+    def __init__(self, bounds, n_objectives: int = 2, n_divisions: int | None = None, rho: float = 0.05, *,
+                 model: str = "objectives", weights: str = "sobol", normalize: str = "front", **kwargs) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}; got {model!r}")
         if weights not in WEIGHTS:
@@ -205,8 +189,7 @@ class ParEGO(BaseOptimizer):
         self.n_divisions = None if n_divisions is None else check_positive_int(n_divisions, "n_divisions", 1)
         self.rho = check_float(rho, "rho", 0.0)
         self._n_objectives = self.n_objectives
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
-        self._reset()
+        super().__init__(bounds, **kwargs)
 
     def _noise_model(self) -> dict:
         """The noisy-objective GP prior (:data:`~hexlib.bo.gp.NOISY_PRIOR`): with the noise-free default, ParEGO's
