@@ -51,20 +51,62 @@ from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Matern, WhiteK
 
 from ._utils import single_threaded_blas
 
-__all__ = ["GPSurrogate", "HyperPrior", "Hyperparameters", "MarginalLikelihood", "NumericalWarning", "check_periodic",
-           "embed"]
+__all__ = ["NOISE_FREE", "NOISY", "GPSurrogate", "HyperPrior", "Hyperparameters", "MarginalLikelihood", "NoiseModel",
+           "NumericalWarning", "check_periodic", "embed"]
 
 _SQRT5 = np.sqrt(5.0)
 #: Diagonal jitter levels tried in turn when the kernel matrix is not
 #: numerically positive definite (in units of the standardised variance).
 JITTERS = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
-#: The noise prior and bounds for an objective known to be noisy (``BayesOpt(acquisition="nei")``), for
-#: ParEGO (measured below, whichever of its models), and for a model whose std carries the scatter of
-#: neighbouring inputs (:mod:`hexlib.primitives`): Hvarfner et al.'s LogNormal(-4, 1), floor 1e-6. On the benchmark's noisy problems and on ZDT1 the noise-free default (LogNormal(-8, 2),
-#: floor 1e-8) lost: noisy EI's recommendation 0.4474 against 0.4192 on Branin+noise 0.5 and -3.198
-#: against -3.268 on Hartmann-6+noise 0.1 (30 seeds), ParEGO's hypervolume on ZDT1 0.656 against 0.803 (10 seeds).
-NOISY_PRIOR = (-4.0, 1.0)
-NOISY_BOUNDS = (1e-6, 1.0)
+@dataclass(frozen=True)
+class NoiseModel:
+    """The prior and the bounds of the GP's noise variance (of the standardised outputs), validated here.
+
+    Every GP gets its noise model through this class (:class:`GPSurrogate`'s
+    ``noise_prior`` and ``noise_bounds``, and the load path of a saved
+    optimiser), so an out-of-range pair is refused wherever it arrives.
+
+    Attributes:
+        prior: ``(log-location, log-scale)`` of the log-normal prior on the
+            noise variance (see :class:`HyperPrior`); both finite, scale > 0.
+        bounds: ``(low, high)`` of the noise variance, ``0 < low < high`` finite.
+
+    Raises:
+        ValueError: Naming ``noise_prior`` or ``noise_bounds`` and the range allowed.
+    """
+
+    prior: tuple[float, float] = (-8.0, 2.0)
+    bounds: tuple[float, float] = (1e-8, 1.0)
+
+    def __post_init__(self) -> None:
+        prior, bounds = self.prior, self.bounds
+        try:
+            prior = tuple(float(v) for v in prior)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"noise_prior must be (log-location, log-scale > 0), both finite; got {prior!r}") from exc
+        if len(prior) != 2 or not np.isfinite(prior[0]) or not (np.isfinite(prior[1]) and prior[1] > 0):
+            raise ValueError(f"noise_prior must be (log-location, log-scale > 0), both finite; got {self.prior!r}")
+        try:
+            bounds = tuple(float(v) for v in bounds)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"noise_bounds must be (low, high) with 0 < low < high; got {bounds!r}") from exc
+        if len(bounds) != 2 or not 0 < bounds[0] < bounds[1] < np.inf:
+            raise ValueError(f"noise_bounds must be (low, high) with 0 < low < high; got {self.bounds!r}")
+        object.__setattr__(self, "prior", prior)
+        object.__setattr__(self, "bounds", bounds)
+
+
+#: The default: a GP that expects a deterministic objective, LogNormal(-8, 2), floor 1e-8 (see :class:`HyperPrior`).
+NOISE_FREE = NoiseModel()
+#: For an objective known to be noisy (``BayesOpt(acquisition="nei")``), for ParEGO (measured below, whichever
+#: of its models), and for a model whose std carries the scatter of neighbouring inputs
+#: (:mod:`hexlib.primitives`): Hvarfner et al.'s LogNormal(-4, 1), floor 1e-6. On the benchmark's noisy
+#: problems and on ZDT1 the noise-free default lost: noisy EI's recommendation 0.4474 against 0.4192 on
+#: Branin+noise 0.5 and -3.198 against -3.268 on Hartmann-6+noise 0.1 (30 seeds), ParEGO's hypervolume on
+#: ZDT1 0.656 against 0.803 (10 seeds).
+NOISY = NoiseModel((-4.0, 1.0), (1e-6, 1.0))
+#: :data:`NOISY`'s prior and bounds, as ``GPSurrogate(noise_prior=, noise_bounds=)`` takes them.
+NOISY_PRIOR, NOISY_BOUNDS = NOISY.prior, NOISY.bounds
 
 
 class NumericalWarning(RuntimeWarning):
@@ -134,8 +176,8 @@ class HyperPrior:
         noise_loc, noise_scale: Log-location and log-scale of the noise prior.
     """
 
-    def __init__(self, d: int, signal_scale: float | None = 0.0, noise_loc: float = -8.0,
-                 noise_scale: float = 2.0) -> None:
+    def __init__(self, d: int, signal_scale: float | None = 0.0, noise_loc: float = NOISE_FREE.prior[0],
+                 noise_scale: float = NOISE_FREE.prior[1]) -> None:
         self.d = int(d)
         self.ls_loc = np.sqrt(2.0) + 0.5 * np.log(d)
         self.ls_scale = np.sqrt(3.0)
@@ -410,9 +452,9 @@ class GPSurrogate:
         priors: Fit by maximum a posteriori under :class:`HyperPrior`
             (True) or by plain maximum likelihood (False).
         noise_prior: Log-location and log-scale of the noise-variance prior
-            (see :class:`HyperPrior`). :data:`NOISY_PRIOR` with noise
-            bounds :data:`NOISY_BOUNDS` is the fit for an objective known to
-            be noisy or rough.
+            (see :class:`HyperPrior`); with ``noise_bounds`` validated by
+            :class:`NoiseModel` (``noise_model``). :data:`NOISY`'s pair is
+            the fit for an objective known to be noisy or rough.
         signal_scale: Log-scale of the signal-variance prior; 0 holds the
             signal variance of the standardised outputs at 1.
         fit_mean: Profile a constant prior mean (True) or use the sample
@@ -442,13 +484,13 @@ class GPSurrogate:
         restart_doubling: bool = True,
         length_scale_bounds: tuple[float, float] = (2.5e-2, 1e2),
         constant_bounds: tuple[float, float] = (1e-3, 1e3),
-        noise_bounds: tuple[float, float] = (1e-8, 1.0),
+        noise_bounds: tuple[float, float] = NOISE_FREE.bounds,
         maxiter: int = 200,
         neutral_until: int = 100,
         kernel: str = "matern52",
         priors: bool = True,
         signal_scale: float | None = 0.75,
-        noise_prior: tuple[float, float] = (-8.0, 2.0),
+        noise_prior: tuple[float, float] = NOISE_FREE.prior,
         fit_mean: bool = True,
         periodic: tuple[int, ...] = (),
     ) -> None:
@@ -457,7 +499,6 @@ class GPSurrogate:
         self.restart_doubling = restart_doubling
         self.length_scale_bounds = length_scale_bounds
         self.constant_bounds = constant_bounds
-        self.noise_bounds = noise_bounds
         self.maxiter = maxiter
         self.neutral_until = neutral_until
         if kernel not in (*KERNELS, "auto"):
@@ -466,12 +507,7 @@ class GPSurrogate:
         self.kernel_ = "matern52" if kernel == "auto" else kernel
         self.priors = bool(priors)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
-        if len(noise_prior) != 2 or not np.isfinite(noise_prior[0]) or not (np.isfinite(noise_prior[1])
-                                                                            and noise_prior[1] > 0):
-            raise ValueError(f"noise_prior must be (log-location, log-scale > 0), both finite; got {noise_prior!r}")
-        if len(noise_bounds) != 2 or not 0 < noise_bounds[0] < noise_bounds[1] < np.inf:
-            raise ValueError(f"noise_bounds must be (low, high) with 0 < low < high; got {noise_bounds!r}")
-        self.noise_prior = (float(noise_prior[0]), float(noise_prior[1]))
+        self.noise_model = NoiseModel(noise_prior, noise_bounds)
         self.fit_mean = bool(fit_mean)
         self.periodic = tuple(periodic)
         self.theta_: np.ndarray | None = None
@@ -479,6 +515,16 @@ class GPSurrogate:
         self.jitter_ = JITTERS[0]
         self.mean_ = 0.0
         self.gpr_: GaussianProcessRegressor | None = None
+
+    @property
+    def noise_prior(self) -> tuple[float, float]:
+        """The noise model's prior (read-only; see :class:`NoiseModel`)."""
+        return self.noise_model.prior
+
+    @property
+    def noise_bounds(self) -> tuple[float, float]:
+        """The noise model's bounds (read-only; see :class:`NoiseModel`)."""
+        return self.noise_model.bounds
 
     # ------------------------------------------------------------------ fit
     def prior(self, d: int) -> HyperPrior | None:

@@ -44,7 +44,7 @@ from ._utils import (
     to_unit,
 )
 from .acquisition import ACQUISITIONS, make_acquisition
-from .gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate, Hyperparameters, check_periodic
+from .gp import NOISE_FREE, NOISY, GPSurrogate, Hyperparameters, NoiseModel, check_periodic
 from .optimize import local_candidates, maximize, sobol, unit_distance
 
 __all__ = ["BaseOptimizer", "BayesOpt", "NoisyBestWarning", "Trace"]
@@ -226,8 +226,7 @@ class BaseOptimizer:
     # ---------------------------------------------------------------- state
     def _reset(self) -> None:
         self.rng_ = as_generator(self.seed)
-        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts, kernel=getattr(self, "kernel", "matern52"),
-                               periodic=self.periodic, **self._noise_model())
+        self.gp_ = self._surrogate(getattr(self, "kernel", "matern52"))
         self.design_ = sobol(self.n_initial, self.dim, self.rng_)
         self.n_design_asked_ = 0
         self.n_asks_ = 0
@@ -423,16 +422,20 @@ class BaseOptimizer:
         self._shadow = (key, gp, rng, rng_state)
         return gp
 
-    def _noise_model(self) -> dict:
-        """GP noise prior and bounds: :data:`~hexlib.bo.gp.NOISY_PRIOR` when told the objective is noisy.
+    def _noise_model(self) -> NoiseModel:
+        """The GP's noise prior and bounds: :data:`~hexlib.bo.gp.NOISY` when told the objective is noisy.
 
         ``acquisition="nei"`` is the user's word that the objective is
         noisy; otherwise the GP's default prior expects a deterministic one
-        (:class:`~hexlib.bo.gp.HyperPrior`).
+        (:data:`~hexlib.bo.gp.NOISE_FREE`).
         """
-        if self.acquisition == "nei":
-            return {"noise_prior": NOISY_PRIOR, "noise_bounds": NOISY_BOUNDS}
-        return {}
+        return NOISY if self.acquisition == "nei" else NOISE_FREE
+
+    def _surrogate(self, kernel: str = "matern52") -> GPSurrogate:
+        """A new, unfitted GP with this optimiser's restarts, periodic inputs and noise model."""
+        noise = self._noise_model()
+        return GPSurrogate(n_restarts=self.gp_restarts, kernel=kernel, periodic=self.periodic,
+                           noise_prior=noise.prior, noise_bounds=noise.bounds)
 
     def _in_design(self) -> bool:
         return self.n_design_asked_ < self.n_initial and self.n_observations < self.n_initial
@@ -708,9 +711,8 @@ class BaseOptimizer:
         obj.gp_.n_fits_ = int(gmeta["n_fits"])
         obj.gp_.jitter_ = float(gmeta["jitter"])
         obj.gp_.kernel_ = str(gmeta.get("kernel", "matern52"))
-        # the noise model it was fitted under; a save from before issue 20 had one prior for every objective
-        obj.gp_.noise_prior = tuple(float(v) for v in gmeta.get("noise_prior", NOISY_PRIOR))
-        obj.gp_.noise_bounds = tuple(float(v) for v in gmeta.get("noise_bounds", NOISY_BOUNDS))
+        # the noise model it was fitted under (validated); a save from before issue 20 had one prior for every objective
+        obj.gp_.noise_model = NoiseModel(gmeta.get("noise_prior", NOISY.prior), gmeta.get("noise_bounds", NOISY.bounds))
         obj.gp_.theta_ = theta
         if gmeta["fit_key"] is not None:
             # The saved GP was fitted on exactly this data: rebuild it without

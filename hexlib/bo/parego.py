@@ -66,7 +66,7 @@ from ._utils import (
     generator_state,
     single_threaded_blas,
 )
-from .gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate
+from .gp import NOISY, GPSurrogate, NoiseModel
 from .optimize import sobol
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
@@ -191,10 +191,10 @@ class ParEGO(BaseOptimizer):
         self._n_objectives = self.n_objectives
         super().__init__(bounds, **kwargs)
 
-    def _noise_model(self) -> dict:
-        """The noisy-objective GP prior (:data:`~hexlib.bo.gp.NOISY_PRIOR`): with the noise-free default, ParEGO's
+    def _noise_model(self) -> NoiseModel:
+        """The noisy-objective GP prior (:data:`~hexlib.bo.gp.NOISY`): with the noise-free default, ParEGO's
         hypervolume on ZDT1 fell from 0.803 to 0.656 (10 seeds; see the constant)."""
-        return {"noise_prior": NOISY_PRIOR, "noise_bounds": NOISY_BOUNDS}
+        return NOISY
 
     def _reset(self) -> None:
         super()._reset()
@@ -204,8 +204,7 @@ class ParEGO(BaseOptimizer):
         self.n_weights_ = 0
         # scrambling of the weight sequence (drawn only when used, so the lattice keeps its stream)
         self._weight_seed = int(self.rng_.integers(2**63 - 1)) if self.weights == "sobol" else 0
-        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts, periodic=self.periodic, **self._noise_model())
-                     for _ in range(self.n_objectives)]
+        self.gps_ = [self._surrogate() for _ in range(self.n_objectives)]
         self._gps_fit_n: int | None = None  # number of observations the objective GPs are fitted on
 
     # -------------------------------------------------------------- ask/tell

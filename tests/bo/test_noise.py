@@ -111,3 +111,22 @@ def test_a_noise_model_out_of_range_is_refused_where_it_arrives(bad):
 
     with pytest.raises(ValueError, match="noise_prior|noise_bounds"):
         GPSurrogate(**bad)
+
+
+def test_a_save_whose_noise_model_is_out_of_range_is_refused_on_load():
+    """The load path validates the saved noise model as the constructor does (one NoiseModel, one check)."""
+    import io
+    import json
+
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0, acquisition="nei")
+    opt.minimize(lambda x: float(np.sum((x - 0.3) ** 2)), 11)
+    buf = io.BytesIO()
+    opt.save(buf)
+    arrays = dict(np.load(io.BytesIO(buf.getvalue()), allow_pickle=False))
+    meta = json.loads(str(arrays["meta"]))
+    meta["gp"]["noise_bounds"] = [1e-3, 1e-6]
+    arrays["meta"] = np.array(json.dumps(meta))
+    bad = io.BytesIO()
+    np.savez(bad, **arrays)
+    with pytest.raises(ValueError, match="noise_bounds must be"):
+        BayesOpt.load(io.BytesIO(bad.getvalue()))
