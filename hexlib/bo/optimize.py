@@ -16,6 +16,9 @@ from scipy.stats import qmc
 
 __all__ = ["local_candidates", "maximize", "sobol", "unit_distance", "wrap"]
 
+#: L-BFGS-B iteration limit of each polish start.
+POLISH_MAXITER = 200
+
 
 def wrap(U: np.ndarray, periodic: tuple[int, ...] = ()) -> np.ndarray:
     """Points (m x d) onto the unit cube: periodic coordinates modulo 1, the others clipped."""
@@ -89,13 +92,10 @@ def maximize(
     n_candidates: int = 1024,
     n_polish: int = 5,
     extra: np.ndarray | None = None,
-    maxiter: int = 200,
-    exclude: np.ndarray | None = None,
-    radius: float = 0.0,
     periodic: tuple[int, ...] = (),
     novelty: Callable | None = None,
 ) -> tuple[np.ndarray, float]:
-    """Maximise ``fun`` over [0, 1]^d, away from the points in ``exclude`` (or where ``novelty`` allows).
+    """Maximise ``fun`` over [0, 1]^d where ``novelty`` allows.
 
     Args:
         fun: ``fun(U)`` -> values (m,) for U (m x d); ``fun(U, grad=True)``
@@ -105,16 +105,10 @@ def maximize(
         n_candidates: Size of the Sobol sweep.
         n_polish: How many of the best distinct candidates L-BFGS-B polishes.
         extra: Further candidates (k x d) evaluated with the sweep.
-        maxiter: L-BFGS-B iteration limit per start.
-        exclude: Points (k x d) the result must keep away from (points
-            already evaluated or pending).
-        radius: Minimum distance (:func:`unit_distance`) of the result from
-            every excluded point.
         periodic: Inputs periodic over [0, 1]: the polish may cross the
             seam, and results are wrapped back onto [0, 1).
         novelty: ``novelty(U)`` -> scores (m,), below 1 where a point is too
-            close to what is known (instead of ``exclude`` and ``radius``,
-            whose score is the distance over the radius). Candidates and
+            close to what is known (None: everywhere allowed). Candidates and
             polished points scoring below 1 are discarded; if every
             candidate does, the most novel one is returned.
 
@@ -126,12 +120,6 @@ def maximize(
         cands = np.vstack([cands, wrap(extra, periodic)])
     vals = np.asarray(fun(cands), dtype=float)
     vals = np.where(np.isfinite(vals), vals, -np.inf)
-    if novelty is None and exclude is not None and radius > 0 and len(exclude):
-        E = np.atleast_2d(np.asarray(exclude, dtype=float))
-
-        def novelty(U: np.ndarray) -> np.ndarray:
-            return np.min(unit_distance(U, E, periodic), axis=1) / radius
-
     if novelty is not None:
         score = np.asarray(novelty(cands), dtype=float)
         if not np.any(score >= 1.0):
@@ -158,7 +146,7 @@ def maximize(
 
     box = [(-0.5, 1.5) if j in periodic else (0.0, 1.0) for j in range(d)]  # periodic: across the seam
     for u0 in starts:
-        res = minimize(neg, u0, jac=True, method="L-BFGS-B", bounds=box, options={"maxiter": maxiter})
+        res = minimize(neg, u0, jac=True, method="L-BFGS-B", bounds=box, options={"maxiter": POLISH_MAXITER})
         u = wrap(res.x[None, :], periodic)[0]
         if novelty is not None and not novelty(u[None, :])[0] >= 1.0:
             continue

@@ -493,11 +493,11 @@ class BaseOptimizer:
 
         def novelty(U: np.ndarray) -> np.ndarray:
             F = full(np.atleast_2d(U))
-            out = np.min(unit_distance(F, seen, periodic), axis=1) / MIN_DISTANCE
+            dist = unit_distance(F, seen, periodic)
+            out = np.min(dist, axis=1) / MIN_DISTANCE
             if NEAR_RADIUS > 0:
                 kernel = np.max([gp.distance(F, seen) for gp in gps], axis=0) / NEAR_RADIUS
-                unit = unit_distance(F, seen, periodic) / NEAR_CAP
-                out = np.minimum(out, np.min(np.maximum(kernel, unit), axis=1))
+                out = np.minimum(out, np.min(np.maximum(kernel, dist / NEAR_CAP), axis=1))
             return out
 
         return novelty
