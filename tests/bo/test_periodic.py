@@ -39,13 +39,18 @@ def test_periodic_gradients_of_the_posterior_and_of_the_map_objective():
     gp = GPSurrogate(periodic=(1,)).fit(U, y, np.random.default_rng(0))
     Q = np.array([[0.2, 0.001, 0.3], [0.7, 0.999, 0.6], [0.5, 0.5, 0.5]])  # either side of the seam
     mu, var, dmu, dvar = gp.posterior(Q, grad=True)
-    h = 1e-6
+    # Central differences err by O(h^2) (truncation) plus the rounding of mu = k' alpha, about
+    # eps * c * |alpha|_1 / h: the fit is ill-conditioned (its noise near the floor, |alpha|_1 ~ 1e3), so a
+    # step of 1e-6 leaves ~1e-6 of rounding, which differs between CPUs; 1e-4 leaves ~1e-8 of each.
+    h = 1e-4
+    rounding = np.finfo(float).eps * gp.constant_ * np.abs(gp._alpha).sum() / h
     for j in range(3):
         e = np.zeros(3)
         e[j] = h
         (mp, vp), (mm, vm) = gp.posterior(Q + e), gp.posterior(Q - e)
-        np.testing.assert_allclose(dmu[:, j], (mp - mm) / (2 * h), rtol=1e-4, atol=1e-6)
-        np.testing.assert_allclose(dvar[:, j], (vp - vm) / (2 * h), rtol=1e-3, atol=1e-7)
+        np.testing.assert_allclose(dmu[:, j], (mp - mm) / (2 * h), rtol=1e-4, atol=max(1e-7, 10 * rounding))
+        np.testing.assert_allclose(dvar[:, j], (vp - vm) / (2 * h), rtol=1e-3, atol=max(1e-7, 10 * rounding))
+    h = 1e-6
     ys = (y - y.mean()) / y.std()
     mll = MarginalLikelihood(U, ys, 1e-8, prior=HyperPrior(3, 0.75), fit_mean=True, periodic=(1,))
     theta = np.array([0.2, -0.5, -1.0, 0.3, -6.0])
