@@ -72,8 +72,8 @@ def near_repeats(U: np.ndarray, n_initial: int = N_INITIAL) -> tuple[int, int]:
 # hexlib's runners return [score..., near-repeats, model-based proposals]: the bench reports the share.
 def hexlib_single(f, n, seed, noisy=False, **kw):
     opt = BayesOpt(f.bounds, seed=seed, n_initial=N_INITIAL, **kw)
-    x, y = opt.minimize(lambda x: float(f(x)), n)  # under nei: the recommendation, without a warning
-    score = float(_true(f)(x if opt.acquisition == "nei" else opt.recommend())) if noisy else float(y)
+    res = opt.minimize(lambda x: float(f(x)), n)
+    score = float(_true(f)(res.x_recommended)) if noisy else float(res.y_best)
     return [score, *near_repeats(opt._inputs())]
 
 

@@ -24,14 +24,16 @@ Modules: :mod:`~hexlib.bo.gp` (GP surrogate), :mod:`~hexlib.bo.acquisition`
 
 from .contextual import ContextualBO
 from .gp import GPSurrogate, NumericalWarning
-from .optimizer import BayesOpt, NoisyBestWarning, Trace
+from .optimizer import BayesOpt, FailedEvaluationWarning, MinimizeResult, NoisyBestWarning, Trace
 from .parego import ParEGO
 from .pareto import hypervolume, pareto_front
 
 __all__ = [
     "BayesOpt",
     "ContextualBO",
+    "FailedEvaluationWarning",
     "GPSurrogate",
+    "MinimizeResult",
     "NoisyBestWarning",
     "NumericalWarning",
     "ParEGO",

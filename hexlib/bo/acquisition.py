@@ -28,6 +28,7 @@ __all__ = [
     "LogExpectedImprovement",
     "NoisyExpectedImprovement",
     "UpperConfidenceBound",
+    "check_acquisition",
     "expected_improvement",
     "log_expected_improvement",
     "log_h",
@@ -213,6 +214,18 @@ def _psd_factor(cov: np.ndarray) -> np.ndarray:
             continue
     w, V = np.linalg.eigh(0.5 * (cov + cov.T))
     return V * np.sqrt(np.clip(w, 0.0, None))
+
+
+def check_acquisition(name) -> str:
+    """An acquisition name in any case, as its lower-case entry of :data:`ACQUISITIONS`.
+
+    Raises:
+        ValueError: Naming ``acquisition`` and the names allowed.
+    """
+    key = name.lower() if isinstance(name, str) else name
+    if key not in ACQUISITIONS:
+        raise ValueError(f"acquisition must be one of {ACQUISITIONS} (any case); got {name!r}")
+    return key
 
 
 def make_acquisition(name: str, gp: GPSurrogate, best: float, kappa: float,

@@ -43,11 +43,11 @@ from ._utils import (
     single_threaded_blas,
     to_unit,
 )
-from .acquisition import ACQUISITIONS, make_acquisition
+from .acquisition import check_acquisition, make_acquisition
 from .gp import NOISE_FREE, NOISY, GPSurrogate, Hyperparameters, NoiseModel, check_periodic
 from .optimize import local_candidates, maximize, sobol, unit_distance
 
-__all__ = ["BaseOptimizer", "BayesOpt", "NoisyBestWarning", "Trace"]
+__all__ = ["BaseOptimizer", "BayesOpt", "FailedEvaluationWarning", "MinimizeResult", "NoisyBestWarning", "Trace"]
 
 _FORMAT = "hexlib.bo"
 _VERSION = 1
@@ -87,6 +87,34 @@ class NoisyBestWarning(UserWarning):
     is often not the best one: :meth:`BayesOpt.recommend` is the point to
     report.
     """
+
+
+class FailedEvaluationWarning(UserWarning):
+    """A NaN or inf was told: it is recorded as a failed evaluation (warned once per optimiser).
+
+    The evaluation stays in :attr:`BaseOptimizer.trace` with ``failed`` set,
+    and the GP sees it as the worst finite value told so far (so the search
+    moves away from it). A NaN from a bug in the objective would otherwise
+    quietly become data.
+    """
+
+
+@dataclass(frozen=True)
+class MinimizeResult:
+    """What :meth:`BayesOpt.minimize` found, the same under every acquisition.
+
+    Attributes:
+        x_best: The best successful evaluation, shape (d,): the lowest observed value's point.
+        y_best: Its observed value (under noise the luckiest draw, optimistic by about the noise).
+        x_recommended: :meth:`BayesOpt.recommend`, the argmin of the posterior mean, shape (d,):
+            the point to report under noise.
+        y_recommended: The posterior mean there (objective units).
+    """
+
+    x_best: np.ndarray
+    y_best: float
+    x_recommended: np.ndarray
+    y_recommended: float
 
 
 @dataclass(frozen=True)
@@ -186,9 +214,7 @@ class BaseOptimizer:
     ) -> None:
         self.bounds = check_bounds(bounds, "bounds")
         self.periodic = check_periodic(periodic, self.bounds.shape[0])
-        if acquisition not in ACQUISITIONS:
-            raise ValueError(f"acquisition must be one of {ACQUISITIONS}; got {acquisition!r}")
-        self.acquisition = acquisition
+        self.acquisition = check_acquisition(acquisition)
         self.n_initial = check_positive_int(n_initial, "n_initial", 1)
         self.kappa = check_float(kappa, "kappa", 0.0)
         self.n_candidates = check_positive_int(n_candidates, "n_candidates", 1)
@@ -239,6 +265,7 @@ class BaseOptimizer:
         self.failed_ = np.empty(0, dtype=bool)
         self.pending_: list[tuple[np.ndarray, np.ndarray, float]] = []
         self._fit_key: Any = None  # key of the data the GP is fitted on
+        self._warned_failed = False  # FailedEvaluationWarning given
         self._shadow: tuple | None = None  # (key, gp, rng) fitted by a read-only call
 
     @property
@@ -362,12 +389,23 @@ class BaseOptimizer:
                 del self.pending_[j]
                 break
         fail = not bool(np.all(np.isfinite(y)))
+        if fail:
+            self._warn_failed(x, y)
         self.X_ = np.vstack([self.X_, x[None, :]])
         self.C_ = np.vstack([self.C_, c[None, :]])
         self.Y_ = np.concatenate([self.Y_, np.asarray(y, dtype=float)[None, ...]])
         self.t_ask_ = np.append(self.t_ask_, t_ask)
         self.t_tell_ = np.append(self.t_tell_, now)
         self.failed_ = np.append(self.failed_, fail)
+
+    def _warn_failed(self, x: np.ndarray, y: Any) -> None:
+        """Warn of the first non-finite value told to this optimiser (:class:`FailedEvaluationWarning`)."""
+        if self._warned_failed:
+            return
+        self._warned_failed = True
+        warnings.warn(f"y = {np.asarray(y).tolist()} told at x = {x.tolist()} is recorded as a failed evaluation "
+                      f"(trace.failed; the GP sees the worst finite value told); later failures are recorded "
+                      f"without a warning", FailedEvaluationWarning, stacklevel=4)
 
     # ----------------------------------------------------------- modelling
     def _inputs(self) -> np.ndarray:
@@ -582,7 +620,7 @@ class BaseOptimizer:
 
         Stops early after an evaluation for which the callback returns True.
         """
-        n_iter = check_positive_int(n_iter, "n_iter", 0)
+        n_iter = self._check_n_iter(n_iter)
         if callback is not None and not callable(callback):
             raise ValueError(f"callback must be None or a callable taking the optimiser; got {callback!r}")
         it = range(n_iter)
@@ -595,6 +633,21 @@ class BaseOptimizer:
             self.tell(x, f(x))
             if callback is not None and callback(self) is True:
                 break
+
+    def _check_n_iter(self, n_iter: Any) -> int:
+        """``n_iter`` of ``minimize``: at least 1, and enough to finish the initial design it counts.
+
+        Raises:
+            ValueError: Naming ``n_iter`` and the smallest value allowed.
+        """
+        left = max(self.n_initial - max(self.n_observations, self.n_design_asked_), 0)
+        try:
+            n_iter = check_positive_int(n_iter, "n_iter", max(left, 1))
+        except ValueError as exc:
+            raise ValueError(f"{exc}: n_iter counts every evaluation, the initial design's included, and "
+                             f"{left} of the {self.n_initial}-point design are still to come"
+                             if left else str(exc)) from None
+        return n_iter
 
     def _extra_state(self) -> tuple[dict, dict]:
         """Subclass state: (JSON-able dict, dict of arrays)."""
@@ -799,29 +852,33 @@ class BayesOpt(BaseOptimizer):
             self._record(xi, np.empty(0), float(yi))
 
     def minimize(self, f: Callable[[np.ndarray], float], n_iter: int, progress: bool = False,
-                 callback: Callable[["BayesOpt"], Any] | None = None):
-        """Run ``n_iter`` ask/evaluate/tell rounds (initial design included).
+                 callback: Callable[["BayesOpt"], Any] | None = None) -> MinimizeResult:
+        """Run ``n_iter`` ask/evaluate/tell rounds, the initial design's included.
 
         Args:
             f: Objective taking x of shape (d,) and returning a real number.
-            n_iter: Number of evaluations of ``f`` in this call.
+            n_iter: Number of evaluations of ``f`` in this call, the
+                ``n_initial`` design points still to come included: on a new
+                optimiser ``n_iter=40`` is 10 design points and 30
+                model-based ones. At least 1, and at least the design points
+                still to come.
             progress: Show a tqdm progress bar.
             callback: Called as ``callback(self)`` after every evaluation is
                 told (read ``trace``, ``best``, ``hyperparameters``, or
                 ``save`` a checkpoint); returning True stops the run there.
 
         Returns:
-            ``(x, y)``: on an objective the optimiser treats as deterministic,
-            :attr:`best`, the best observed; with ``acquisition="nei"`` (a noisy
-            objective) the recommendation instead — :meth:`recommend` and the
-            posterior mean there — since the lowest noisy observation is the
-            luckiest draw, not the best point.
+            A :class:`MinimizeResult` with both the best observation and the
+            recommendation (report the latter under noise), whatever the
+            acquisition.
+
+        Raises:
+            ValueError: If ``n_iter`` is below 1 or would stop inside the design.
         """
         self._ask_tell_loop(f, n_iter, progress, callback)
-        if self.acquisition == "nei":
-            x = self.recommend()
-            return x, float(self.predict(x[None])[0][0])
-        return self._best_observed()
+        x_best, y_best = self._best_observed()
+        x_rec = self.recommend()
+        return MinimizeResult(x_best, y_best, x_rec, float(self.predict(x_rec[None])[0][0]))
 
     def recommend(self) -> np.ndarray:
         """argmin over the box of the GP posterior mean, shape (d,).

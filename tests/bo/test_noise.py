@@ -18,10 +18,7 @@ def test_under_noise_the_model_learns_the_noise_and_recommend_finds_the_optimum(
         f = Noisy(Branin(), 0.5, seed=seed)
         opt = BayesOpt(f.bounds, seed=seed, acquisition=acquisition)
         told_noisy = pytest.warns(NoisyBestWarning) if acquisition == "nei" else contextlib.nullcontext()
-        x, y = opt.minimize(f, 40)
-        if acquisition == "nei":  # minimize returns the recommendation, without a warning
-            np.testing.assert_array_equal(x, opt.recommend())
-            assert y == pytest.approx(opt.predict(x[None])[0][0])
+        opt.minimize(f, 40)
         noise_sd = np.sqrt(opt.gp_.noise_) * opt.gp_.y_std_
         assert 0.25 < noise_sd < 1.0, noise_sd
         with told_noisy:
@@ -50,7 +47,7 @@ def test_best_warns_when_the_optimiser_is_told_the_objective_is_noisy():
     opt = BayesOpt(f.bounds, seed=0, acquisition="nei", n_initial=5)
     with warnings.catch_warnings():
         warnings.simplefilter("error", NoisyBestWarning)
-        opt.minimize(f, 8)  # returns the recommendation: nothing to warn about
+        opt.minimize(f, 8)  # returns both: nothing to warn about
     with pytest.warns(NoisyBestWarning, match=r"lowest noisy observation.*recommend\(\)"):
         x, y = opt.best
     assert y == float(np.min(opt.Y_)) and x.shape == (2,)

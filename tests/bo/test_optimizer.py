@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from joblib import Parallel, delayed
 
-from hexlib.bo import BayesOpt, Trace
-from hexlib.bo.testfunctions import Branin, Hartmann6
+from hexlib.bo import BayesOpt, FailedEvaluationWarning, Trace
+from hexlib.bo.testfunctions import Branin, Hartmann6, Noisy
 
 # The independent runs below go to worker processes; they get this module's helpers by value, as
 # pytest imports test files under names the workers cannot import.
@@ -169,8 +169,8 @@ def test_minimize_returns_best_and_tell_many_warm_start():
     x = opt.ask()  # model-based right away: enough data told
     assert not any(np.allclose(x, f.bounds[:, 0] + u * 15) for u in opt.design_)
     opt.tell(x, f(x))
-    xb, yb = opt.minimize(f, 5)
-    assert yb == opt.best[1] == np.min(opt.trace.y)
+    res = opt.minimize(f, 5)
+    assert res.y_best == opt.best[1] == np.min(opt.trace.y)
 
 
 # ------------------------------------------------------------ robustness
@@ -207,7 +207,8 @@ def test_failed_evaluations_are_flagged_and_imputed(bad):
         return bad if calls["n"] % 4 == 1 else f(x)
 
     opt = BayesOpt(f.bounds, seed=1, n_initial=6)
-    opt.minimize(flaky, 20)
+    with pytest.warns(FailedEvaluationWarning):
+        opt.minimize(flaky, 20)
     tr = opt.trace
     assert tr.failed.sum() == 5 and np.all(tr.failed == ~np.isfinite(tr.y))
     targets = opt._targets()
@@ -219,9 +220,10 @@ def test_failed_evaluations_are_flagged_and_imputed(bad):
 
 def test_all_failed_evaluations_still_ask():
     opt = BayesOpt([[0, 1], [0, 1]], seed=0, n_initial=3)
-    for _ in range(6):
-        x = opt.ask()
-        opt.tell(x, np.nan)
+    with pytest.warns(FailedEvaluationWarning):
+        for _ in range(6):
+            x = opt.ask()
+            opt.tell(x, np.nan)
     assert np.all((opt.ask() >= 0) & (opt.ask() <= 1))
     with pytest.raises(RuntimeError, match="no successful evaluation"):
         opt.best
@@ -255,7 +257,7 @@ def test_bad_bounds(bounds, match):
 
 def test_bad_options():
     b = [[0, 1]]
-    with pytest.raises(ValueError, match=r"acquisition must be one of \('ei', 'nei', 'ucb'\); got 'pi'"):
+    with pytest.raises(ValueError, match=r"acquisition must be one of \('ei', 'nei', 'ucb'\) \(any case\); got 'pi'"):
         BayesOpt(b, acquisition="pi")
     with pytest.raises(ValueError, match="n_initial must be an integer >= 1; got 0"):
         BayesOpt(b, n_initial=0)
@@ -339,7 +341,8 @@ def test_tell_many_rejects_what_tell_rejects(y, match):
     with pytest.raises(ValueError, match=match):
         opt.tell_many([[0.1, 0.2], [0.3, 0.4]], y)
     assert opt.n_observations == 0
-    opt.tell_many([[0.1, 0.2], [0.3, 0.4]], np.array([[1.0], [np.nan]]))  # a column is fine; NaN = failed
+    with pytest.warns(FailedEvaluationWarning):
+        opt.tell_many([[0.1, 0.2], [0.3, 0.4]], np.array([[1.0], [np.nan]]))  # a column is fine; NaN = failed
     assert opt.trace.failed.tolist() == [False, True]
 
 
@@ -413,3 +416,94 @@ def test_the_near_repeat_guard_keeps_the_refinement():
     for seed in range(3):
         opt, f = _bowl_run(seed)
         assert opt.best[1] < 1e-5, (seed, opt.best[1])
+
+
+# ------------------------------------------------------------ the API tells the truth (issue 28)
+def test_n_iter_counts_the_design_and_a_run_that_would_stop_inside_it_is_refused():
+    f = Branin()
+    opt = BayesOpt(f.bounds, seed=0)
+    for bad in (0, 9, -1, 2.5):
+        with pytest.raises(ValueError, match=r"n_iter must be an integer >= 10.*10 of the 10-point design"):
+            opt.minimize(f, bad)
+    assert opt.n_observations == 0  # refused before any evaluation
+    opt.minimize(f, 12)  # 10 design points and 2 model-based ones
+    assert opt.n_observations == 12 and opt.n_design_asked_ == 10
+    np.testing.assert_allclose(opt.X_[:10], f.bounds[:, 0] + opt.design_ * np.ptp(f.bounds, axis=1))
+    opt.minimize(f, 1)  # past the design, one more is fine
+    with pytest.raises(ValueError, match=r"n_iter must be an integer >= 1; got 0$"):
+        opt.minimize(f, 0)
+    part = BayesOpt(f.bounds, seed=0)
+    for _ in range(4):
+        x = part.ask()
+        part.tell(x, f(x))
+    with pytest.raises(ValueError, match=r"n_iter must be an integer >= 6.*6 of the 10-point design"):
+        part.minimize(f, 5)
+
+
+@pytest.mark.parametrize("acquisition", ["ei", "nei", "ucb"])
+def test_minimize_returns_the_best_observation_and_the_recommendation_under_every_acquisition(acquisition):
+    import warnings
+
+    from hexlib.bo import MinimizeResult
+
+    f = Noisy(Branin(), 0.5, seed=0)
+    opt = BayesOpt(f.bounds, seed=0, n_initial=5, acquisition=acquisition)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # under nei too: nothing in it warns
+        res = opt.minimize(f, 8)
+    assert isinstance(res, MinimizeResult)
+    i = int(np.argmin(opt.Y_))
+    np.testing.assert_array_equal(res.x_best, opt.X_[i])
+    assert res.y_best == opt.Y_[i]
+    np.testing.assert_array_equal(res.x_recommended, opt.recommend())
+    assert res.y_recommended == opt.predict(res.x_recommended[None])[0][0]
+
+
+def test_a_nan_or_inf_told_warns_once_per_optimiser_and_is_still_recorded_as_a_failure():
+    import warnings
+
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0)
+    with pytest.warns(FailedEvaluationWarning, match=r"y = nan told at x = \[0.5, 0.5\] is recorded as a failed"):
+        opt.tell([0.5, 0.5], float("nan"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # once per optimiser
+        opt.tell([0.2, 0.5], np.inf)
+        opt.tell_many([[0.1, 0.1], [0.3, 0.3]], [np.nan, 1.0])
+    np.testing.assert_array_equal(opt.trace.failed, [True, True, True, False])
+    other = BayesOpt([[0, 1], [0, 1]], seed=0)
+    with pytest.warns(FailedEvaluationWarning):  # another optimiser warns on its own first failure
+        other.tell_many([[0.1, 0.1]], [-np.inf])
+
+
+def test_acquisition_names_are_case_insensitive():
+    from hexlib.bo import ContextualBO, ParEGO
+    from hexlib.bo.gp import NOISY
+
+    assert BayesOpt([[0, 1]], acquisition="EI").acquisition == "ei"
+    nei = BayesOpt([[0, 1]], acquisition="Nei")
+    assert nei.acquisition == "nei" and nei.gp_.noise_model == NOISY
+    assert ContextualBO([[0, 1]], [[0, 1]], acquisition="UCB").acquisition == "ucb"
+    assert ParEGO([[0, 1]], acquisition="Ei").acquisition == "ei"
+    with pytest.raises(ValueError, match=r"acquisition must be one of \('ei', 'nei', 'ucb'\) \(any case\); got 'pi'"):
+        BayesOpt([[0, 1]], acquisition="pi")
+
+
+def test_told_points_replace_the_design_only_up_to_n_initial():
+    """The design fills the first n_initial evaluations: each point told before counts, so 3 told
+    points leave the first 7 design points to ask, and 10 leave none."""
+    f = Branin()
+    X = f.bounds[:, 0] + np.random.default_rng(1).random((10, 2)) * 15
+    three = BayesOpt(f.bounds, seed=0)
+    three.tell_many(X[:3], f(X[:3]))
+    asked = []
+    for _ in range(8):
+        x = three.ask()
+        asked.append(x)
+        three.tell(x, f(x))
+    design = f.bounds[:, 0] + three.design_ * np.ptp(f.bounds, axis=1)
+    np.testing.assert_allclose(asked[:7], design[:7])
+    assert not any(np.allclose(asked[7], u) for u in design)  # the 11th evaluation is model-based
+    ten = BayesOpt(f.bounds, seed=0)
+    ten.tell_many(X, f(X))
+    x = ten.ask()
+    assert ten.n_design_asked_ == 0 and not any(np.allclose(x, u) for u in design)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from joblib import Parallel, delayed
 
-from hexlib.bo import ParEGO, hypervolume, pareto_front
+from hexlib.bo import FailedEvaluationWarning, ParEGO, hypervolume, pareto_front
 from hexlib.bo.parego import simplex_lattice, simplex_sobol
 from hexlib.bo.testfunctions import ZDT1
 
@@ -89,12 +89,13 @@ def test_weights_come_from_the_lattice_and_pareto_is_observed_front():
 def test_failed_objective_vector_is_flagged():
     f = ZDT1(3)
     mo = ParEGO(f.bounds, n_objectives=2, seed=0, n_initial=4)
-    for i in range(9):
-        x = mo.ask()
-        y = f(x)
-        if i % 3 == 0:
-            y = np.array([np.nan, y[1]])
-        mo.tell(x, y)
+    with pytest.warns(FailedEvaluationWarning, match=r"y = \[nan, "):
+        for i in range(9):
+            x = mo.ask()
+            y = f(x)
+            if i % 3 == 0:
+                y = np.array([np.nan, y[1]])
+            mo.tell(x, y)
     assert mo.trace.failed.tolist() == [i % 3 == 0 for i in range(9)]
     assert np.all(np.isfinite(mo._targets()))
     assert np.all(np.isfinite(mo.pareto()[1]))
