@@ -43,12 +43,14 @@ from hexlib.bo.testfunctions import Hartmann6
 from .bo_peers import N_INITIAL, NEAR_REPEAT, BoTorchLoop
 from .bo_suite import SUITES, PeerRecord, Problem, problem, run_job
 
-PEERS = ("botorch", "skopt", "random")
-TITLES = {"hexlib": "hexlib", "hexlib-nei": "hexlib nei", "botorch": "BoTorch", "skopt": "skopt", "random": "random"}
+PEERS = ("botorch", "botorch-nei", "skopt", "random")
+TITLES = {"hexlib": "hexlib", "hexlib-nei": "hexlib nei", "botorch": "BoTorch", "botorch-nei": "BoTorch qLogNEI",
+          "skopt": "skopt", "random": "random"}
 BENCH_HINT = "needs the `bench` extra: pip install 'hexlib[bench]'"
 #: Problems on which hexlib has to keep its lead over BoTorch (the issue's wins).
 KEEP_WINS = ("Ackley-5", "Rosenbrock-4", "Michalewicz-5", "ZDT1-3", "ZDT2-3")
 MAX_LOSSES = 7  # of 10 seeds, against BoTorch
+MAX_NOISY_LOSSES = 5  # of 10 seeds: hexlib nei against BoTorch qLogNEI on each noisy problem (issue 28)
 SPEED_RATIO = 0.5  # hexlib's s/iter at most this fraction of BoTorch's at n = 300, d = 6
 MAX_NEAR_REPEATS = 0.02  # share of hexlib's model-based proposals on the deterministic problems (issue 20)
 TIMING_N = (100, 300)
@@ -66,6 +68,7 @@ def _peer_status() -> dict[str, str | None]:
             out[name] = None
         except Exception as exc:  # ImportError, or a broken install
             out[name] = f"{type(exc).__name__}: {exc}"
+    out["botorch-nei"] = out["botorch"]
     return out
 
 
@@ -84,8 +87,8 @@ def _versions() -> dict[str, str]:
 def _methods_for(p: Problem, methods: list[str]) -> list[str]:
     from .bo_peers import RUNNERS
 
-    out = [m for m in methods if m in RUNNERS[p.kind] or (m == "hexlib-nei" and p.noise_sd)]
-    return out
+    noisy_only = ("hexlib-nei", "botorch-nei")
+    return [m for m in methods if (m in RUNNERS[p.kind] and m not in noisy_only) or (m in noisy_only and p.noise_sd)]
 
 
 # ------------------------------------------------------------------ runs
@@ -265,8 +268,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds (default: the suite's)")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                         help="worker processes for the optimisation runs (the timing runs alone)")
-    parser.add_argument("--methods", default="hexlib,hexlib-nei,botorch,skopt,random",
-                        help="comma-separated subset of hexlib,hexlib-nei,botorch,skopt,random")
+    parser.add_argument("--methods", default=",".join(TITLES), help=f"comma-separated subset of {','.join(TITLES)}")
     parser.add_argument("--peers", choices=("recorded", "live"), default="recorded",
                         help="replay the peers' recorded scores (default) or run them all live")
     parser.add_argument("--record", action="store_true", help="write peer runs made live into the record")
@@ -323,7 +325,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{', '.join(f'{k} {v}' for k, v in record.versions.items() if k in ('botorch', 'scikit-optimize')) or '-'}), "
           f"{n_live_peers} run live" + (f", {skipped} not recorded and left out" if skipped else "")
           + f"; hexlib runs: all {len(jobs) - n_live_peers} live")
-    cost = {"random": 0, "hexlib": 1, "hexlib-nei": 1, "skopt": 3, "botorch": 3}
+    cost = {"random": 0, "hexlib": 1, "hexlib-nei": 1, "skopt": 3, "botorch": 3, "botorch-nei": 4}
     jobs.sort(key=lambda j: -cost[j[0]] * problem(j[1]).n * (3 if problem(j[1]).kind == "mo" else 1))
     for m, name, s, score in _run_all(jobs, args.jobs):
         scores.setdefault((name, m), {})[s] = score
@@ -343,7 +345,7 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
     def runs(name, m):
         return {s: _score(v) for s, v in scores.get((name, m), {}).items() if s in seeds[name]}
 
-    peers = [m for m in ("botorch", "skopt", "random") if m in methods]
+    peers = [m for m in PEERS if m in methods]
     hexes = [m for m in ("hexlib", "hexlib-nei") if m in methods]
     cols = hexes + peers
     print()
@@ -365,7 +367,7 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
         print()
         print(title)
         head = f"{'problem':<22}{'N':>4}  " + "".join(f"{TITLES[m]:<32}" for m in cols)
-        head += "".join(f"{'W-L vs ' + TITLES[m]:>18}" for m in peers if m != "random") + f"{'W-L vs random':>16}"
+        head += "".join(f"{'W-L vs ' + TITLES[m]:>24}" for m in peers if m != "random") + f"{'W-L vs random':>16}"
         print(head)
         for p in rows:
             line = f"{p.name:<22}{p.n:>4}  "
@@ -373,7 +375,7 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
             for m in cols:
                 line += f"{_cell(list(runs(p.name, m).values()), len(seeds[p.name])):<32}"
             for m in peers:
-                line += f"{_wl(runs(p.name, ours), runs(p.name, m)):>18}" if m != "random" else \
+                line += f"{_wl(runs(p.name, ours), runs(p.name, m)):>24}" if m != "random" else \
                     f"{_wl(runs(p.name, ours), runs(p.name, m)):>16}"
             print(line)
             blocks = _blocks(seeds[p.name], SUITES[suite][1])
@@ -391,6 +393,7 @@ def _report(problems, seeds, methods, scores, secs, suite, base) -> bool:
 
     _near_table(problems, seeds, scores)
     _side_table(problems, seeds, cols, runs)
+    _worst_table(problems, seeds, cols, runs)
 
     if secs:
         print()
@@ -435,9 +438,10 @@ def _near_table(problems, seeds, scores) -> None:
     print(f"{'all deterministic':<22}{k:>6} of {n:<6}{k / max(n, 1):>7.1%}")
 
 
-def _side_problems(problems) -> list:
-    """The noise-free single-objective problems whose side basins are known (their ``side_value``)."""
-    return [p for p in problems if p.kind == "single" and not p.noise_sd and np.isfinite(_side_floor(p))]
+def _side_problems(problems, noisy: bool = False) -> list:
+    """The single-objective problems whose side basins are known (their ``side_value``): noise-free ones, or
+    (``noisy``) the noisy ones, scored by the true value at the recommendation."""
+    return [p for p in problems if p.kind == "single" and bool(p.noise_sd) == noisy and np.isfinite(_side_floor(p))]
 
 
 #: A run is in a side basin while its best value lies above the side minimum less this fraction of the gap
@@ -473,22 +477,49 @@ def _side_counts(p, cols, runs) -> dict[str, tuple[int, int]]:
 
 
 def _side_table(problems, seeds, cols, runs) -> None:
-    rows = _side_problems(problems)
-    if not rows:
-        return
+    for noisy in (False, True):
+        rows = _side_problems(problems, noisy)
+        if not rows:
+            continue
+        print()
+        print("Side basins: seeds whose best value is no better than the second-deepest local minimum "
+              "(the run has not reached the global basin's floor below the side basins)" if not noisy else
+              "Side basins under noise: seeds whose recommendation's true value is no better than the second-deepest "
+              "local minimum")
+        print(f"{'problem':<22}" + "".join(f"{TITLES[m]:>17}" for m in cols))
+        total: dict[str, list[int]] = {}
+        for p in rows:
+            counts = _side_counts(p, cols, runs)
+            print(f"{p.name:<22}" + "".join(f"{f'{counts[m][0]}/{counts[m][1]}' if m in counts else '-':>17}"
+                                            for m in cols))
+            for m, (k, n) in counts.items():
+                total.setdefault(m, [0, 0])
+                total[m][0] += k
+                total[m][1] += n
+        print(f"{'all':<22}" + "".join(f"{f'{total[m][0]}/{total[m][1]}' if m in total else '-':>17}" for m in cols))
+
+
+def _worst(v: dict[int, float]) -> tuple[int, float]:
+    """(seed, score) of the worst run (the highest score; the lowest seed among equals)."""
+    s = max(sorted(v), key=lambda k: v[k])
+    return s, v[s]
+
+
+def _worst_table(problems, seeds, cols, runs) -> None:
     print()
-    print("Side basins: seeds whose best value is no better than the second-deepest local minimum "
-          "(the run has not reached the global basin's floor below the side basins)")
-    print(f"{'problem':<22}" + "".join(f"{TITLES[m]:>12}" for m in cols))
-    total: dict[str, list[int]] = {}
-    for p in rows:
-        counts = _side_counts(p, cols, runs)
-        print(f"{p.name:<22}" + "".join(f"{f'{counts[m][0]}/{counts[m][1]}' if m in counts else '-':>12}" for m in cols))
-        for m, (k, n) in counts.items():
-            total.setdefault(m, [0, 0])
-            total[m][0] += k
-            total[m][1] += n
-    print(f"{'all':<22}" + "".join(f"{f'{total[m][0]}/{total[m][1]}' if m in total else '-':>12}" for m in cols))
+    print("Worst seeds: each method's worst run (its seed) beside its median, lower is better")
+    print(f"{'problem':<22}" + "".join(f"{TITLES[m]:<34}" for m in cols))
+    for p in problems:
+        cells = []
+        for m in cols:
+            v = runs(p.name, m)
+            if not v:
+                cells.append("-")
+                continue
+            s, w = _worst(v)
+            cells.append(f"{_fmt(w)} (seed {s}; median {_fmt(float(np.median(list(v.values()))))})")
+        if any(c != "-" for c in cells):
+            print(f"{p.name:<22}" + "".join(f"{c:<34}" for c in cells))
 
 
 def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
@@ -554,11 +585,34 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
                     else f" (seeds {first[0]}-{first[-1]} alone: runs missing)")
         line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
              f"{_fmt(bm)} over {len(h)} seeds{also}", bool(hm <= bm))
+    for p in problems:
+        if not p.noise_sd:
+            continue
+        h, b = runs(p.name, "hexlib-nei"), runs(p.name, "botorch-nei")
+        if not h or not b:
+            line(f"{p.name}: hexlib nei loses to BoTorch qLogNEI on at most {MAX_NOISY_LOSSES} per 10 seeds", None)
+            continue
+        w, l_, _ = _win_loss(h, b)
+        n = len(set(h) & set(b))
+        line(f"{p.name}: hexlib nei vs BoTorch qLogNEI per seed {w}-{l_}, at most {MAX_NOISY_LOSSES * n // 10} losses "
+             f"of {n}", l_ <= MAX_NOISY_LOSSES * n // 10)
+    for p in problems:
+        if p.kind != "single":
+            continue
+        h, r = runs(p.name, _hexlib_method(p)), runs(p.name, "random")
+        if not h or not r:
+            continue
+        (sh, wh), (sr, wr) = _worst(h), _worst(r)
+        line(f"{p.name}: {TITLES[_hexlib_method(p)]}'s worst seed {_fmt(wh)} (seed {sh}) <= random search's worst "
+             f"{_fmt(wr)} (seed {sr})", wh <= wr)
     near = _near(problems, seeds, scores)
     if near:
         k, m = (sum(v[i] for v in near.values()) for i in (0, 1))
         line(f"near-repeats: {k} of {m} model-based proposals ({k / max(m, 1):.1%}) within {NEAR_REPEAT:g} of an "
              f"evaluated point, at most {MAX_NEAR_REPEATS:.0%}", k <= MAX_NEAR_REPEATS * m)
+        for name, (k, m) in near.items():
+            line(f"near-repeats on {name}: {k} of {m} ({k / max(m, 1):.1%}), at most {MAX_NEAR_REPEATS:.0%}",
+                 k <= MAX_NEAR_REPEATS * m)
     rows = [p for p in _side_problems(problems) if runs(p.name, "hexlib") and runs(p.name, "botorch")]
     if rows:
         h_side = b_side = n_side = 0

@@ -17,7 +17,8 @@ and returns the run's score (lower is better):
 
 Peers: BoTorch ``SingleTaskGP`` (its default priors, inputs on the unit cube,
 ``Standardize`` outcome transform) fitted by ``fit_gpytorch_mll``, with
-``LogExpectedImprovement`` (``qLogNParEGO`` for several objectives)
+``LogExpectedImprovement`` (``qLogNParEGO`` for several objectives; on the
+noisy problems also ``qLogNoisyExpectedImprovement``, method ``botorch-nei``)
 maximised by ``optimize_acqf(num_restarts=10, raw_samples=512)``; skopt's
 ``gp_minimize`` with its defaults but a 10-point Sobol initial design.
 Every method starts from a scrambled Sobol design of ``N_INITIAL`` points
@@ -182,9 +183,13 @@ class BoTorchLoop:
                                     raw_samples=BOTORCH_RAW, fixed_features=fixed)
         return cand.detach().numpy().reshape(-1)
 
-    def propose(self, fixed: dict | None = None) -> np.ndarray:
-        """Next point (unit cube, shape (d,)): LogEI, or qLogNParEGO for several objectives."""
+    def propose(self, fixed: dict | None = None, noisy: bool = False) -> np.ndarray:
+        """Next point (unit cube, shape (d,)): LogEI (``noisy``: qLogNEI), or qLogNParEGO for several objectives."""
         model = self.model()
+        if noisy:
+            from botorch.acquisition.logei import qLogNoisyExpectedImprovement
+
+            return self.maximize(qLogNoisyExpectedImprovement(model, X_baseline=self.X, prune_baseline=True), fixed)
         if self.m == 1:
             from botorch.acquisition import LogExpectedImprovement
 
@@ -210,12 +215,13 @@ class BoTorchLoop:
         return self.maximize(PosteriorMean(self.model()), fixed)
 
 
-def botorch_single(f, n, seed, noisy=False):
+def botorch_single(f, n, seed, noisy=False, nei=False):
+    """BoTorch with LogEI below the best observation, or (``nei``) qLogNEI, the standard choice under noise."""
     loop = BoTorchLoop(len(f.bounds), seed)
     U = loop.design(min(N_INITIAL, n), seed)
     loop.add(U, f(_scale(U, f.bounds)))
     for _ in range(n - len(U)):
-        u = loop.propose()
+        u = loop.propose(noisy=nei)
         loop.add(u[None, :], [f(_scale(u, f.bounds))])
     if noisy:
         return float(_true(f)(_scale(loop.argmax_mean(), f.bounds)))
@@ -254,9 +260,15 @@ def botorch_contextual(f, n, seed, contexts, test_contexts, optimum):
                           for c in test_contexts]))
 
 
+def botorch_nei_single(f, n, seed, noisy=True):
+    """BoTorch with qLogNEI (``prune_baseline=True``), recommending the argmax of its posterior mean."""
+    return botorch_single(f, n, seed, noisy=noisy, nei=True)
+
+
 #: kind -> method -> runner
 RUNNERS = {
-    "single": {"hexlib": hexlib_single, "botorch": botorch_single, "skopt": skopt_single, "random": random_single},
+    "single": {"hexlib": hexlib_single, "botorch": botorch_single, "botorch-nei": botorch_nei_single,
+               "skopt": skopt_single, "random": random_single},
     "mo": {"hexlib": hexlib_mo, "botorch": botorch_mo, "random": random_mo},
     "contextual": {"hexlib": hexlib_contextual, "botorch": botorch_contextual},
 }

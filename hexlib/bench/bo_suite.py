@@ -31,14 +31,19 @@ from hexlib.bo.testfunctions import (
     ZDT1,
     ZDT2,
     Ackley,
+    Alpine1,
     Branin,
+    Colville,
     ContextualHartmann,
     Hartmann3,
+    Hartmann4,
     Hartmann6,
     Levy,
     Michalewicz,
     MovingOptimum,
     Noisy,
+    Perm,
+    PhaseValley,
     Rosenbrock,
     Shekel,
     StyblinskiTang,
@@ -71,6 +76,9 @@ class Problem:
             The noisy problems take :data:`NOISY_SEEDS`: under noise the
             median of 10 seeds moves by more than the differences the
             requirements test (see there).
+        periodic: Inputs that are phases, passed to hexlib's optimisers as
+            ``periodic=`` (a hexlib user says so; the peers are run as a
+            standard user would run them, on a box).
     """
 
     name: str
@@ -80,6 +88,7 @@ class Problem:
     noise_sd: float = 0.0
     headline: bool = True
     seeds: int = 0
+    periodic: tuple[int, ...] = ()
 
     def function(self, seed: int):
         """The function a run with ``seed`` sees (noisy ones draw their noise from the seed)."""
@@ -137,8 +146,18 @@ _FULL = [
     Problem("Wells-5", "single", lambda: Wells(5, (1.0, 0.94, 0.91, 0.88, 0.85), 0.2, "gauss", 2, separation=0.3), 60),
     Problem("Wells-6", "single",
             lambda: Wells(6, (1.0, 0.94, 0.91, 0.88, 0.85, 0.82), 0.25, "gauss", 2, separation=0.3), 80),
+    # Issue 28's problems from outside the suite: sharp valleys (Alpine-1, Shekel-5), a range of many orders of
+    # magnitude (Perm, Colville), a phase input, and a noisy 4-d landscape of wells.
+    Problem("Colville-4", "single", Colville, 50),
+    Problem("Alpine-1-5", "single", lambda: Alpine1(5), 60),
+    Problem("Perm-4 (beta 10)", "single", lambda: Perm(4, 10.0), 50),
+    Problem("Shekel-5", "single", lambda: Shekel(5), 50),
+    Problem("PhaseValley-3", "single", PhaseValley, 30, periodic=PhaseValley.periodic),
     Problem("Branin+noise 0.5", "single", Branin, 40, noise_sd=0.5, seeds=NOISY_SEEDS),
     Problem("Hartmann-6+noise 0.1", "single", Hartmann6, 60, noise_sd=0.1, seeds=NOISY_SEEDS),
+    Problem("Hartmann-4+noise 0.05", "single", Hartmann4, 50, noise_sd=0.05, seeds=NOISY_SEEDS),
+    Problem("Wells-4+noise 0.05", "single", lambda: Wells(4, (1.0, 0.94, 0.91, 0.88, 0.85), 0.2, "gauss", 3,
+                                                           separation=0.3), 50, noise_sd=0.05, seeds=NOISY_SEEDS),
     Problem("ZDT1-3", "mo", lambda: ZDT1(3), 60),
     Problem("ZDT2-3", "mo", lambda: ZDT2(3), 60),
     Problem("DTLZ2-4", "mo", lambda: DTLZ2(4), 60),
@@ -197,14 +216,17 @@ def run_job(method: str, name: str, seed: int):
 
     from .bo_peers import RUNNERS
 
-    if method == "botorch":
+    if method.startswith("botorch"):
         import torch
 
         torch.set_num_threads(1)
     p = problem(name)
     f = p.function(seed)
+    hexlib = method in ("hexlib", "hexlib-nei")
     kw = {"acquisition": "nei"} if method == "hexlib-nei" else {}
-    runner = RUNNERS[p.kind]["hexlib" if kw else method]
+    if hexlib and p.periodic:
+        kw["periodic"] = p.periodic
+    runner = RUNNERS[p.kind]["hexlib" if hexlib else method]
     with threadpool_limits(1):
         if p.kind == "single":
             score = runner(f, p.n, seed, noisy=bool(p.noise_sd), **kw)

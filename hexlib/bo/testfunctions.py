@@ -11,14 +11,19 @@ import numpy as np
 __all__ = [
     "DTLZ2",
     "Ackley",
+    "Alpine1",
     "Branin",
+    "Colville",
     "ContextualHartmann",
     "Hartmann3",
+    "Hartmann4",
     "Hartmann6",
     "Levy",
     "Michalewicz",
     "MovingOptimum",
     "Noisy",
+    "Perm",
+    "PhaseValley",
     "Rosenbrock",
     "Shekel",
     "StyblinskiTang",
@@ -67,6 +72,20 @@ class Hartmann6:
         x = np.asarray(x, dtype=float)
         inner = np.sum(self._A * (x[..., None, :] - self._P) ** 2, axis=-1)
         return -np.sum(self._alpha * np.exp(-inner), axis=-1)
+
+
+class Hartmann4(Hartmann6):
+    """Hartmann 4-D on [0, 1]^4 (Hartmann-6's first four coordinates); f* = -3.72984, a side basin's floor at -3.53010.
+
+    The side basin's minimum lies near (0.402, 0.829, 0.772, 0.556), 0.9 (unit cube) from the optimum.
+    """
+
+    bounds = np.array([[0.0, 1.0]] * 4)
+    optimum_value = -3.7298405844855913
+    side_value = -3.530097926574813
+    optimizer = np.array([0.18739527, 0.19415152, 0.55791777, 0.26477962])
+    _A = Hartmann6._A[:, :4]
+    _P = Hartmann6._P[:, :4]
 
 
 class Hartmann3:
@@ -181,7 +200,8 @@ class Noisy:
 class Shekel:
     """Shekel-m (m = 5, 7 or 10) on [0, 10]^4; f* = -10.5364 near (4, 4, 4, 4) for m = 10.
 
-    For m = 10, ``side_value`` is the second-deepest local minimum, -5.17565 near (8, 8, 8, 8).
+    ``side_value`` is the second-deepest local minimum: -5.17565 near (8, 8, 8, 8) for m = 10, -5.10077
+    there for m = 5 (L-BFGS-B from each centre).
     """
 
     bounds = np.array([[0.0, 10.0]] * 4)
@@ -192,14 +212,15 @@ class Shekel:
         [4, 1, 8, 6, 3, 2, 5, 8, 6, 7],
         [4, 1, 8, 6, 7, 9, 3, 1, 2, 3.6],
     ], dtype=float)
-    _optimum_values = {5: -10.1532, 7: -10.4029, 10: -10.536443}
+    _optimum_values = {5: -10.15319967905822, 7: -10.4029, 10: -10.536443}
+    _side_values = {5: -5.100772140331985, 10: -5.175646763018194}
 
     def __init__(self, m: int = 10) -> None:
         if m not in self._optimum_values:
             raise ValueError(f"m must be 5, 7 or 10; got {m!r}")
         self.m = m
         self.optimum_value = self._optimum_values[m]
-        self.side_value = -5.175646763018194 if m == 10 else float("nan")
+        self.side_value = self._side_values.get(m, float("nan"))
         self.optimizer = np.array([4.00074686, 3.99950947, 4.00074686, 3.99950947])  # m = 10
 
     def __call__(self, x):
@@ -291,6 +312,80 @@ class Rosenbrock:
     def __call__(self, x):
         x = np.asarray(x, dtype=float)
         return np.sum(100.0 * (x[..., 1:] - x[..., :-1] ** 2) ** 2 + (1 - x[..., :-1]) ** 2, axis=-1)
+
+
+class Colville:
+    """Colville on [-10, 10]^4; minimum 0 at (1, 1, 1, 1): two coupled Rosenbrock-like valleys."""
+
+    bounds = np.array([[-10.0, 10.0]] * 4)
+    optimum_value = 0.0
+    optimizer = np.ones(4)
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        x1, x2, x3, x4 = (x[..., i] for i in range(4))
+        return (100.0 * (x1**2 - x2) ** 2 + (x1 - 1.0) ** 2 + (x3 - 1.0) ** 2 + 90.0 * (x3**2 - x4) ** 2
+                + 10.1 * ((x2 - 1.0) ** 2 + (x4 - 1.0) ** 2) + 19.8 * (x2 - 1.0) * (x4 - 1.0))
+
+
+class Alpine1:
+    """Alpine-1 in d dimensions on [-10, 10]^d: ``sum_i |x_i sin x_i + 0.1 x_i|``, minimum 0.
+
+    Non-smooth: every coordinate's term is a V-shaped valley at 0 and wherever ``sin x_i = -0.1``, so the
+    minimum 0 is reached on a grid of sharp valleys (0 among them).
+    """
+
+    optimum_value = 0.0
+
+    def __init__(self, dim: int = 5) -> None:
+        self.dim = dim
+        self.bounds = np.array([[-10.0, 10.0]] * dim)
+        self.optimizer = np.zeros(dim)
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        return np.sum(np.abs(x * np.sin(x) + 0.1 * x), axis=-1)
+
+
+class Perm:
+    """Perm(d, beta) on [-d, d]^d: ``sum_i (sum_j (j^i + beta) ((x_j / j)^i - 1))^2``, minimum 0 at x_j = j.
+
+    Its values span many orders of magnitude (about 1e8 at a corner of the box for d = 4, beta = 10),
+    with a long, flat valley near the optimum.
+    """
+
+    optimum_value = 0.0
+
+    def __init__(self, dim: int = 4, beta: float = 10.0) -> None:
+        self.dim, self.beta = int(dim), float(beta)
+        self.bounds = np.array([[-float(dim), float(dim)]] * self.dim)
+        self.optimizer = np.arange(1.0, dim + 1.0)
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        j = np.arange(1.0, self.dim + 1.0)
+        i = j[:, None]  # (d, 1): the outer index
+        inner = np.sum((j**i + self.beta) * ((x[..., None, :] / j) ** i - 1.0), axis=-1)  # (..., d)
+        return np.sum(inner**2, axis=-1)
+
+
+class PhaseValley:
+    """A 3-d problem whose first input is a phase on [-pi, pi] (periodic), optimum near the seam.
+
+    ``f(phi, a, b) = (1 - cos(phi - 2.8)) (1 + a^2) + (a - 0.3 - 0.2 sin phi)^2 + 0.5 (b - 0.5)^2`` on
+    phi in [-pi, pi], a, b in [-1, 1]: minimum 0 at phi = 2.8 (0.34 from the seam at pi, where phi = -pi
+    is the same gait), a = 0.3 + 0.2 sin 2.8, b = 0.5. Run it with ``periodic=[0]``.
+    """
+
+    bounds = np.array([[-np.pi, np.pi], [-1.0, 1.0], [-1.0, 1.0]])
+    periodic = (0,)
+    optimum_value = 0.0
+    optimizer = np.array([2.8, 0.3 + 0.2 * np.sin(2.8), 0.5])
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        phi, a, b = x[..., 0], x[..., 1], x[..., 2]
+        return (1.0 - np.cos(phi - 2.8)) * (1.0 + a * a) + (a - 0.3 - 0.2 * np.sin(phi)) ** 2 + 0.5 * (b - 0.5) ** 2
 
 
 def _front_hypervolume(ref, area_above: float) -> float:
