@@ -547,16 +547,20 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         hm = _stats(list(h.values()))[0]
         line(f"{p.name}: {TITLES[hx]} median {_fmt(hm)} <= q75 {_fmt(meds[better][2])} of the better peer "
              f"({TITLES[better]}, median {_fmt(meds[better][0])})", hm <= meds[better][2])
-    for p in problems:
+    def per_seed(p, peer: str, max_losses: int) -> None:
+        """At most ``max_losses`` per 10 seeds of hexlib's (method for p) against ``peer``."""
         hx = _hexlib_method(p)
-        h, b = runs(p.name, hx), runs(p.name, "botorch")
+        h, b = runs(p.name, hx), runs(p.name, peer)
         if not h or not b:
-            line(f"{p.name}: loses to BoTorch on at most {MAX_LOSSES} per 10 seeds", None)
-            continue
-        w, l_, t = _win_loss(h, b)
+            line(f"{p.name}: {TITLES[hx]} loses to {TITLES[peer]} on at most {max_losses} per 10 seeds", None)
+            return
+        w, l_, _ = _win_loss(h, b)
         n = len(set(h) & set(b))
-        line(f"{p.name}: {TITLES[hx]} vs BoTorch per seed {w}-{l_}, at most {MAX_LOSSES * n // 10} losses of {n}",
-             l_ <= MAX_LOSSES * n // 10)
+        line(f"{p.name}: {TITLES[hx]} vs {TITLES[peer]} per seed {w}-{l_}, at most {max_losses * n // 10} losses "
+             f"of {n}", l_ <= max_losses * n // 10)
+
+    for p in problems:
+        per_seed(p, "botorch", MAX_LOSSES)
     for name in KEEP_WINS:
         if name not in [p.name for p in problems]:
             continue
@@ -586,16 +590,8 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         line(f"{p.name}: hexlib nei recommend() median {_fmt(hm)} <= BoTorch posterior-mean recommendation "
              f"{_fmt(bm)} over {len(h)} seeds{also}", bool(hm <= bm))
     for p in problems:
-        if not p.noise_sd:
-            continue
-        h, b = runs(p.name, "hexlib-nei"), runs(p.name, "botorch-nei")
-        if not h or not b:
-            line(f"{p.name}: hexlib nei loses to BoTorch qLogNEI on at most {MAX_NOISY_LOSSES} per 10 seeds", None)
-            continue
-        w, l_, _ = _win_loss(h, b)
-        n = len(set(h) & set(b))
-        line(f"{p.name}: hexlib nei vs BoTorch qLogNEI per seed {w}-{l_}, at most {MAX_NOISY_LOSSES * n // 10} losses "
-             f"of {n}", l_ <= MAX_NOISY_LOSSES * n // 10)
+        if p.noise_sd:
+            per_seed(p, "botorch-nei", MAX_NOISY_LOSSES)
     for p in problems:
         if p.kind != "single":
             continue
