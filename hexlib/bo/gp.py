@@ -109,6 +109,15 @@ NOISY = NoiseModel((-4.0, 1.0), (1e-6, 1.0))
 NOISY_PRIOR, NOISY_BOUNDS = NOISY.prior, NOISY.bounds
 
 
+#: Log-scale of the default signal-variance prior (standardised outputs).
+SIGNAL_SCALE = 0.75
+#: The log-location that puts the mode of ``LogNormal(loc, SIGNAL_SCALE)`` at the unit variance of the
+#: standardised outputs (``SIGNAL_SCALE**2``); the default location 0 puts it at exp(-0.5625) = 0.57. Under
+#: noisy EI that mode shrank the prior sd of unexplored regions, and the proposals stayed near the incumbent
+#: (issue 28; see ``BayesOpt``'s ``acquisition="nei"``).
+UNIT_MODE_LOC = SIGNAL_SCALE**2
+
+
 class NumericalWarning(RuntimeWarning):
     """Raised (as a warning) when a numerical fallback was needed."""
 
@@ -167,21 +176,27 @@ class HyperPrior:
     the noise of the benchmark's noisy problems (log variance ratios -9.2
     to -1.8 over their boxes; Shekel-10+noise 0.5 is above the bound 1)
     within 3.1 prior sd. The signal variance (of
-    standardised outputs) gets ``LogNormal(0, signal_scale)``, or is held at 1
-    when ``signal_scale`` is 0.
+    standardised outputs) gets ``LogNormal(signal_loc, signal_scale)``, or is held
+    at 1 when ``signal_scale`` is 0. Its median is ``exp(signal_loc)`` but its
+    mode, which a MAP fit is drawn to, ``exp(signal_loc - signal_scale^2)``:
+    0.57 for the default ``LogNormal(0, 0.75)``; ``signal_loc =
+    signal_scale^2`` (:data:`UNIT_MODE_LOC` for the default scale) puts the
+    mode at the unit variance.
 
     Args:
         d: Number of inputs.
         signal_scale: Log-scale of the signal-variance prior; 0 holds it at 1.
+        signal_loc: Log-location of the signal-variance prior.
         noise_loc, noise_scale: Log-location and log-scale of the noise prior.
     """
 
     def __init__(self, d: int, signal_scale: float | None = 0.0, noise_loc: float = NOISE_FREE.prior[0],
-                 noise_scale: float = NOISE_FREE.prior[1]) -> None:
+                 noise_scale: float = NOISE_FREE.prior[1], signal_loc: float = 0.0) -> None:
         self.d = int(d)
         self.ls_loc = np.sqrt(2.0) + 0.5 * np.log(d)
         self.ls_scale = np.sqrt(3.0)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
+        self.signal_loc = float(signal_loc)
         self.noise_loc, self.noise_scale = float(noise_loc), float(noise_scale)
 
     @property
@@ -193,7 +208,7 @@ class HyperPrior:
         """theta (d + 2,) at which every prior density peaks (a neutral start)."""
         t_ls = self.ls_loc - self.ls_scale**2
         t_noise = self.noise_loc - self.noise_scale**2
-        t_sig = 0.0 if self.signal_scale is None or self.fixed_signal else -self.signal_scale**2
+        t_sig = 0.0 if self.signal_scale is None or self.fixed_signal else self.signal_loc - self.signal_scale**2
         return np.concatenate([[t_sig], np.full(self.d, t_ls), [t_noise]])
 
     def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -205,7 +220,7 @@ class HyperPrior:
         elif self.fixed_signal:
             t_sig = np.zeros((n, 1))
         else:
-            t_sig = rng.normal(0.0, self.signal_scale, (n, 1))
+            t_sig = rng.normal(self.signal_loc, self.signal_scale, (n, 1))
         return np.hstack([t_sig, t_ls, t_noise])
 
     def __call__(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
@@ -220,7 +235,7 @@ class HyperPrior:
         val += -0.5 * zn * zn - theta[-1]
         grad[-1] = -zn / self.noise_scale - 1.0
         if self.signal_scale is not None and not self.fixed_signal:
-            zs = theta[0] / self.signal_scale
+            zs = (theta[0] - self.signal_loc) / self.signal_scale
             val += -0.5 * zs * zs - theta[0]
             grad[0] = -zs / self.signal_scale - 1.0
         return val, grad
@@ -457,6 +472,10 @@ class GPSurrogate:
             the fit for an objective known to be noisy or rough.
         signal_scale: Log-scale of the signal-variance prior; 0 holds the
             signal variance of the standardised outputs at 1.
+        signal_loc: Log-location of the signal-variance prior: 0 (its
+            median at the unit variance, its mode at 0.57), or
+            :data:`UNIT_MODE_LOC` (its mode at the unit variance; see
+            :class:`HyperPrior`).
         fit_mean: Profile a constant prior mean (True) or use the sample
             mean (False).
         periodic: Indices of the inputs that are periodic over [0, 1] (0 and
@@ -489,7 +508,8 @@ class GPSurrogate:
         neutral_until: int = 100,
         kernel: str = "matern52",
         priors: bool = True,
-        signal_scale: float | None = 0.75,
+        signal_scale: float | None = SIGNAL_SCALE,
+        signal_loc: float = 0.0,
         noise_prior: tuple[float, float] = NOISE_FREE.prior,
         fit_mean: bool = True,
         periodic: tuple[int, ...] = (),
@@ -507,6 +527,7 @@ class GPSurrogate:
         self.kernel_ = "matern52" if kernel == "auto" else kernel
         self.priors = bool(priors)
         self.signal_scale = None if signal_scale is None else float(signal_scale)
+        self.signal_loc = float(signal_loc)
         self.noise_model = NoiseModel(noise_prior, noise_bounds)
         self.fit_mean = bool(fit_mean)
         self.periodic = tuple(periodic)
@@ -529,7 +550,7 @@ class GPSurrogate:
     # ------------------------------------------------------------------ fit
     def prior(self, d: int) -> HyperPrior | None:
         """The :class:`HyperPrior` for d inputs, or None for maximum likelihood."""
-        return HyperPrior(d, self.signal_scale, *self.noise_prior) if self.priors else None
+        return HyperPrior(d, self.signal_scale, *self.noise_prior, signal_loc=self.signal_loc) if self.priors else None
 
     def _fixed_signal(self) -> bool:
         return self.priors and self.signal_scale == 0.0

@@ -44,7 +44,7 @@ from ._utils import (
     to_unit,
 )
 from .acquisition import check_acquisition, make_acquisition
-from .gp import NOISE_FREE, NOISY, GPSurrogate, Hyperparameters, NoiseModel, check_periodic
+from .gp import NOISE_FREE, NOISY, UNIT_MODE_LOC, GPSurrogate, Hyperparameters, NoiseModel, check_periodic
 from .optimize import local_candidates, maximize, sobol, unit_distance
 
 __all__ = ["BaseOptimizer", "BayesOpt", "FailedEvaluationWarning", "MinimizeResult", "NoisyBestWarning", "Trace"]
@@ -469,11 +469,27 @@ class BaseOptimizer:
         """
         return NOISY if self.acquisition == "nei" else NOISE_FREE
 
+    def _signal_loc(self) -> float:
+        """Log-location of the GP's signal-variance prior: its mode at the unit variance under ``"nei"``.
+
+        The default prior, ``LogNormal(0, 0.75)``, has its mode at 0.57 of
+        the standardised outputs' variance, and a MAP fit lands near it
+        (fitted 0.43-0.67 on Wells-4 + noise 0.05). On the same data
+        hexlib's noisy EI then proposed points a median 0.054 (unit cube)
+        from its incumbent where BoTorch's qLogNEI proposed 0.19 (4 seeds,
+        after 15, 25 and 35 evaluations), each maximiser finding the higher
+        value of its own acquisition. With the mode at 1, on Hartmann-4 +
+        noise 0.05 over 30 seeds the recommendation ends in a side basin on
+        5 (7 before; qLogNEI 3) and per seed against qLogNEI 17-13 (14-16
+        before); Branin + noise 0.5 15-15 (14-16 before; issue 28).
+        """
+        return UNIT_MODE_LOC if self.acquisition == "nei" else 0.0
+
     def _surrogate(self, kernel: str = "matern52") -> GPSurrogate:
-        """A new, unfitted GP with this optimiser's restarts, periodic inputs and noise model."""
+        """A new, unfitted GP with this optimiser's restarts, periodic inputs and priors."""
         noise = self._noise_model()
         return GPSurrogate(n_restarts=self.gp_restarts, kernel=kernel, periodic=self.periodic,
-                           noise_prior=noise.prior, noise_bounds=noise.bounds)
+                           noise_prior=noise.prior, noise_bounds=noise.bounds, signal_loc=self._signal_loc())
 
     def _in_design(self) -> bool:
         return self.n_design_asked_ < self.n_initial and self.n_observations < self.n_initial
@@ -685,6 +701,7 @@ class BaseOptimizer:
                 "kernel": gp.kernel_,
                 "noise_prior": list(gp.noise_prior),
                 "noise_bounds": [float(v) for v in gp.noise_bounds],
+                "signal_loc": gp.signal_loc,
                 "fit_key": self._fit_key if (
                     gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None,
             },
@@ -766,6 +783,7 @@ class BaseOptimizer:
         obj.gp_.kernel_ = str(gmeta.get("kernel", "matern52"))
         # the noise model it was fitted under (validated); a save from before issue 20 had one prior for every objective
         obj.gp_.noise_model = NoiseModel(gmeta.get("noise_prior", NOISY.prior), gmeta.get("noise_bounds", NOISY.bounds))
+        obj.gp_.signal_loc = float(gmeta.get("signal_loc", 0.0))  # a save from before issue 28: the prior's median at 1
         obj.gp_.theta_ = theta
         if gmeta["fit_key"] is not None:
             # The saved GP was fitted on exactly this data: rebuild it without

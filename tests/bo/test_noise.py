@@ -127,3 +127,28 @@ def test_a_save_whose_noise_model_is_out_of_range_is_refused_on_load():
     np.savez(bad, **arrays)
     with pytest.raises(ValueError, match="noise_bounds must be"):
         BayesOpt.load(io.BytesIO(bad.getvalue()))
+
+
+def test_under_nei_the_signal_prior_has_its_mode_at_the_unit_variance_and_a_save_keeps_it():
+    """Noisy EI's GP puts the mode of its signal-variance prior at the standardised outputs' unit variance
+    (issue 28: at the default's 0.57 its proposals stayed near the incumbent); the default keeps location 0,
+    and a save from before the option loads with location 0."""
+    import io
+    import json
+
+    from hexlib.bo.gp import HyperPrior
+
+    nei, ei = BayesOpt([[0, 1]], acquisition="nei"), BayesOpt([[0, 1]])
+    mode = HyperPrior(1, nei.gp_.signal_scale, signal_loc=nei.gp_.signal_loc).mode()[0]
+    assert np.exp(mode) == pytest.approx(1.0, abs=1e-12)
+    assert ei.gp_.signal_loc == 0.0 and np.exp(ei.gp_.prior(1).mode()[0]) == pytest.approx(np.exp(-0.75**2))
+    buf = io.BytesIO()
+    nei.save(buf)
+    assert BayesOpt.load(io.BytesIO(buf.getvalue())).gp_.signal_loc == nei.gp_.signal_loc
+    arrays = dict(np.load(io.BytesIO(buf.getvalue()), allow_pickle=False))
+    meta = json.loads(str(arrays["meta"]))
+    del meta["gp"]["signal_loc"]
+    arrays["meta"] = np.array(json.dumps(meta))
+    old = io.BytesIO()
+    np.savez(old, **arrays)
+    assert BayesOpt.load(io.BytesIO(old.getvalue())).gp_.signal_loc == 0.0
