@@ -53,9 +53,18 @@ _FORMAT = "hexlib.bo"
 _VERSION = 1
 #: A proposal keeps at least this Euclidean distance (unit cube of the
 #: optimised inputs) from every point already evaluated or pending in the
-#: same context: on a deterministic objective a repeat tells nothing, and on
-#: a noisy one a point this close is as good as a repeat.
-MIN_DISTANCE = 1e-4
+#: same context, whatever the fitted length scales: on a deterministic
+#: objective a repeat tells nothing, and on a noisy one a point this close is
+#: as good as a repeat. The floor of the guard below (issue 28): where the
+#: fitted length scales are short (sharp valleys) the radius in length
+#: scales shrinks below the near-repeat measure 1e-3, and with a floor of
+#: 1e-4 7.5% of the model-based proposals on Shekel-5 (30 of 400, 10 seeds)
+#: and 8.0% on Shekel-10 came within 1e-3 of an evaluated point; 7 of those
+#: 62 improved the incumbent, against 336 of the other 738 proposals. With
+#: the floor at 1e-3 none does, and the median and worst regret over the
+#: 10 seeds stay as they were on Shekel-5, Shekel-10, Alpine-1-5,
+#: Hartmann-3, Branin and Michalewicz-5.
+MIN_DISTANCE = 1e-3
 #: On top of that, a proposal keeps at least this distance, in units of the
 #: GP's fitted length scales (:meth:`~hexlib.bo.gp.GPSurrogate.distance`),
 #: from every point evaluated or pending: there the kernel's correlation with

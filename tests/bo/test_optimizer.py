@@ -507,3 +507,20 @@ def test_told_points_replace_the_design_only_up_to_n_initial():
     ten.tell_many(X, f(X))
     x = ten.ask()
     assert ten.n_design_asked_ == 0 and not any(np.allclose(x, u) for u in design)
+
+
+def test_the_near_repeat_guard_has_a_floor_that_short_length_scales_cannot_shrink():
+    """However short the fitted length scales (a sharp valley), a proposal within MIN_DISTANCE = 1e-3
+    (unit cube) of a known point is refused, and one just beyond it is allowed."""
+    from hexlib.bo.optimizer import MIN_DISTANCE
+
+    class Sharp:  # length scales so short that every distance is many of them
+        @staticmethod
+        def distance(A, B):
+            return np.full((len(A), len(B)), 1e6)
+
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0)
+    opt._metric_gps = lambda: [Sharp()]
+    seen = np.array([[0.5, 0.5]])
+    score = opt._novelty(lambda U: U, seen)(np.array([[0.5 + 0.9 * MIN_DISTANCE, 0.5], [0.5 + 1.1 * MIN_DISTANCE, 0.5]]))
+    assert MIN_DISTANCE == 1e-3 and score[0] < 1.0 <= score[1]
