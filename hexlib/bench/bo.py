@@ -88,7 +88,8 @@ def _methods_for(p: Problem, methods: list[str]) -> list[str]:
     from .bo_peers import RUNNERS
 
     noisy_only = ("hexlib-nei", "botorch-nei")
-    return [m for m in methods if (m in RUNNERS[p.kind] and m not in noisy_only) or (m in noisy_only and p.noise_sd)]
+    return [m for m in methods if ((m in RUNNERS[p.kind] and m not in noisy_only) or (m in noisy_only and p.noise_sd))
+            and (m not in PEERS or m in p.peers)]
 
 
 # ------------------------------------------------------------------ runs
@@ -539,7 +540,9 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
     for p in problems:
         hx = _hexlib_method(p)
         h = runs(p.name, hx)
-        meds = {m: _stats(list(runs(p.name, m).values())) for m in ("botorch", "skopt") if runs(p.name, m)}
+        # the better of BoTorch and skopt; where neither is run (issue 28's noisy problems), qLogNEI
+        candidates = [m for m in ("botorch", "skopt") if m in p.peers] or ["botorch-nei"]
+        meds = {m: _stats(list(runs(p.name, m).values())) for m in candidates if runs(p.name, m)}
         if not h or not meds:
             line(f"{p.name}: hexlib within the IQR of the better peer", None)
             continue
@@ -560,7 +563,8 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
              f"of {n}", l_ <= max_losses * n // 10)
 
     for p in problems:
-        per_seed(p, "botorch", MAX_LOSSES)
+        if "botorch" in p.peers:
+            per_seed(p, "botorch", MAX_LOSSES)
     for name in KEEP_WINS:
         if name not in [p.name for p in problems]:
             continue
@@ -573,7 +577,7 @@ def _requirements(problems, seeds, scores, secs, runs, suite) -> bool:
         line(f"{name}: keeps its win over BoTorch (median {_fmt(hm)} < {_fmt(bm)}, seeds {w}-{l_})",
              bool(hm < bm and w >= l_))
     for p in problems:
-        if not p.noise_sd:
+        if not p.noise_sd or "botorch" not in p.peers:
             continue
         h, b = runs(p.name, "hexlib-nei"), runs(p.name, "botorch")
         if not h or not b:

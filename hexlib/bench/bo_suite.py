@@ -79,6 +79,7 @@ class Problem:
         periodic: Inputs that are phases, passed to hexlib's optimisers as
             ``periodic=`` (a hexlib user says so; the peers are run as a
             standard user would run them, on a box).
+        peers: The peers run on it (those that apply to its kind).
     """
 
     name: str
@@ -89,6 +90,7 @@ class Problem:
     headline: bool = True
     seeds: int = 0
     periodic: tuple[int, ...] = ()
+    peers: tuple[str, ...] = ("botorch", "botorch-nei", "skopt", "random")
 
     def function(self, seed: int):
         """The function a run with ``seed`` sees (noisy ones draw their noise from the seed)."""
@@ -129,6 +131,9 @@ def contextual_optimum(f) -> Callable:
     return opt
 
 
+#: Issue 28's problems are judged against BoTorch as a standard user runs it (qLogNEI under noise) and random search.
+_ISSUE28_PEERS = ("botorch", "random")
+_NOISY_PEERS = ("botorch-nei", "random")
 _FULL = [
     Problem("Ackley-5", "single", lambda: Ackley(5), 60),
     Problem("Rosenbrock-4", "single", lambda: Rosenbrock(4), 50),
@@ -147,17 +152,20 @@ _FULL = [
     Problem("Wells-6", "single",
             lambda: Wells(6, (1.0, 0.94, 0.91, 0.88, 0.85, 0.82), 0.25, "gauss", 2, separation=0.3), 80),
     # Issue 28's problems from outside the suite: sharp valleys (Alpine-1, Shekel-5), a range of many orders of
-    # magnitude (Perm, Colville), a phase input, and a noisy 4-d landscape of wells.
-    Problem("Colville-4", "single", Colville, 50),
-    Problem("Alpine-1-5", "single", lambda: Alpine1(5), 60),
-    Problem("Perm-4 (beta 10)", "single", lambda: Perm(4, 10.0), 50),
-    Problem("Shekel-5", "single", lambda: Shekel(5), 50),
-    Problem("PhaseValley-3", "single", PhaseValley, 30, periodic=PhaseValley.periodic),
+    # magnitude (Perm, Colville), a phase input, and (below) two noisy 4-d landscapes with side basins.
+    Problem("Colville-4", "single", Colville, 50, peers=_ISSUE28_PEERS),
+    Problem("Alpine-1-5", "single", lambda: Alpine1(5), 60, peers=_ISSUE28_PEERS),
+    Problem("Perm-4 (beta 10)", "single", lambda: Perm(4, 10.0), 50, peers=_ISSUE28_PEERS),
+    Problem("Shekel-5", "single", lambda: Shekel(5), 50, peers=_ISSUE28_PEERS),
+    Problem("PhaseValley-3", "single", PhaseValley, 30, periodic=PhaseValley.periodic,
+            peers=_ISSUE28_PEERS),
     Problem("Branin+noise 0.5", "single", Branin, 40, noise_sd=0.5, seeds=NOISY_SEEDS),
     Problem("Hartmann-6+noise 0.1", "single", Hartmann6, 60, noise_sd=0.1, seeds=NOISY_SEEDS),
-    Problem("Hartmann-4+noise 0.05", "single", Hartmann4, 50, noise_sd=0.05, seeds=NOISY_SEEDS),
+    Problem("Hartmann-4+noise 0.05", "single", Hartmann4, 50, noise_sd=0.05, seeds=NOISY_SEEDS,
+            peers=_NOISY_PEERS),
     Problem("Wells-4+noise 0.05", "single", lambda: Wells(4, (1.0, 0.94, 0.91, 0.88, 0.85), 0.2, "gauss", 3,
-                                                           separation=0.3), 50, noise_sd=0.05, seeds=NOISY_SEEDS),
+                                                           separation=0.3), 50, noise_sd=0.05, seeds=NOISY_SEEDS,
+            peers=_NOISY_PEERS),
     Problem("ZDT1-3", "mo", lambda: ZDT1(3), 60),
     Problem("ZDT2-3", "mo", lambda: ZDT2(3), 60),
     Problem("DTLZ2-4", "mo", lambda: DTLZ2(4), 60),
