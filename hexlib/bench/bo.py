@@ -19,7 +19,8 @@ missing from the record are run live (``--record`` writes them back).
 ``ablation`` measures which part of the model fixed the losses on Levy-4
 and Styblinski-Tang-6; ``batch`` and ``hexapod`` benchmark ``ask(n=q)``
 (:mod:`hexlib.bench.bo_batch`); ``noise`` compares ``acquisition="ei"`` with
-``"nei"`` on eight noisy problems (:mod:`hexlib.bench.bo_noise`).
+``"nei"`` on eight noisy problems (:mod:`hexlib.bench.bo_noise`); ``design`` compares the Sobol design
+with a maximin Latin hypercube (:mod:`hexlib.bench.bo_design`).
 
 Returns 1 if a requirement of the full suite fails.
 """
@@ -264,7 +265,8 @@ def _hexlib_method(p: Problem) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m hexlib.bench bo", description=__doc__.split("\n")[0])
-    parser.add_argument("--suite", choices=("full", "quick", "ablation", "batch", "hexapod", "noise"), default="full")
+    parser.add_argument("--suite", choices=("full", "quick", "ablation", "batch", "hexapod", "noise", "design"),
+                        default="full")
     parser.add_argument("--quick", action="store_true", help="same as --suite quick")
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds (default: the suite's)")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
@@ -288,6 +290,10 @@ def main(argv: list[str] | None = None) -> int:
         from . import bo_noise
 
         return bo_noise.main(args.seeds, args.jobs)
+    if suite == "design":
+        from . import bo_design
+
+        return bo_design.main(args.seeds, args.jobs)
     problems, n_seeds = SUITES[suite]
     if args.problems:
         problems = [problem(name.strip()) for name in args.problems.split(",")]

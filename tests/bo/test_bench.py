@@ -66,3 +66,15 @@ def test_bad_arguments_stop_before_any_run_and_name_the_option(capsys):
             bench.main(argv)
         assert stop.value.code == 2
         assert option in capsys.readouterr().err
+
+
+def test_the_design_study_draws_the_same_maximin_latin_hypercube_from_a_seed():
+    import numpy as np
+
+    from hexlib.bench.bo_design import lhs_maximin
+
+    D = lhs_maximin(10, 4, seed=3)
+    np.testing.assert_array_equal(D, lhs_maximin(10, 4, seed=3))
+    assert not np.array_equal(D, lhs_maximin(10, 4, seed=4))
+    # a Latin hypercube: every input has one point in each tenth of its range
+    assert all(sorted(np.floor(D[:, j] * 10).astype(int)) == list(range(10)) for j in range(4))
