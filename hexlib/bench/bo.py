@@ -1,4 +1,4 @@
-"""Optimiser benchmark: ``python -m hexlib.bench bo [--suite full|quick|ablation|batch|hexapod]``.
+"""Optimiser benchmark: ``python -m hexlib.bench bo [--suite full|quick|ablation|batch|hexapod|noise|design]``.
 
 ``full`` (the default) and ``quick`` compare, on the same problems and seeds
 (10 per problem in ``full``, 30 on the noisy ones: see
@@ -7,12 +7,16 @@
 * hexlib: :class:`hexlib.bo.BayesOpt` / :class:`~hexlib.bo.ParEGO` /
   :class:`~hexlib.bo.ContextualBO` with their defaults (on the noisy
   problems also ``acquisition="nei"``, the documented choice under noise);
-* BoTorch, skopt and random search, as described in :mod:`hexlib.bench.bo_peers`.
+* BoTorch (LogEI; on the noisy problems also qLogNEI, ``botorch-nei``), skopt
+  and random search, as described in :mod:`hexlib.bench.bo_peers`, each on
+  the problems that name it (:attr:`~hexlib.bench.bo_suite.Problem.peers`).
 
 and print medians with interquartile ranges, per-seed win-loss counts of
-hexlib against each peer, the seconds per iteration at d = 6 with n = 100 and
-300 observations (every contender live, interleaved on one thread), and the
-requirement lines with PASS or FAIL. The peers' scores are replayed from
+hexlib against each peer, hexlib's near-repeats, the side-basin endings
+(noise-free and noisy), each method's worst seed beside its median, the
+seconds per iteration at d = 6 with n = 100 and 300 observations (every
+contender live, interleaved on one thread), and the requirement lines with
+PASS or FAIL. The peers' scores are replayed from
 their record (:mod:`hexlib.bench.bo_suite`) unless ``--peers live``; keys
 missing from the record are run live (``--record`` writes them back).
 
