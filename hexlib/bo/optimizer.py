@@ -43,19 +43,28 @@ from ._utils import (
     single_threaded_blas,
     to_unit,
 )
-from .acquisition import ACQUISITIONS, make_acquisition
-from .gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate, Hyperparameters, check_periodic
+from .acquisition import check_acquisition, make_acquisition
+from .gp import NOISE_FREE, NOISY, UNIT_MODE_LOC, GPSurrogate, Hyperparameters, NoiseModel, check_periodic
 from .optimize import local_candidates, maximize, sobol, unit_distance
 
-__all__ = ["BaseOptimizer", "BayesOpt", "NoisyBestWarning", "Trace"]
+__all__ = ["BaseOptimizer", "BayesOpt", "FailedEvaluationWarning", "MinimizeResult", "NoisyBestWarning", "Trace"]
 
 _FORMAT = "hexlib.bo"
 _VERSION = 1
 #: A proposal keeps at least this Euclidean distance (unit cube of the
 #: optimised inputs) from every point already evaluated or pending in the
-#: same context: on a deterministic objective a repeat tells nothing, and on
-#: a noisy one a point this close is as good as a repeat.
-MIN_DISTANCE = 1e-4
+#: same context, whatever the fitted length scales: on a deterministic
+#: objective a repeat tells nothing, and on a noisy one a point this close is
+#: as good as a repeat. The floor of the guard below (issue 28): where the
+#: fitted length scales are short (sharp valleys) the radius in length
+#: scales shrinks below the near-repeat measure 1e-3, and with a floor of
+#: 1e-4 7.5% of the model-based proposals on Shekel-5 (30 of 400, 10 seeds)
+#: and 8.0% on Shekel-10 came within 1e-3 of an evaluated point; 7 of those
+#: 62 improved the incumbent, against 336 of the other 738 proposals. With
+#: the floor at 1e-3 none does, and the median and worst regret over the
+#: 10 seeds stay as they were on Shekel-5, Shekel-10, Alpine-1-5,
+#: Hartmann-3, Branin and Michalewicz-5.
+MIN_DISTANCE = 1e-3
 #: On top of that, a proposal keeps at least this distance, in units of the
 #: GP's fitted length scales (:meth:`~hexlib.bo.gp.GPSurrogate.distance`),
 #: from every point evaluated or pending: there the kernel's correlation with
@@ -87,6 +96,34 @@ class NoisyBestWarning(UserWarning):
     is often not the best one: :meth:`BayesOpt.recommend` is the point to
     report.
     """
+
+
+class FailedEvaluationWarning(UserWarning):
+    """A NaN or inf was told: it is recorded as a failed evaluation (warned once per optimiser).
+
+    The evaluation stays in :attr:`BaseOptimizer.trace` with ``failed`` set,
+    and the GP sees it as the worst finite value told so far (so the search
+    moves away from it). A NaN from a bug in the objective would otherwise
+    quietly become data.
+    """
+
+
+@dataclass(frozen=True)
+class MinimizeResult:
+    """What :meth:`BayesOpt.minimize` found, the same under every acquisition.
+
+    Attributes:
+        x_best: The best successful evaluation, shape (d,): the lowest observed value's point.
+        y_best: Its observed value (under noise the luckiest draw, optimistic by about the noise).
+        x_recommended: :meth:`BayesOpt.recommend`, the argmin of the posterior mean, shape (d,):
+            the point to report under noise.
+        y_recommended: The posterior mean there (objective units).
+    """
+
+    x_best: np.ndarray
+    y_best: float
+    x_recommended: np.ndarray
+    y_recommended: float
 
 
 @dataclass(frozen=True)
@@ -138,10 +175,32 @@ class Trace:
 
 
 class BaseOptimizer:
-    """Shared ask/tell machinery; not used directly.
+    """Shared constructor arguments and ask/tell machinery of every optimiser; not used directly.
 
-    Subclasses define the targets the GP sees (:meth:`_targets`) and may fix
-    context dimensions during acquisition optimisation.
+    Subclasses set their own arguments, then call ``super().__init__`` with
+    the shared ones (which validates them and resets the state), define the
+    targets the GP sees (:meth:`_targets`) and may fix context dimensions
+    during acquisition optimisation.
+
+    Args:
+        bounds: Box of the optimised inputs, shape (d, 2), one ``[low, high]`` row per input.
+        acquisition: ``"ei"`` (log expected improvement below the best
+            posterior mean at an evaluated point), ``"nei"`` (log noisy EI,
+            averaged over joint fantasies of the evaluated points: for
+            strong noise) or ``"ucb"`` (lower confidence bound
+            ``mu - kappa * sigma``).
+        n_initial: Size of the scrambled Sobol initial design.
+        kappa: Exploration weight of UCB.
+        n_candidates: Size of the Sobol sweep over the acquisition.
+        n_polish: Number of sweep points polished with L-BFGS-B.
+        gp_restarts: Marginal-likelihood restarts on the first GP fits.
+        seed: None, an integer, or a numpy Generator (copied).
+        periodic: Indices of the inputs that are periodic over their row of
+            ``bounds``, whose two ends are one point (a phase on
+            [-pi, pi]): the GP sees them on a circle (a valid kernel, one
+            length scale each; see :func:`~hexlib.bo.gp.embed`), local
+            search wraps around them, and distances are measured around the
+            circle. Default: none.
     """
 
     _n_objectives = 1  # length of one observation
@@ -150,13 +209,21 @@ class BaseOptimizer:
     _legacy_params: dict[str, Any] = {"periodic": ()}
 
     # --------------------------------------------------------------- config
-    def _init_common(self, bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
-                     gp_restarts, seed, periodic=()) -> None:
+    def __init__(
+        self,
+        bounds,
+        acquisition: str = "ei",
+        n_initial: int = 10,
+        kappa: float = 2.0,
+        n_candidates: int = 1024,
+        n_polish: int = 5,
+        gp_restarts: int = 3,
+        seed=None,
+        periodic: tuple[int, ...] = (),
+    ) -> None:
         self.bounds = check_bounds(bounds, "bounds")
         self.periodic = check_periodic(periodic, self.bounds.shape[0])
-        if acquisition not in ACQUISITIONS:
-            raise ValueError(f"acquisition must be one of {ACQUISITIONS}; got {acquisition!r}")
-        self.acquisition = acquisition
+        self.acquisition = check_acquisition(acquisition)
         self.n_initial = check_positive_int(n_initial, "n_initial", 1)
         self.kappa = check_float(kappa, "kappa", 0.0)
         self.n_candidates = check_positive_int(n_candidates, "n_candidates", 1)
@@ -164,11 +231,19 @@ class BaseOptimizer:
         self.gp_restarts = check_positive_int(gp_restarts, "gp_restarts", 0)
         as_generator(seed)  # validates
         self.seed = seed
+        self._reset()
 
     @classmethod
     def _param_names(cls) -> list[str]:
-        sig = inspect.signature(cls.__init__)
-        return [p for p in sig.parameters if p != "self"]
+        """Constructor arguments: each class's own (subclass first), then the shared ones of this base."""
+        names: list[str] = []
+        for klass in cls.__mro__:
+            if "__init__" not in vars(klass) or klass is object:
+                continue
+            for p in inspect.signature(klass.__init__).parameters.values():
+                if p.name != "self" and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD) and p.name not in names:
+                    names.append(p.name)
+        return names
 
     def get_params(self) -> dict[str, Any]:
         """Constructor arguments (scikit-learn style)."""
@@ -186,8 +261,7 @@ class BaseOptimizer:
     # ---------------------------------------------------------------- state
     def _reset(self) -> None:
         self.rng_ = as_generator(self.seed)
-        self.gp_ = GPSurrogate(n_restarts=self.gp_restarts, kernel=getattr(self, "kernel", "matern52"),
-                               periodic=self.periodic, **self._noise_model())
+        self.gp_ = self._surrogate(getattr(self, "kernel", "matern52"))
         self.design_ = sobol(self.n_initial, self.dim, self.rng_)
         self.n_design_asked_ = 0
         self.n_asks_ = 0
@@ -200,6 +274,7 @@ class BaseOptimizer:
         self.failed_ = np.empty(0, dtype=bool)
         self.pending_: list[tuple[np.ndarray, np.ndarray, float]] = []
         self._fit_key: Any = None  # key of the data the GP is fitted on
+        self._warned_failed = False  # FailedEvaluationWarning given
         self._shadow: tuple | None = None  # (key, gp, rng) fitted by a read-only call
 
     @property
@@ -323,12 +398,23 @@ class BaseOptimizer:
                 del self.pending_[j]
                 break
         fail = not bool(np.all(np.isfinite(y)))
+        if fail:
+            self._warn_failed(x, y)
         self.X_ = np.vstack([self.X_, x[None, :]])
         self.C_ = np.vstack([self.C_, c[None, :]])
         self.Y_ = np.concatenate([self.Y_, np.asarray(y, dtype=float)[None, ...]])
         self.t_ask_ = np.append(self.t_ask_, t_ask)
         self.t_tell_ = np.append(self.t_tell_, now)
         self.failed_ = np.append(self.failed_, fail)
+
+    def _warn_failed(self, x: np.ndarray, y: Any) -> None:
+        """Warn of the first non-finite value told to this optimiser (:class:`FailedEvaluationWarning`)."""
+        if self._warned_failed:
+            return
+        self._warned_failed = True
+        warnings.warn(f"y = {np.asarray(y).tolist()} told at x = {x.tolist()} is recorded as a failed evaluation "
+                      f"(trace.failed; the GP sees the worst finite value told); later failures are recorded "
+                      f"without a warning", FailedEvaluationWarning, stacklevel=4)
 
     # ----------------------------------------------------------- modelling
     def _inputs(self) -> np.ndarray:
@@ -383,16 +469,36 @@ class BaseOptimizer:
         self._shadow = (key, gp, rng, rng_state)
         return gp
 
-    def _noise_model(self) -> dict:
-        """GP noise prior and bounds: :data:`~hexlib.bo.gp.NOISY_PRIOR` when told the objective is noisy.
+    def _noise_model(self) -> NoiseModel:
+        """The GP's noise prior and bounds: :data:`~hexlib.bo.gp.NOISY` when told the objective is noisy.
 
         ``acquisition="nei"`` is the user's word that the objective is
         noisy; otherwise the GP's default prior expects a deterministic one
-        (:class:`~hexlib.bo.gp.HyperPrior`).
+        (:data:`~hexlib.bo.gp.NOISE_FREE`).
         """
-        if self.acquisition == "nei":
-            return {"noise_prior": NOISY_PRIOR, "noise_bounds": NOISY_BOUNDS}
-        return {}
+        return NOISY if self.acquisition == "nei" else NOISE_FREE
+
+    def _signal_loc(self) -> float:
+        """Log-location of the GP's signal-variance prior: its mode at the unit variance under ``"nei"``.
+
+        The default prior, ``LogNormal(0, 0.75)``, has its mode at 0.57 of
+        the standardised outputs' variance, and a MAP fit lands near it
+        (fitted 0.43-0.67 on Wells-4 + noise 0.05). On the same data
+        hexlib's noisy EI then proposed points a median 0.054 (unit cube)
+        from its incumbent where BoTorch's qLogNEI proposed 0.19 (4 seeds,
+        after 15, 25 and 35 evaluations), each maximiser finding the higher
+        value of its own acquisition. With the mode at 1, on Hartmann-4 +
+        noise 0.05 over 30 seeds the recommendation ends in a side basin on
+        5 (7 before; qLogNEI 3) and per seed against qLogNEI 17-13 (14-16
+        before); Branin + noise 0.5 15-15 (14-16 before; issue 28).
+        """
+        return UNIT_MODE_LOC if self.acquisition == "nei" else 0.0
+
+    def _surrogate(self, kernel: str = "matern52") -> GPSurrogate:
+        """A new, unfitted GP with this optimiser's restarts, periodic inputs and priors."""
+        noise = self._noise_model()
+        return GPSurrogate(n_restarts=self.gp_restarts, kernel=kernel, periodic=self.periodic,
+                           noise_prior=noise.prior, noise_bounds=noise.bounds, signal_loc=self._signal_loc())
 
     def _in_design(self) -> bool:
         return self.n_design_asked_ < self.n_initial and self.n_observations < self.n_initial
@@ -450,11 +556,11 @@ class BaseOptimizer:
 
         def novelty(U: np.ndarray) -> np.ndarray:
             F = full(np.atleast_2d(U))
-            out = np.min(unit_distance(F, seen, periodic), axis=1) / MIN_DISTANCE
+            dist = unit_distance(F, seen, periodic)
+            out = np.min(dist, axis=1) / MIN_DISTANCE
             if NEAR_RADIUS > 0:
                 kernel = np.max([gp.distance(F, seen) for gp in gps], axis=0) / NEAR_RADIUS
-                unit = unit_distance(F, seen, periodic) / NEAR_CAP
-                out = np.minimum(out, np.min(np.maximum(kernel, unit), axis=1))
+                out = np.minimum(out, np.min(np.maximum(kernel, dist / NEAR_CAP), axis=1))
             return out
 
         return novelty
@@ -539,7 +645,7 @@ class BaseOptimizer:
 
         Stops early after an evaluation for which the callback returns True.
         """
-        n_iter = check_positive_int(n_iter, "n_iter", 0)
+        n_iter = self._check_n_iter(n_iter)
         if callback is not None and not callable(callback):
             raise ValueError(f"callback must be None or a callable taking the optimiser; got {callback!r}")
         it = range(n_iter)
@@ -552,6 +658,21 @@ class BaseOptimizer:
             self.tell(x, f(x))
             if callback is not None and callback(self) is True:
                 break
+
+    def _check_n_iter(self, n_iter: Any) -> int:
+        """``n_iter`` of ``minimize``: at least 1, and enough to finish the initial design it counts.
+
+        Raises:
+            ValueError: Naming ``n_iter`` and the smallest value allowed.
+        """
+        left = max(self.n_initial - max(self.n_observations, self.n_design_asked_), 0)
+        try:
+            n_iter = check_positive_int(n_iter, "n_iter", max(left, 1))
+        except ValueError as exc:
+            raise ValueError(f"{exc}: n_iter counts every evaluation, the initial design's included, and "
+                             f"{left} of the {self.n_initial}-point design are still to come"
+                             if left else str(exc)) from None
+        return n_iter
 
     def _extra_state(self) -> tuple[dict, dict]:
         """Subclass state: (JSON-able dict, dict of arrays)."""
@@ -589,6 +710,7 @@ class BaseOptimizer:
                 "kernel": gp.kernel_,
                 "noise_prior": list(gp.noise_prior),
                 "noise_bounds": [float(v) for v in gp.noise_bounds],
+                "signal_loc": gp.signal_loc,
                 "fit_key": self._fit_key if (
                     gp.fitted and self.n_observations and self._fit_key == self._data_key()) else None,
             },
@@ -668,9 +790,9 @@ class BaseOptimizer:
         obj.gp_.n_fits_ = int(gmeta["n_fits"])
         obj.gp_.jitter_ = float(gmeta["jitter"])
         obj.gp_.kernel_ = str(gmeta.get("kernel", "matern52"))
-        # the noise model it was fitted under; a save from before issue 20 had one prior for every objective
-        obj.gp_.noise_prior = tuple(float(v) for v in gmeta.get("noise_prior", NOISY_PRIOR))
-        obj.gp_.noise_bounds = tuple(float(v) for v in gmeta.get("noise_bounds", NOISY_BOUNDS))
+        # the noise model it was fitted under (validated); a save from before issue 20 had one prior for every objective
+        obj.gp_.noise_model = NoiseModel(gmeta.get("noise_prior", NOISY.prior), gmeta.get("noise_bounds", NOISY.bounds))
+        obj.gp_.signal_loc = float(gmeta.get("signal_loc", 0.0))  # a save from before issue 28: the prior's median at 1
         obj.gp_.theta_ = theta
         if gmeta["fit_key"] is not None:
             # The saved GP was fitted on exactly this data: rebuild it without
@@ -684,24 +806,9 @@ class BayesOpt(BaseOptimizer):
     """Bayesian optimisation of a black-box function over a box (minimisation).
 
     Args:
-        bounds: Box of shape (d, 2), one ``[low, high]`` row per input.
-        acquisition: ``"ei"`` (log expected improvement below the best
-            posterior mean at an evaluated point), ``"nei"`` (log noisy EI,
-            averaged over joint fantasies of the evaluated points: for
-            strong noise) or ``"ucb"`` (lower confidence bound
-            ``mu - kappa * sigma``).
-        n_initial: Size of the scrambled Sobol initial design.
-        kappa: Exploration weight of UCB.
-        n_candidates: Size of the Sobol sweep over the acquisition.
-        n_polish: Number of sweep points polished with L-BFGS-B.
-        gp_restarts: Marginal-likelihood restarts on the first GP fits.
-        seed: None, an integer, or a numpy Generator (copied).
-        periodic: Indices of the inputs that are periodic over their row of
-            ``bounds``, whose two ends are one point (a phase on
-            [-pi, pi]): the GP sees them on a circle (a valid kernel, one
-            length scale each; see :func:`~hexlib.bo.gp.embed`), local
-            search wraps around them, and distances are measured around the
-            circle. Default: none.
+        bounds, acquisition, n_initial, kappa, n_candidates, n_polish,
+            gp_restarts, seed, periodic: The shared arguments of
+            :class:`BaseOptimizer` (all of BayesOpt's).
 
     The first ``n_initial`` asks (while fewer evaluations are known) return
     the Sobol design; later asks maximise the acquisition of the GP fitted to
@@ -725,21 +832,6 @@ class BayesOpt(BaseOptimizer):
         design_: Initial design on the unit cube (n_initial x d).
         X_, Y_: Observed points (n x d) and values (n,).
     """
-
-    def __init__(
-        self,
-        bounds,
-        acquisition: str = "ei",
-        n_initial: int = 10,
-        kappa: float = 2.0,
-        n_candidates: int = 1024,
-        n_polish: int = 5,
-        gp_restarts: int = 3,
-        seed=None,
-        periodic: tuple[int, ...] = (),
-    ) -> None:
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
-        self._reset()
 
     def ask(self, n: int | None = None) -> np.ndarray:
         """Next point to evaluate, or a batch of ``n`` distinct points for parallel workers.
@@ -787,29 +879,33 @@ class BayesOpt(BaseOptimizer):
             self._record(xi, np.empty(0), float(yi))
 
     def minimize(self, f: Callable[[np.ndarray], float], n_iter: int, progress: bool = False,
-                 callback: Callable[["BayesOpt"], Any] | None = None):
-        """Run ``n_iter`` ask/evaluate/tell rounds (initial design included).
+                 callback: Callable[["BayesOpt"], Any] | None = None) -> MinimizeResult:
+        """Run ``n_iter`` ask/evaluate/tell rounds, the initial design's included.
 
         Args:
             f: Objective taking x of shape (d,) and returning a real number.
-            n_iter: Number of evaluations of ``f`` in this call.
+            n_iter: Number of evaluations of ``f`` in this call, the
+                ``n_initial`` design points still to come included: on a new
+                optimiser ``n_iter=40`` is 10 design points and 30
+                model-based ones. At least 1, and at least the design points
+                still to come.
             progress: Show a tqdm progress bar.
             callback: Called as ``callback(self)`` after every evaluation is
                 told (read ``trace``, ``best``, ``hyperparameters``, or
                 ``save`` a checkpoint); returning True stops the run there.
 
         Returns:
-            ``(x, y)``: on an objective the optimiser treats as deterministic,
-            :attr:`best`, the best observed; with ``acquisition="nei"`` (a noisy
-            objective) the recommendation instead — :meth:`recommend` and the
-            posterior mean there — since the lowest noisy observation is the
-            luckiest draw, not the best point.
+            A :class:`MinimizeResult` with both the best observation and the
+            recommendation (report the latter under noise), whatever the
+            acquisition.
+
+        Raises:
+            ValueError: If ``n_iter`` is below 1 or would stop inside the design.
         """
         self._ask_tell_loop(f, n_iter, progress, callback)
-        if self.acquisition == "nei":
-            x = self.recommend()
-            return x, float(self.predict(x[None])[0][0])
-        return self._best_observed()
+        x_best, y_best = self._best_observed()
+        x_rec = self.recommend()
+        return MinimizeResult(x_best, y_best, x_rec, float(self.predict(x_rec[None])[0][0]))
 
     def recommend(self) -> np.ndarray:
         """argmin over the box of the GP posterior mean, shape (d,).

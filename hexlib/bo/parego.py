@@ -66,7 +66,7 @@ from ._utils import (
     generator_state,
     single_threaded_blas,
 )
-from .gp import NOISY_BOUNDS, NOISY_PRIOR, GPSurrogate
+from .gp import NOISY, GPSurrogate, NoiseModel
 from .optimize import sobol
 from .optimizer import BaseOptimizer
 from .pareto import pareto_front
@@ -152,17 +152,17 @@ class ParEGO(BaseOptimizer):
             ``weights="lattice"`` (default 10 for k = 2, 4 for k = 3, 3
             beyond).
         rho: Augmentation coefficient of the Chebyshev scalarisation.
-        acquisition: ``"ei"`` (as in ParEGO) or ``"ucb"``; with
-            ``model="objectives"`` the acquisition is always the
-            scalarisation's EI.
         model: ``"objectives"`` (one GP per objective) or ``"scalarized"``
             (one GP on the scalarised values, Knowles 2006).
         weights: ``"sobol"`` (successive scrambled-Sobol points on the
             simplex) or ``"lattice"`` (random lattice vectors, Knowles 2006).
         normalize: ``"front"`` (ideal point to the observed front's nadir)
             or ``"range"`` (each objective's observed range, Knowles 2006).
-        n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic:
-            As in :class:`~hexlib.bo.optimizer.BayesOpt`.
+        **kwargs: The shared arguments of
+            :class:`~hexlib.bo.optimizer.BaseOptimizer`; ``acquisition`` is
+            ``"ei"`` (as in ParEGO) or ``"ucb"``, and with
+            ``model="objectives"`` the acquisition is always the
+            scalarisation's EI.
 
     Attributes:
         weights_: Lattice of weight vectors (n_weights x k) (used with
@@ -174,24 +174,8 @@ class ParEGO(BaseOptimizer):
     # saves from before the options ran Knowles's ParEGO, without periodic inputs
     _legacy_params = {"weights": "lattice", "normalize": "range", "periodic": ()}
 
-    def __init__(
-        self,
-        bounds,
-        n_objectives: int = 2,
-        n_divisions: int | None = None,
-        rho: float = 0.05,
-        acquisition: str = "ei",
-        n_initial: int = 10,
-        kappa: float = 2.0,
-        n_candidates: int = 1024,
-        n_polish: int = 5,
-        gp_restarts: int = 3,
-        seed=None,
-        model: str = "objectives",
-        weights: str = "sobol",
-        normalize: str = "front",
-        periodic: tuple[int, ...] = (),
-    ) -> None:
+    def __init__(self, bounds, n_objectives: int = 2, n_divisions: int | None = None, rho: float = 0.05, *,
+                 model: str = "objectives", weights: str = "sobol", normalize: str = "front", **kwargs) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}; got {model!r}")
         if weights not in WEIGHTS:
@@ -205,13 +189,12 @@ class ParEGO(BaseOptimizer):
         self.n_divisions = None if n_divisions is None else check_positive_int(n_divisions, "n_divisions", 1)
         self.rho = check_float(rho, "rho", 0.0)
         self._n_objectives = self.n_objectives
-        self._init_common(bounds, acquisition, n_initial, kappa, n_candidates, n_polish, gp_restarts, seed, periodic)
-        self._reset()
+        super().__init__(bounds, **kwargs)
 
-    def _noise_model(self) -> dict:
-        """The noisy-objective GP prior (:data:`~hexlib.bo.gp.NOISY_PRIOR`): with the noise-free default, ParEGO's
+    def _noise_model(self) -> NoiseModel:
+        """The noisy-objective GP prior (:data:`~hexlib.bo.gp.NOISY`): with the noise-free default, ParEGO's
         hypervolume on ZDT1 fell from 0.803 to 0.656 (10 seeds; see the constant)."""
-        return {"noise_prior": NOISY_PRIOR, "noise_bounds": NOISY_BOUNDS}
+        return NOISY
 
     def _reset(self) -> None:
         super()._reset()
@@ -221,8 +204,7 @@ class ParEGO(BaseOptimizer):
         self.n_weights_ = 0
         # scrambling of the weight sequence (drawn only when used, so the lattice keeps its stream)
         self._weight_seed = int(self.rng_.integers(2**63 - 1)) if self.weights == "sobol" else 0
-        self.gps_ = [GPSurrogate(n_restarts=self.gp_restarts, periodic=self.periodic, **self._noise_model())
-                     for _ in range(self.n_objectives)]
+        self.gps_ = [self._surrogate() for _ in range(self.n_objectives)]
         self._gps_fit_n: int | None = None  # number of observations the objective GPs are fitted on
 
     # -------------------------------------------------------------- ask/tell

@@ -18,10 +18,7 @@ def test_under_noise_the_model_learns_the_noise_and_recommend_finds_the_optimum(
         f = Noisy(Branin(), 0.5, seed=seed)
         opt = BayesOpt(f.bounds, seed=seed, acquisition=acquisition)
         told_noisy = pytest.warns(NoisyBestWarning) if acquisition == "nei" else contextlib.nullcontext()
-        x, y = opt.minimize(f, 40)
-        if acquisition == "nei":  # minimize returns the recommendation, without a warning
-            np.testing.assert_array_equal(x, opt.recommend())
-            assert y == pytest.approx(opt.predict(x[None])[0][0])
+        opt.minimize(f, 40)
         noise_sd = np.sqrt(opt.gp_.noise_) * opt.gp_.y_std_
         assert 0.25 < noise_sd < 1.0, noise_sd
         with told_noisy:
@@ -50,7 +47,7 @@ def test_best_warns_when_the_optimiser_is_told_the_objective_is_noisy():
     opt = BayesOpt(f.bounds, seed=0, acquisition="nei", n_initial=5)
     with warnings.catch_warnings():
         warnings.simplefilter("error", NoisyBestWarning)
-        opt.minimize(f, 8)  # returns the recommendation: nothing to warn about
+        opt.minimize(f, 8)  # returns both: nothing to warn about
     with pytest.warns(NoisyBestWarning, match=r"lowest noisy observation.*recommend\(\)"):
         x, y = opt.best
     assert y == float(np.min(opt.Y_)) and x.shape == (2,)
@@ -111,3 +108,47 @@ def test_a_noise_model_out_of_range_is_refused_where_it_arrives(bad):
 
     with pytest.raises(ValueError, match="noise_prior|noise_bounds"):
         GPSurrogate(**bad)
+
+
+def test_a_save_whose_noise_model_is_out_of_range_is_refused_on_load():
+    """The load path validates the saved noise model as the constructor does (one NoiseModel, one check)."""
+    import io
+    import json
+
+    opt = BayesOpt([[0, 1], [0, 1]], seed=0, acquisition="nei")
+    opt.minimize(lambda x: float(np.sum((x - 0.3) ** 2)), 11)
+    buf = io.BytesIO()
+    opt.save(buf)
+    arrays = dict(np.load(io.BytesIO(buf.getvalue()), allow_pickle=False))
+    meta = json.loads(str(arrays["meta"]))
+    meta["gp"]["noise_bounds"] = [1e-3, 1e-6]
+    arrays["meta"] = np.array(json.dumps(meta))
+    bad = io.BytesIO()
+    np.savez(bad, **arrays)
+    with pytest.raises(ValueError, match="noise_bounds must be"):
+        BayesOpt.load(io.BytesIO(bad.getvalue()))
+
+
+def test_under_nei_the_signal_prior_has_its_mode_at_the_unit_variance_and_a_save_keeps_it():
+    """Noisy EI's GP puts the mode of its signal-variance prior at the standardised outputs' unit variance
+    (issue 28: at the default's 0.57 its proposals stayed near the incumbent); the default keeps location 0,
+    and a save from before the option loads with location 0."""
+    import io
+    import json
+
+    from hexlib.bo.gp import HyperPrior
+
+    nei, ei = BayesOpt([[0, 1]], acquisition="nei"), BayesOpt([[0, 1]])
+    mode = HyperPrior(1, nei.gp_.signal_scale, signal_loc=nei.gp_.signal_loc).mode()[0]
+    assert np.exp(mode) == pytest.approx(1.0, abs=1e-12)
+    assert ei.gp_.signal_loc == 0.0 and np.exp(ei.gp_.prior(1).mode()[0]) == pytest.approx(np.exp(-0.75**2))
+    buf = io.BytesIO()
+    nei.save(buf)
+    assert BayesOpt.load(io.BytesIO(buf.getvalue())).gp_.signal_loc == nei.gp_.signal_loc
+    arrays = dict(np.load(io.BytesIO(buf.getvalue()), allow_pickle=False))
+    meta = json.loads(str(arrays["meta"]))
+    del meta["gp"]["signal_loc"]
+    arrays["meta"] = np.array(json.dumps(meta))
+    old = io.BytesIO()
+    np.savez(old, **arrays)
+    assert BayesOpt.load(io.BytesIO(old.getvalue())).gp_.signal_loc == 0.0
