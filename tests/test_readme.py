@@ -136,3 +136,26 @@ def test_data_holds_results_not_raw_dumps():
     compressed UTF-8 (the largest, notebook 06's cross-validation, holds 5000 × 3 × 3 numbers)."""
     big = {str(p.relative_to(REPO)): p.stat().st_size for p in (REPO / "data").rglob("*.npz") if p.stat().st_size > 500_000}
     assert not big, big
+
+
+#: "20 s under `authors`", "**1 s**, the paper's text, under `robot`", "**5 s** trials under `authors`".
+_STATED_LENGTH = re.compile(r"\*{0,2}(\d+(?:\.\d+)?) s\*{0,2}(?: trials)?(?:, [^,`]*,)? under `(authors|robot)`")
+
+
+@pytest.mark.parametrize("experiment", [e for e in REGISTRY if e.trial], ids=lambda e: e.name)
+def test_a_trial_length_a_notebook_states_is_its_profiles(experiment):
+    """Prose that says how long a profile's trials are says what the profile walks (issue 30, item 4)."""
+    import json
+
+    cells = json.loads((REPO / "notebooks" / f"{experiment.name}.ipynb").read_text())["cells"]
+    text = " ".join(" ".join(c["source"]) for c in cells if c["cell_type"] == "markdown").split()
+    text = " ".join(text)  # a phrase may break across lines
+    for seconds, profile in _STATED_LENGTH.findall(text):
+        assert float(seconds) == getattr(PROFILES[profile].trials, experiment.trial), (experiment.name, seconds, profile)
+    # A sentence that speaks of "a 1 s trial" where the profiles walk different lengths names each of them (the old
+    # "a 1 s trial" above a table that reads 20 s did not); the explorer's trial is its own (explorer.explore: 1 s).
+    lengths = {getattr(p.trials, experiment.trial) for p in PROFILES.values()}
+    for sentence in re.split(r"(?<=[.:;])\s", text):
+        stated = re.findall(r"\b(?:a|one|One) (\d+(?:\.\d+)?) s trial\b(?! on flat ground and shows)", sentence)
+        named = {float(v) for v in re.findall(r"\b(\d+(?:\.\d+)?) s\b", sentence)}
+        assert not stated or lengths <= named, (experiment.name, sentence)
