@@ -86,6 +86,20 @@ NEAR_RADIUS = 0.01
 #: after 40 evaluations, against 2e-8 to 6e-7 without the guard). With
 #: length scales of 0.1 or more, points within 1e-3 stay excluded.
 NEAR_CAP = 2e-3
+#: Bounds of the ARD length scales of the optimisers' GPs (unit cube; GPSurrogate's own default, which
+#: :mod:`hexlib.primitives` keeps, is (2.5e-2, 1e2)). Beyond a few box widths a length scale is not learnt
+#: from points inside the box: at 3 the Matern-5/2 correlation across the whole box is still 0.92, and longer
+#: ones only make the model a low-order polynomial along that input. On Perm-4 (beta 10) (values 1.4e4 to
+#: 5.3e6) the MAP fit of seed 5 put 5 to 30 box widths on inputs 3 and 4; along them the model extrapolated a
+#: trend, and the proposals alternated between the corners of those two inputs until the seed ended at
+#: 14 046, worse than every random-search run (worst 11 800). The fit was also in a local optimum (12 of 41
+#: fits 0.5 to 4.6 nats short of a restarted fit), but restarting every fit only moved the bad seed (seed 0 at
+#: 14 290). On Ackley-5 seed 8 (length scales 6 to 64, the data read as noise) the search never left the outer
+#: plateau (20.07, random search's worst 19.87). Caps of 10, 5 and 3 were tried on those two seeds; 3 fixed both
+#: (1306 and 16.82) and over 10 seeds Perm's worst is 4000. Full suite (issue 28): every requirement line that
+#: passed still passes and both worst-seed lines now pass, but several medians are worse (Ackley-5 2.947 to
+#: 4.042, Levy-4 0.236 to 0.410, Colville-4 90.8 to 176, Michalewicz-5 -4.361 to -3.981); see docs/bo.md.
+LENGTH_SCALE_BOUNDS = (2.5e-2, 3.0)
 
 
 class NoisyBestWarning(UserWarning):
@@ -495,9 +509,10 @@ class BaseOptimizer:
         return UNIT_MODE_LOC if self.acquisition == "nei" else 0.0
 
     def _surrogate(self, kernel: str = "matern52") -> GPSurrogate:
-        """A new, unfitted GP with this optimiser's restarts, periodic inputs and priors."""
+        """A new, unfitted GP with this optimiser's restarts, periodic inputs, priors and :data:`LENGTH_SCALE_BOUNDS`."""
         noise = self._noise_model()
         return GPSurrogate(n_restarts=self.gp_restarts, kernel=kernel, periodic=self.periodic,
+                           length_scale_bounds=LENGTH_SCALE_BOUNDS,
                            noise_prior=noise.prior, noise_bounds=noise.bounds, signal_loc=self._signal_loc())
 
     def _in_design(self) -> bool:

@@ -524,3 +524,18 @@ def test_the_near_repeat_guard_has_a_floor_that_short_length_scales_cannot_shrin
     seen = np.array([[0.5, 0.5]])
     score = opt._novelty(lambda U: U, seen)(np.array([[0.5 + 0.9 * MIN_DISTANCE, 0.5], [0.5 + 1.1 * MIN_DISTANCE, 0.5]]))
     assert MIN_DISTANCE == 1e-3 and score[0] < 1.0 <= score[1]
+
+
+def test_the_optimisers_gp_caps_length_scales_at_three_box_widths():
+    """An input the objective ignores gets the cap (LENGTH_SCALE_BOUNDS), not the 1e2 that GPSurrogate allows
+    (and hexlib.primitives keeps)."""
+    from hexlib.bo.gp import GPSurrogate
+    from hexlib.bo.optimizer import LENGTH_SCALE_BOUNDS
+
+    opt = BayesOpt([[0.0, 2.0], [0.0, 1.0]], seed=0, n_initial=5)
+    opt.minimize(lambda x: float((x[0] - 0.6) ** 2), 15)
+    widths = np.array([2.0, 1.0])
+    ls = opt.hyperparameters.length_scales / widths
+    assert LENGTH_SCALE_BOUNDS == (2.5e-2, 3.0)
+    assert ls[1] == pytest.approx(3.0) and np.all(ls <= 3.0 * (1 + 1e-9))
+    assert GPSurrogate().length_scale_bounds == (2.5e-2, 1e2)
