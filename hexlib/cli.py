@@ -5,7 +5,8 @@
     python -m hexlib model-info --json
     python -m hexlib video --gait ripple -o ripple.mp4
     python -m hexlib reproduce --budget smoke --only 00,01
-    python -m hexlib reproduce --profile all          # both profiles and notebook 08
+    python -m hexlib reproduce                        # both profiles and notebook 08
+    python -m hexlib reproduce --profile authors      # the quick path: the authors' experiment alone
     python -m hexlib reproduce --fresh --only 04      # recompute 04 from scratch
     python -m hexlib reproduce --cluster tcp://scheduler:8786
 
@@ -69,8 +70,9 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--only", default=None, help="comma-separated notebook prefixes, e.g. 00,01")
     rep.add_argument("--cluster", default=None, metavar="ADDRESS",
                      help="Dask scheduler for the repetitions (default: $HEXLIB_DASK_SCHEDULER, else local cores)")
-    rep.add_argument("--profile", default=DEFAULT_PROFILE, choices=(*PROFILES, "all"),
-                     help=f"simulator profile(s) to reproduce (default {DEFAULT_PROFILE}); all: both, and notebook 08")
+    rep.add_argument("--profile", default="all", choices=(*PROFILES, "all"),
+                     help="simulator profile(s) to reproduce (default all: both, and notebook 08; "
+                          f"--profile {DEFAULT_PROFILE} is the quick path)")
     rep.add_argument("--fresh", action="store_true",
                      help="delete the selected notebooks' results first and recompute everything")
     for name, command in sub.choices.items():

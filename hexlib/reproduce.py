@@ -2,8 +2,8 @@
 
 Every notebook of the experiment registry (:mod:`hexlib.experiments.registry`; the files are in
 ``notebooks/`` of the repository) runs in order with its ``budget`` and ``profile`` parameters, once per
-simulator profile asked for (``authors`` by default, ``robot``, or ``all`` for both); a notebook that
-compares the profiles itself (declared ``cross_profile``, such as 08) runs once, with ``all`` or when
+simulator profile asked for (``all`` by default: both; or ``authors``, the quick path, or ``robot``); a notebook
+that compares the profiles itself (declared ``cross_profile``, such as 08) runs once, with ``all`` or when
 named in ``only``. At the paper budget executed copies go to
 ``build/notebooks/<profile>/`` and the report (:mod:`hexlib.site`) to ``build/report/``; at any other
 budget both go under ``build/<budget>/`` (``build/smoke/notebooks/``, ``build/smoke/report/``), beside
@@ -98,9 +98,15 @@ def is_cross_profile(notebook: Path, registry: Registry = REGISTRY) -> bool:
     return registry[Path(notebook).stem].cross_profile
 
 
+#: What ``reproduce`` runs when no profile is given: both profiles and notebook 08, so that the report holds every
+#: result (from a clone, every notebook loads the committed results); ``authors`` is the quick path.
+DEFAULT_REPRODUCE_PROFILE = "all"
+
+
 def check_profile(profile: str | None) -> str:
-    """``profile`` if it is one of :data:`PROFILE_CHOICES` (None: ``authors``); else ValueError."""
-    profile = profile or "authors"
+    """``profile`` if it is one of :data:`PROFILE_CHOICES` (None: :data:`DEFAULT_REPRODUCE_PROFILE`); else
+    ValueError."""
+    profile = profile or DEFAULT_REPRODUCE_PROFILE
     if profile not in PROFILE_CHOICES:
         raise ValueError(f"profile must be one of {', '.join(PROFILE_CHOICES)}; got {profile!r}")
     return profile
@@ -138,7 +144,7 @@ def reproduce(budget: str | None = None, only: list[str] | None = None, cluster:
         cluster: a Dask scheduler for the experiments' repetitions.
         notebook_dir, build_dir: where the notebooks are, and the build folder (executed copies and the
             report go to ``build_dir`` at the paper budget, to ``build_dir/<budget>/`` at another).
-        profile: "authors" (default), "robot" or "all".
+        profile: "authors", "robot" or "all" (default: both, and notebook 08).
         fresh: delete the selected notebooks' results first (recompute everything).
         registry: the experiments (default: the curriculum's).
 
@@ -264,7 +270,14 @@ def _site_sources(budget, claims_path: Path, here: Path, registry: Registry = RE
     docs = {key: _load(path) if path is not None else None for key, path in files.items() if key != "claims"}
     if docs["compare"] is not None and "machine" not in docs["compare"]:  # an earlier recompute kept it beside
         docs["compare"]["machine"] = _load(root / "recompute" / "machine.json")
-    return {**docs, "sources": {key: portable(path, here) for key, path in files.items() if path is not None}}
+    sources = {key: portable(path, here) for key, path in files.items() if path is not None}
+    if docs["compare"] is not None:
+        from hexlib.report.compare import stale_note
+
+        note = stale_note(root)
+        if note:  # a realisation of other code: named as such, compared with nothing
+            docs["compare"], sources["compare_stale"] = None, note
+    return {**docs, "sources": sources}
 
 
 def _load(path: Path) -> dict | None:

@@ -279,8 +279,8 @@ def _machine(machine) -> str:
         return ""
     if isinstance(machine, str):
         return machine
-    if isinstance(machine, list):  # results computed on several machines
-        return "; ".join(filter(None, (_machine(m) for m in machine)))
+    if isinstance(machine, list):  # results computed on several machines: one line per machine
+        return "; ".join(dict.fromkeys(filter(None, (_machine(m) for m in machine))))
     words = []
     for lib in machine.get("blas") or []:  # hexlib.storage.machine(): threadpoolctl's BLAS entries
         if isinstance(lib, dict):
@@ -297,6 +297,7 @@ def _firmness(claims: dict, compare: dict | None, decisive: dict | None, sources
     note = (f"{len(undecided)} of {len(cells)} verdicts are undecided at this budget: claim "
             + ", ".join(undecided) + ".") if undecided else ""
     return {"undecided": note,
+            "stale": sources.get("compare_stale", "").replace("`", ""),
             "compare_file": sources.get("compare", "data/recompute/claims.json"),
             "decisive_file": sources.get("decisive", "data/decisive/claims.json"),
             "compare": compare and _side_by_side(

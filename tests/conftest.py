@@ -21,7 +21,8 @@ def smoke_reproduce(tmp_path_factory):
     the exit code and what the command printed.
     """
     build = tmp_path_factory.mktemp("reproduce") / "build"
-    code = "import sys; from hexlib.reproduce import reproduce; sys.exit(reproduce('smoke', build_dir=sys.argv[1]))"
+    code = ("import sys; from hexlib.reproduce import reproduce; "
+            "sys.exit(reproduce('smoke', build_dir=sys.argv[1], profile='authors'))")  # the quick path: one profile
     proc = subprocess.run([sys.executable, "-c", code, str(build)], capture_output=True, text=True)
     return SimpleNamespace(build=build, returncode=proc.returncode, stdout=proc.stdout, stderr=proc.stderr)
 

@@ -36,7 +36,7 @@ def test_a_failing_notebook_stops_nothing_and_the_report_says_so(tmp_path, monke
     _notebook(nbs / "01_broken.ipynb", "raise RuntimeError('on purpose')")
     _notebook(nbs / "02_after.ipynb", "print('still ran')")
     reg = _registry("00_fine", "01_broken", "02_after")
-    assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg) == 1
+    assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg, profile="authors") == 1
     report = tmp_path / "build" / "smoke" / "report"
     timings = json.loads((report / "timings.json").read_text())
     authors = [n for n in timings["notebooks"] if n["profile"] == "authors"]
@@ -132,6 +132,50 @@ def test_outside_a_clone_reproduce_stops_before_writing_anything(tmp_path):
     assert not (tmp_path / "build").exists()
 
 
+def test_by_default_reproduce_runs_both_profiles_and_notebook_08_and_the_index_links_every_page(tmp_path, monkeypatch):
+    import shutil
+
+    import papermill
+
+    from hexlib.reproduce import check_profile
+
+    every = notebooks(None)
+    runs = plan(every, check_profile(None), None)
+    assert len(runs) == 2 * 8 + 1 and runs[-1] == (every[-1], None)  # 17 pages: 8 per profile, and 08
+    monkeypatch.setattr(papermill, "execute_notebook", lambda src, dst, **_: shutil.copy(src, dst))  # no kernel
+    nbs = tmp_path / "notebooks"
+    nbs.mkdir()
+    for name in ("00_first", "01_second", "08_compare"):
+        _notebook(nbs / f"{name}.ipynb", "print('ran')")
+    reg = _registry("00_first", "01_second", "08_compare", cross=("08_compare",))
+    assert reproduce("smoke", notebook_dir=nbs, build_dir=tmp_path / "build", registry=reg) == 0
+    index = (tmp_path / "build" / "smoke" / "report" / "index.html").read_text()
+    for page in ("authors/00_first.html", "authors/01_second.html", "robot/00_first.html", "robot/01_second.html",
+                 "08_compare.html"):
+        assert f'href="{page}"' in index, page
+    assert NOT_RUN not in index
+
+
+def test_a_stale_second_realisation_is_named_and_compared_with_nothing(tmp_path):
+    from hexlib.budget import BUDGETS
+    from hexlib.reproduce import _site_sources
+    from hexlib.site import write_site
+    from hexlib.storage import save_json
+
+    data = tmp_path / "data"
+    claims = {"claims": [{"number": 1, "notebook": "01_bo_walk", "profiles": {"authors": {"verdict": "holds"}}}]}
+    save_json(data / "claims.json", claims)
+    save_json(data / "recompute" / "claims.json", claims)
+    for root, code in ((data, "aaaa"), (data / "recompute", "bbbb")):
+        save_json(root / "results" / "authors" / "01_bo_walk" / "summary.json",
+                  {"provenance": {"code": code, "git_commits": ["1234567890abcdef"]}})
+    sources = _site_sources(BUDGETS["paper"], data / "claims.json", tmp_path)
+    assert sources["compare"] is None and "other code (commit 1234567" in sources["sources"]["compare_stale"]
+    text = write_site(tmp_path / "report", [], claims, budget="paper", **sources).read_text()
+    firm = text.split('id="firmness"')[1].split('id="ablation"')[0]
+    assert "holds a realisation of other code" in firm and "The same code" not in firm and "<table" not in firm
+
+
 def test_the_index_names_the_budget_and_every_notebook_even_those_not_run(tmp_path):
     nbs = tmp_path / "notebooks"
     nbs.mkdir()
@@ -139,10 +183,10 @@ def test_the_index_names_the_budget_and_every_notebook_even_those_not_run(tmp_pa
         _notebook(nbs / f"{name}.ipynb", "print('ran')")
     build = tmp_path / "build"
     reg = _registry("00_first", "01_second", "02_third")
-    assert reproduce("smoke", only=["00", "02"], notebook_dir=nbs, build_dir=build, registry=reg) == 0
+    assert reproduce("smoke", only=["00", "02"], notebook_dir=nbs, build_dir=build, registry=reg, profile="authors") == 0
     report = build / "smoke" / "report"
     (report / "authors" / "01_second.html").write_text("a page from an earlier invocation")
-    assert reproduce("smoke", only=["01"], notebook_dir=nbs, build_dir=build, registry=reg) == 0
+    assert reproduce("smoke", only=["01"], notebook_dir=nbs, build_dir=build, registry=reg, profile="authors") == 0
     index = (report / "index.html").read_text()
     assert "budget <b>smoke</b>, profile <b>authors</b>" in index
     notebook_rows = index.split('id="notebooks"')[1].split("<tr>")
@@ -181,10 +225,11 @@ def test_a_smoke_run_leaves_the_paper_report_as_it_was(tmp_path, monkeypatch):
     reg = _registry("00_first", "01_second")
     assert reproduce("paper", notebook_dir=nbs, build_dir=build, registry=reg) == 0
     paper = _files(build / "report")
-    assert "index.html" in paper and "authors/01_second.html" in paper
+    assert "index.html" in paper and "authors/01_second.html" in paper and "robot/01_second.html" in paper
     assert reproduce("smoke", only=["00"], notebook_dir=nbs, build_dir=build, registry=reg) == 0
     assert _files(build / "report") == paper  # byte for byte, pages and index
-    assert sorted(_files(build / "notebooks")) == ["authors/00_first.ipynb", "authors/01_second.ipynb"]
+    assert sorted(_files(build / "notebooks")) == ["authors/00_first.ipynb", "authors/01_second.ipynb",
+                                                   "robot/00_first.ipynb", "robot/01_second.ipynb"]
     assert (build / "smoke" / "notebooks" / "authors" / "00_first.ipynb").exists()
     assert "budget <b>smoke</b>" in (build / "smoke" / "report" / "index.html").read_text()
 
@@ -331,7 +376,7 @@ def test_at_the_smoke_budget_the_notebooks_name_their_own_results_and_count_in_w
 def test_a_malformed_scheduler_address_in_the_environment_stops_reproduce_at_once(tmp_path, monkeypatch):
     monkeypatch.setenv("HEXLIB_DASK_SCHEDULER", "scheduler-without-protocol")
     with pytest.raises(ValueError, match="cluster must be a Dask scheduler address such as tcp://host:8786"):
-        reproduce("smoke", only=["00"], build_dir=tmp_path / "build")
+        reproduce("smoke", only=["00"], build_dir=tmp_path / "build", profile="authors")
     assert not (tmp_path / "build").exists()
 
 

@@ -178,6 +178,13 @@ def test_the_index_says_where_a_second_realisation_and_the_decisive_budget_diffe
     assert "No second realisation" in alone and "At the decisive budget" not in alone
 
 
+def test_one_machine_line_per_machine():
+    from hexlib.site import _machine
+
+    one = {"cpu": "AMD EPYC", "cores": 2}
+    assert _machine([one, dict(one), {"cpu": "Intel Xeon", "cores": 4}]) == "AMD EPYC, 2 cores; Intel Xeon, 4 cores"
+
+
 def test_pages_have_the_notebooks_title_a_navigation_bar_and_words_kept_whole(tmp_path):
     nbs = tmp_path / "nb"
     notebooks = [_entry("00_robot", "authors", _executed(nbs / "authors" / "00_robot.ipynb", "00 · The robot")),

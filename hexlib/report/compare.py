@@ -73,13 +73,22 @@ def stale_realisation(data: Path) -> list[str]:
                   or _provenance(mine[k]).get("code") != _provenance(theirs[k]).get("code"))
 
 
-def compare_block(data: Path) -> str:
-    """docs/reproduction.md's comparison of ``data`` with its second realisation ``data/recompute``, or why it is
-    withheld (the realisation was computed by other code)."""
+def stale_note(data: Path) -> str | None:
+    """Why ``data/recompute`` is not compared with ``data``: it holds a realisation of other code (which experiments,
+    which commit); None when it is a realisation of this code."""
     stale = stale_realisation(data)
     if not stale:
-        return f"```\n{compare(load_json(data / 'claims.json'), load_json(data / 'recompute' / 'claims.json'))[0]}\n```"
+        return None
     theirs = _summaries(data / "recompute")
     commits = sorted({c for s in theirs.values() for c in _provenance(s).get("git_commits", [])})
     return STALE_RECOMPUTE.format(commit=", ".join(c[:7] for c in commits) or "unknown", n=len(stale),
                                   m=len(_summaries(data).keys() | theirs.keys()), which=", ".join(stale))
+
+
+def compare_block(data: Path) -> str:
+    """docs/reproduction.md's comparison of ``data`` with its second realisation ``data/recompute``, or why it is
+    withheld (the realisation was computed by other code)."""
+    note = stale_note(data)
+    if note is None:
+        return f"```\n{compare(load_json(data / 'claims.json'), load_json(data / 'recompute' / 'claims.json'))[0]}\n```"
+    return note
