@@ -190,6 +190,27 @@ def show_trials(trials: dict, duration: float = 2.0, fps: int = 30, size=(240, 3
     mediapy.show_videos(videos, fps=fps)
 
 
+#: What notebook 00's figure of the bodies calls each one.
+BODY_TITLES = {"micro": "the micro walker (13 mm, 200 mg)", "scene": "the authors' V-REP scene robot (1.8 m, 10.2 kg)"}
+
+
+def figure_bodies(profiles: "tuple[Profile, ...]", views=("track", "side", "top"), size=(300, 400)):
+    """A matplotlib figure of each profile's robot at rest on flat ground, one row per profile, one column per view
+    (for the report and the README; the notebook also shows the stills themselves)."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(profiles), len(views), figsize=(3.2 * len(views), 2.6 * len(profiles)), squeeze=False)
+    for row, prof in zip(axes, profiles):
+        for ax, view in zip(row, views):
+            ax.imshow(still(view=view, size=size, profile=prof))
+            ax.set_axis_off()
+            ax.set_title(view, fontsize=8)
+        row[0].text(-0.04, 0.5, f"{prof.name}:\n{BODY_TITLES[prof.body]}", transform=row[0].transAxes, ha="right",
+                    va="center", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def show_gaits(gaits, duration: float = 2.0, fps: int = 30, size=(240, 320), **kwargs) -> None:
     """Show one video per gait at its default parameters, side by side in a notebook."""
     show_trials({g: (g, None) for g in gaits}, duration, fps, size, **kwargs)

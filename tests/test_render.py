@@ -52,3 +52,13 @@ def test_a_video_path_is_checked_before_rendering_and_nothing_is_created(tmp_pat
         with pytest.raises(ValueError, match=says):
             render.video(path, "tripod", duration=0.1, fps=10, size=(30, 40))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dir.mp4"]
+
+
+def test_the_figure_of_the_bodies_shows_each_profiles_robot_in_every_view():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    fig = render.figure_bodies((PROFILES["authors"], PROFILES["robot"]), size=(60, 80))
+    assert len(fig.axes) == 2 * 3 and all(ax.images for ax in fig.axes)
+    texts = " ".join(t.get_text() for ax in fig.axes for t in ax.texts)
+    assert "V-REP scene robot" in texts and "micro walker" in texts
