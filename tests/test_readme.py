@@ -90,6 +90,10 @@ def test_what_the_trial_lengths_do_is_notebook_08s():
     assert _block(README, "trials") == BLOCKS[("README.md", "trials")]
 
 
+def test_what_the_body_does_is_notebook_08s():
+    assert _block(README, "body") == BLOCKS[("README.md", "body")]
+
+
 def test_the_recompute_comparison_is_the_committed_one():
     assert _block(DOCS["reproduction.md"], "compare") == BLOCKS[("docs/reproduction.md", "compare")]
 

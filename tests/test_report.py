@@ -193,4 +193,26 @@ def test_the_trial_length_table_pairs_the_variants_that_differ_in_them_alone():
     assert lines[2] == ("| 1 | ratio | fails 0.78 [0.63, 0.94] (1 s trials) | undecided 0.95 [0.90, 1.02] (20 s trials) "
                         "| **intervals apart** |")
     summary["dependences"] = summary["dependences"][:1]
-    assert "do not hold the trial-length pair" in trial_lengths_markdown(summary)
+    assert "do not hold the pair of variants that differ in the authors' trial lengths" in \
+        trial_lengths_markdown(summary)
+
+
+def test_the_body_table_pairs_the_variants_that_differ_in_the_body_alone():
+    from hexlib.report import BODY_PART, TRIAL_PART, body_markdown
+
+    def variant(verdict, primary):
+        return {"profile": {"trials": {"walk_s": 20.0}},
+                "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio",
+                                 "notebook": "01_bo_walk"}}}
+
+    summary = {"variants": {"authors-1s": variant("fails", "0.1 [0.0, 0.2]"),
+                            "authors-micro": variant("fails", "0.78 [0.63, 0.94]"),
+                            "authors": variant("undecided", "0.95 [0.80, 1.02]")},
+               "dependences": [{"part": TRIAL_PART, "claim": 1, "without": "authors-1s", "with": "authors-micro",
+                                "resolved": True},
+                               {"part": BODY_PART, "claim": 1, "without": "authors-micro", "with": "authors",
+                                "resolved": False}]}
+    lines = body_markdown(summary).splitlines()
+    assert lines[0] == "| claim | statistic | `authors-micro` | `authors` | |" and len(lines) == 3
+    assert lines[2] == ("| 1 | ratio | fails 0.78 [0.63, 0.94] (20 s trials) | undecided 0.95 [0.80, 1.02] (20 s trials) "
+                        "| intervals overlap |")

@@ -25,12 +25,13 @@ from hexlib.experiments.claims import PAPER_CLAIMS
 from hexlib.report.collect import NOT_MEASURED, NOT_RERUN, collect_claims, machines, write_claims
 from hexlib.report.compare import NO_RECOMPUTE, STALE_RECOMPUTE, compare, compare_block, stale_realisation
 from hexlib.report.docs import NO_DECISIVE, ablation_current, claims_blocks, decisive_run, doc_blocks, fill_docs
-from hexlib.report.tables import TRIAL_PART, claims_markdown, deciding, trial_lengths_markdown, verdict_grid
+from hexlib.report.tables import (BODY_PART, TRIAL_PART, body_markdown, claims_markdown, deciding, part_markdown,
+                                  trial_lengths_markdown, verdict_grid)
 from hexlib.storage import ResultFileError, load_json
 
-__all__ = ["NOT_MEASURED", "NOT_RERUN", "NO_DECISIVE", "NO_RECOMPUTE", "PAPER_CLAIMS", "STALE_RECOMPUTE", "TRIAL_PART",
-           "ablation_current", "claims_blocks", "claims_markdown", "collect_claims", "compare", "compare_block",
-           "deciding", "decisive_run", "doc_blocks", "fill_docs", "machines", "main", "stale_realisation",
+__all__ = ["BODY_PART", "NOT_MEASURED", "NOT_RERUN", "NO_DECISIVE", "NO_RECOMPUTE", "PAPER_CLAIMS", "STALE_RECOMPUTE",
+           "TRIAL_PART", "ablation_current", "body_markdown", "claims_blocks", "claims_markdown", "collect_claims", "compare", "compare_block",
+           "deciding", "decisive_run", "doc_blocks", "fill_docs", "machines", "main", "part_markdown", "stale_realisation",
            "trial_lengths_markdown", "verdict_grid", "write_claims"]
 
 

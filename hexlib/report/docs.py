@@ -8,7 +8,7 @@ from hexlib.claims_file import measured
 from hexlib.experiments.registry import REGISTRY
 from hexlib.profiles import PROFILES
 from hexlib.report.compare import NO_RECOMPUTE, compare_block
-from hexlib.report.tables import claims_markdown, trial_lengths_markdown, verdict_grid
+from hexlib.report.tables import body_markdown, claims_markdown, trial_lengths_markdown, verdict_grid
 from hexlib.storage import ResultFileError, load_json
 
 
@@ -43,7 +43,9 @@ def claims_blocks(repo: Path) -> dict[tuple[str, str], str]:
               ("docs/reproduction.md", "compare"): compare_block(data) if recompute.exists() else NO_RECOMPUTE}
     ablation = data / "ablation" / "results" / REGISTRY.cross_profile()[0].name / "summary.json"
     if ablation.exists():
-        blocks[("README.md", "trials")] = trial_lengths_markdown(load_json(ablation))
+        summary = load_json(ablation)
+        blocks[("README.md", "trials")] = trial_lengths_markdown(summary)
+        blocks[("README.md", "body")] = body_markdown(summary)
     return {k: v.strip("\n") for k, v in blocks.items()}
 
 

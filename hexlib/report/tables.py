@@ -58,15 +58,17 @@ def claims_markdown(claims: list[dict]) -> str:
 
 #: Notebook 08's part that is the trial lengths alone (the pair of variants of ``PARTS`` that differ in it).
 TRIAL_PART = "the authors' trial lengths"
+#: Notebook 08's part that is the body alone (``authors-micro`` → ``authors``).
+BODY_PART = "the scene robot's body"
 
 
-def trial_lengths_markdown(summary: dict) -> str:
-    """What the trial lengths alone do to claims 1–5 (notebook 08's summary): per claim, its statistic under the
-    pair of variants that differ only in them, each with its verdict and 90% interval, and whether the
-    intervals separate (Markdown table)."""
-    deps = [d for d in summary.get("dependences", []) if d["part"] == TRIAL_PART]
+def part_markdown(summary: dict, part: str) -> str:
+    """What one part of the simulator alone does to claims 1–5 (notebook 08's summary): per claim, its statistic
+    under the pair of variants that differ only in ``part``, each with its verdict, 90% interval and trial
+    length, and whether the intervals separate (Markdown table)."""
+    deps = [d for d in summary.get("dependences", []) if d["part"] == part]
     if not deps:
-        return "Notebook 08's results do not hold the trial-length pair."
+        return f"Notebook 08's results do not hold the pair of variants that differ in {part} alone."
     a, b = deps[0]["without"], deps[0]["with"]
 
     def cell(name: str, claim: int) -> str:
@@ -82,6 +84,16 @@ def trial_lengths_markdown(summary: dict) -> str:
         lines.append(f"| {d['claim']} | {name} | {cell(a, d['claim'])} | {cell(b, d['claim'])} | "
                      f"{'**intervals apart**' if d['resolved'] else 'intervals overlap'} |")
     return "\n".join(lines)
+
+
+def trial_lengths_markdown(summary: dict) -> str:
+    """What the trial lengths alone do to claims 1–5: :func:`part_markdown` of :data:`TRIAL_PART`."""
+    return part_markdown(summary, TRIAL_PART)
+
+
+def body_markdown(summary: dict) -> str:
+    """What the scene robot's body alone does to claims 1–5: :func:`part_markdown` of :data:`BODY_PART`."""
+    return part_markdown(summary, BODY_PART)
 
 
 

@@ -73,7 +73,9 @@ LAW_GAIN_S, LAW_MAX_VELOCITY, MOTOR_MAX_FORCE, STROKE_M = (C.LAW_GAIN_S, C.LAW_M
 
 # ---- numerical settings (not the scene's; each measured)
 #: The scene's Bullet substep. Halving it (the law still every 5 ms) changes each named gait's default-θ 20 s
-#: distance by 1.2–2.2% and its heading by 0.3–2.9° (wave: 6.8°, within its start-to-start spread, sd 6–8°).
+#: distance by 1.9–2.5% (issue 29's limit: 3%) and its heading by 1.0° (ripple) and 1.3° (tripod), but by 6.1°
+#: (four-two) and 7.2° (wave) against the limit's 5°; from 2.5 to 1.25 ms wave's still moves 6.3°, its heading's sd
+#: over starts a micrometre apart 2.9–4.2° (``python -m hexlib.bench sim``; docs/robot.md, "Convergence").
 TIMESTEP = 0.005
 #: Each drive slider's mass: 12 g in all beside the robot's 10.2 kg (1e-3 vs 1e-5 kg: tripod and four-two
 #: within 1.6% and 1.2°; ripple and wave move within their start-to-start spread).
