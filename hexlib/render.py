@@ -96,7 +96,7 @@ def _trial_frames(gait, params, scene, duration, fps, size, view, distance, incl
     scene = as_scene(scene, incline_deg)
     prof = profile
     model = build_model(scene, prof.contact, prof.body)
-    adr, law = motor_qpos(model, prof.body), law_every(model)
+    adr, law = motor_qpos(model, prof.body), law_every(model) if prof.body == "scene" else 1  # as walking.py
     controls, _ = trial_controls(gait, p, model, _check_duration(duration), prof)
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)

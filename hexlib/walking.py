@@ -62,7 +62,9 @@ def _walk(scene: Scene, choose_next, max_primitives: int, render_fps: int | None
           duration: float) -> Walk:
     robot = body(prof.body)
     model = build_model(scene, prof.contact, robot.name)
-    adr, law = motor_qpos(model, robot.name), law_every(model)
+    # the micro body's servos take the targets every step (as mujoco.rollout applies them in a trial); the scene
+    # robot's law runs every 5 ms
+    adr, law = motor_qpos(model, robot.name), law_every(model) if robot.name == "scene" else 1
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, initial_state(model, prof), mujoco.mjtState.mjSTATE_FULLPHYSICS)
     mujoco.mj_forward(model, data)

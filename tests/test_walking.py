@@ -26,3 +26,23 @@ def test_a_replay_can_stop_after_the_first_primitives():
 def test_an_empty_plan_walks_nothing_and_still_shows_the_robot():
     w = walking.walk(Scene("maze"), lambda k, pose: None, AUTHORS, 1.0, render_fps=10, size=(60, 80))
     assert len(w.params) == 0 and w.poses.shape == (1, 3) and w.frames.shape == (1, 60, 80, 3)
+
+
+def test_one_primitive_walked_is_the_trial_the_model_was_trained_on():
+    """On the micro body a primitive walks the controls ``mujoco.rollout`` applies in a trial, every physics step
+    (the scene robot's 5 ms law cadence once held them for 5 of the micro body's 1 ms steps: 2.3 mm and 6° off
+    of the trial in 1 s)."""
+    import mujoco
+    from mujoco import rollout
+
+    from hexlib.sim import initial_state, trial_controls
+    from hexlib.robot.scene import build_model
+
+    theta = np.array([40.0, 1.2, 1.0, 0.6])
+    w = walking.walk(Scene("flat"), lambda k, pose: theta if k < 1 else None, ROBOT, 1.0)
+    model = build_model(Scene("flat"), ROBOT.contact, ROBOT.body)
+    controls, _ = trial_controls(walking.GAIT, theta[None], model, 1.0, ROBOT)
+    state, _ = rollout.rollout(model, mujoco.MjData(model), initial_state(model, ROBOT)[None], controls)
+    # one sequence of mj_step on one model in one process: equal up to rounding, far inside the 2.3 mm a wrong
+    # control cadence moves the robot
+    np.testing.assert_allclose(w.poses[-1][:2], state[0, -1, 1:3], rtol=0, atol=1e-9)
