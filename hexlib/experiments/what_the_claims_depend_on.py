@@ -50,7 +50,7 @@ import numpy as np
 from hexlib import progress
 from hexlib.budget import ablation_budget
 from hexlib.experiments import bo_walk, free_gait, incline_cbo, parego_fronts, robot_and_cpg
-from hexlib.experiments.claims import PAPER_CLAIMS, Claim
+from hexlib.experiments.claims import PAPER_CLAIMS, Claim, statistic_text
 from hexlib.experiments.common import save_json_if_changed
 from hexlib.experiments.context import Provenance, RunContext
 from hexlib.experiments.parego_fronts import crossover
@@ -126,12 +126,12 @@ class AblationResult:
 
 
 def _primary_text(claim: Claim) -> str:
+    """The primary statistic and its interval in display units (claim 5's in mm/s; "–" for one the data do not
+    have, such as claim 3's crossover where there is none), as the claims files write them."""
     t = claim.criteria[0]
-    lo, hi = t.interval
-    fmt = (lambda v: f"{100 * v:.0f}%") if t.unit == "%" else (lambda v: f"{v:.3g}")
-    if not (np.isfinite(lo) and np.isfinite(hi)):
-        return f"{fmt(t.statistic)}, no interval (n = {t.n})"
-    return f"{fmt(t.statistic)} [{fmt(lo)}, {fmt(hi)}]"
+    if all(np.isfinite(t.interval)):
+        return statistic_text(t.statistic, t.interval, t.unit)
+    return f"{statistic_text(t.statistic, None, t.unit)}, no interval (n = {t.n})"
 
 
 def dependences(result: AblationResult) -> list[dict]:
@@ -174,9 +174,7 @@ def findings_markdown(result: AblationResult) -> str:
 
 
 def _interval(dep: dict, k: int) -> str:
-    lo, hi = dep["interval"][k]
-    fmt = (lambda v: f"{100 * v:.0f}%") if dep["unit"] == "%" else (lambda v: f"{v:.3g}")
-    return f"{fmt(dep['statistic'][k])} [{fmt(lo)}, {fmt(hi)}]"
+    return statistic_text(dep["statistic"][k], dep["interval"][k], dep["unit"])
 
 
 def results_root(ctx: RunContext) -> RunContext:
