@@ -18,13 +18,15 @@ def smoke_reproduce(tmp_path_factory):
     Executed notebooks and the report go to ``smoke/`` of a temporary build folder; results go to build/smoke/ as
     for any smoke run. It runs in a child process that inherits this session's ``MPLBACKEND=Agg``
     (set above), the setting that once emptied the report of its figures. Returns the build folder,
-    the exit code and what the command printed.
+    the exit code, what the command printed and the profile it ran.
     """
     build = tmp_path_factory.mktemp("reproduce") / "build"
+    profile = "authors"  # the quick path: one profile
     code = ("import sys; from hexlib.reproduce import reproduce; "
-            "sys.exit(reproduce('smoke', build_dir=sys.argv[1], profile='authors'))")  # the quick path: one profile
-    proc = subprocess.run([sys.executable, "-c", code, str(build)], capture_output=True, text=True)
-    return SimpleNamespace(build=build, returncode=proc.returncode, stdout=proc.stdout, stderr=proc.stderr)
+            "sys.exit(reproduce('smoke', build_dir=sys.argv[1], profile=sys.argv[2]))")
+    proc = subprocess.run([sys.executable, "-c", code, str(build), profile], capture_output=True, text=True)
+    return SimpleNamespace(build=build, returncode=proc.returncode, stdout=proc.stdout, stderr=proc.stderr,
+                           profile=profile)
 
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

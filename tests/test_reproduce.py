@@ -408,7 +408,9 @@ def test_a_clone_elsewhere_reuses_every_result_and_leaves_git_status_clean(smoke
     clone = _copy_of_this_clone(tmp_path / "elsewhere")
     shutil.copytree(Path(__file__).resolve().parents[1] / "build" / "smoke", clone / "build" / "smoke")
     before = _snapshot(clone / "build" / "smoke" / "results")
-    proc = subprocess.run([sys.executable, "-m", "hexlib", "reproduce", "--budget", "smoke"], cwd=clone,
+    # the profiles the fixture computed (``smoke_reproduce``: the quick path), so every result it needs is there
+    proc = subprocess.run([sys.executable, "-m", "hexlib", "reproduce", "--budget", "smoke", "--profile",
+                           smoke_reproduce.profile], cwd=clone,
                           capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(clone)})
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert (clone / "build" / "smoke" / "notebooks" / "authors" / "07_maze.ipynb").exists()  # it ran in the copy

@@ -63,7 +63,7 @@ def test_the_table_shows_every_claim_and_variant_with_its_interval():
     result = ex.AblationResult(variants, Provenance(ex.NAME, "ablation", "variants", 0, None, 1.0))
     table = ex.table_markdown(result)
     assert table.splitlines()[0] == "| claim | `a` | `b` |"
-    assert "| 2 | **holds** — v2; 1.2 [1.1, 1.3] | fails — v2; 0.6 [0.5, 0.7] |" in table
+    assert "| 2 | **holds** — v2; 1.20 [1.10, 1.30] | fails — v2; 0.60 [0.50, 0.70] |" in table  # as claims files
     assert "Claim 5:" in ex.table_text(result)
 
 
@@ -75,5 +75,5 @@ def test_a_part_changes_a_claim_only_where_the_intervals_separate(monkeypatch):
     deps = {(d["part"], d["claim"]): d["resolved"] for d in ex.dependences(result)}
     assert deps[("the hold", 1)] and not deps[("the law", 1)]
     text = ex.findings_markdown(result)
-    assert "the hold moves it from 1.2 [1.1, 1.3] (`a`) to 0.6 [0.5, 0.7] (`b`)" in text
+    assert "the hold moves it from 1.20 [1.10, 1.30] (`a`) to 0.60 [0.50, 0.70] (`b`)" in text
     assert "Not resolved at this budget: the law." in text
