@@ -174,16 +174,18 @@ def test_notebook_08_is_current_when_its_variants_are_todays_and_their_runs_this
     assert not ablation_current(tmp_path)  # a variant this code no longer builds
 
 
+def _variant(walk_s: float, verdict: str, primary: str) -> dict:
+    """One variant of notebook 08's summary, with claim 1 alone."""
+    return {"profile": {"trials": {"walk_s": walk_s}},
+            "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio",
+                             "notebook": "01_bo_walk"}}}
+
+
 def test_the_trial_length_table_pairs_the_variants_that_differ_in_them_alone():
     from hexlib.report import TRIAL_PART, trial_lengths_markdown
 
-    def variant(walk_s, verdict, primary):
-        return {"profile": {"trials": {"walk_s": walk_s}},
-                "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio",
-                                      "notebook": "01_bo_walk"}}}
-
-    summary = {"variants": {"authors-1s": variant(1.0, "fails", "0.78 [0.63, 0.94]"),
-                            "authors": variant(20.0, "undecided", "0.95 [0.90, 1.02]")},
+    summary = {"variants": {"authors-1s": _variant(1.0, "fails", "0.78 [0.63, 0.94]"),
+                            "authors": _variant(20.0, "undecided", "0.95 [0.90, 1.02]")},
                "dependences": [{"part": "the 20 Hz hold", "claim": 1, "without": "robot", "with": "robot+hold",
                                 "resolved": True},
                                {"part": TRIAL_PART, "claim": 1, "without": "authors-1s", "with": "authors",
@@ -200,14 +202,9 @@ def test_the_trial_length_table_pairs_the_variants_that_differ_in_them_alone():
 def test_the_body_table_pairs_the_variants_that_differ_in_the_body_alone():
     from hexlib.report import BODY_PART, TRIAL_PART, body_markdown
 
-    def variant(verdict, primary):
-        return {"profile": {"trials": {"walk_s": 20.0}},
-                "claims": {"1": {"verdict": verdict, "primary": primary, "statistic_name": "ratio",
-                                 "notebook": "01_bo_walk"}}}
-
-    summary = {"variants": {"authors-1s": variant("fails", "0.1 [0.0, 0.2]"),
-                            "authors-micro": variant("fails", "0.78 [0.63, 0.94]"),
-                            "authors": variant("undecided", "0.95 [0.80, 1.02]")},
+    summary = {"variants": {"authors-1s": _variant(1.0, "fails", "0.1 [0.0, 0.2]"),
+                            "authors-micro": _variant(20.0, "fails", "0.78 [0.63, 0.94]"),
+                            "authors": _variant(20.0, "undecided", "0.95 [0.80, 1.02]")},
                "dependences": [{"part": TRIAL_PART, "claim": 1, "without": "authors-1s", "with": "authors-micro",
                                 "resolved": True},
                                {"part": BODY_PART, "claim": 1, "without": "authors-micro", "with": "authors",

@@ -58,7 +58,8 @@ LEGS = ("FL", "ML", "BL", "BR", "MR", "FR")
 VERTICAL_MOTORS = ("flv", "mlv", "blv", "brv", "mrv", "frv")
 HORIZONTAL_MOTORS = ("flh", "mlh", "blh", "brh", "mrh", "frh")
 MOTORS = VERTICAL_MOTORS + HORIZONTAL_MOTORS
-#: V-REP leg index of each leg in LEGS order (left 1/2/3 = f/m/b, right 6/7/8 = f/m/b).
+#: V-REP leg index of each leg in LEGS order (left 1/2/3 = f/m/b, right 6/7/8 = f/m/b: normal.ttt's object
+#: names VertLeg1…8, SideJoint1…8; SCENE.md §3).
 VREP_INDEX = (1, 2, 3, 8, 7, 6)
 FOOT_GEOMS = tuple(f"VertLeg{i}/VertLeg{i}" for i in VREP_INDEX)
 FOOT_SITES = tuple(f"foot_{leg}" for leg in LEGS)
@@ -72,7 +73,8 @@ LAW_GAIN_S, LAW_MAX_VELOCITY, MOTOR_MAX_FORCE, STROKE_M = (C.LAW_GAIN_S, C.LAW_M
                                                            C.STROKE_M)
 
 # ---- numerical settings (not the scene's; each measured)
-#: The scene's Bullet substep. Halving it (the law still every 5 ms) changes each named gait's default-θ 20 s
+#: The scene's Bullet substep (the table's physics.bullet_substep: normal.ttt DYN BuN stepsize; SCENE.md §1; a
+#: second spelling of it, kept because the value is fingerprinted into every result). Halving it (the law still every 5 ms) changes each named gait's default-θ 20 s
 #: distance by 1.9–2.5% (issue 29's limit: 3%) and its heading by 1.0° (ripple) and 1.3° (tripod), but by 6.1°
 #: (four-two) and 7.2° (wave) against the limit's 5°; from 2.5 to 1.25 ms wave's still moves 6.3°, its heading's sd
 #: over starts a micrometre apart 2.9–4.2° (``python -m hexlib.bench sim``; docs/robot.md, "Convergence").
@@ -103,12 +105,14 @@ CONTACT_SOLIMP = (0.99, 0.99, 0.001, 0.5, 2.0)
 #: instead of 20–29 mm.
 INTEGRATOR = mujoco.mjtIntegrator.mjINT_DISCRETE
 #: Newton converges in 4 iterations per step (median; p99 12, max 15 over a tripod walk): 100 (Bullet's iteration
-#: count, though of another solver) is a cap never reached.
+#: count, though of another solver: the table's physics.solver_iterations, normal.ttt DYN BuN int[0]; SCENE.md §1)
+#: is a cap never reached.
 SOLVER = mujoco.mjtSolver.mjSOL_NEWTON
 ITERATIONS = 100
 LS_ITERATIONS = 20
-#: Isotropic Coulomb friction (Bullet turns its one friction direction along the sliding velocity); no no-slip
-#: pass (its metric omits the drives' actuators and tendons under the discrete integrator).
+#: Isotropic Coulomb friction (Bullet turns its one friction direction along the sliding velocity: the table's
+#: physics.solver_iterations source, SCENE.md §1 (S)); no no-slip pass (its metric omits the drives' actuators
+#: and tendons under the discrete integrator).
 CONE = mujoco.mjtCone.mjCONE_ELLIPTIC
 NOSLIP_ITERATIONS = 0
 #: Open-loop alternatives (motor="pid" / "position"); gains of the variants closest to the law in the study.
