@@ -340,7 +340,7 @@ def test_every_executed_notebook_shows_its_figures_and_videos(smoke_reproduce):
                 assert any("image/png" in o.get("data", {}) for o in cell.outputs), (path.name, cell.source)
             if "mediapy.show_images" in cell.source:  # stills
                 assert "<img" in _html_outputs(cell), (path.name, cell.source)
-            elif "render.show_" in cell.source:  # videos
+            elif "render.show_" in cell.source or "videos.show" in cell.source:  # videos
                 assert "<video" in _html_outputs(cell), (path.name, cell.source)
         page = (smoke_reproduce.build / "smoke" / "report" / "authors" / f"{path.stem}.html").read_text()
         assert "data:image/png;base64," in page, f"the report page of {path.stem} has no figure"
