@@ -274,7 +274,11 @@ def _about(cell: dict) -> str:
 
 
 def _machine(machine) -> str:
-    """A claims file's ``"machine"`` in a few words: its CPU, cores and BLAS entries, whatever their keys."""
+    """A claims file's ``"machine"`` in a few words: its CPU, cores and BLAS entries, whatever their keys.
+
+    The same machine reads the same whatever the order of its keys or of its BLAS entries (one run lists them
+    in the order threadpoolctl found the libraries, the next in another).
+    """
     if not machine:
         return ""
     if isinstance(machine, str):
@@ -282,12 +286,12 @@ def _machine(machine) -> str:
     if isinstance(machine, list):  # results computed on several machines: one line per machine
         return "; ".join(dict.fromkeys(filter(None, (_machine(m) for m in machine))))
     words = []
-    for lib in machine.get("blas") or []:  # hexlib.storage.machine(): threadpoolctl's BLAS entries
-        if isinstance(lib, dict):
-            words.append(" ".join(str(lib[k]) for k in ("internal_api", "version", "architecture") if lib.get(k)))
-    for key, value in machine.items():
+    for key, value in sorted(machine.items(), key=lambda kv: ("core" in kv[0].lower(), kv[0])):  # the CPU, then its cores
         if isinstance(value, (str, int, float)) and any(w in key.lower() for w in ("cpu", "core", "blas", "kernel")):
             words.append(f"{value} cores" if "core" in key.lower() else str(value))
+    libs = (" ".join(str(lib[k]) for k in ("internal_api", "version", "architecture") if lib.get(k))
+            for lib in machine.get("blas") or [] if isinstance(lib, dict))  # hexlib.storage.machine(): threadpoolctl's
+    words += sorted(dict.fromkeys(libs))
     return ", ".join(words)
 
 
@@ -302,7 +306,7 @@ def _firmness(claims: dict, compare: dict | None, decisive: dict | None, sources
             "decisive_file": sources.get("decisive", "data/decisive/claims.json"),
             "compare": compare and _side_by_side(
                 claims, compare, "A second realisation of the curriculum",
-                f"The same code and budget computed again from empty results on another machine"
+                f"The same code and budget computed again from empty results, its GP fits on other linear-algebra kernels, as another CPU computes them"
                 f"{' (' + _machine(compare.get('machine')) + ')' if _machine(compare.get('machine')) else ''}; "
                 f"from {sources.get('compare', 'the comparison file')}. A verdict that differs rests on digits "
                 "that the CPU changes.", "this report", "second realisation"),

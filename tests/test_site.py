@@ -183,6 +183,12 @@ def test_one_machine_line_per_machine():
 
     one = {"cpu": "AMD EPYC", "cores": 2}
     assert _machine([one, dict(one), {"cpu": "Intel Xeon", "cores": 4}]) == "AMD EPYC, 2 cores; Intel Xeon, 4 cores"
+    blas = [{"internal_api": "openblas", "version": "0.3.30", "architecture": "Sandybridge"},
+            {"internal_api": "openblas", "version": "0.3.31", "architecture": "Sandybridge"}]
+    first = {"architecture": "x86_64", "blas": blas, "cores": 2, "cpu": "AMD EPYC"}
+    again = {"cpu": "AMD EPYC", "cores": 2, "architecture": "x86_64", "blas": blas[::-1]}  # the next run's order
+    assert _machine([first, again]) == ("AMD EPYC, 2 cores, openblas 0.3.30 Sandybridge, "
+                                        "openblas 0.3.31 Sandybridge")
 
 
 def test_pages_have_the_notebooks_title_a_navigation_bar_and_words_kept_whole(tmp_path):
