@@ -19,6 +19,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from hexlib.experiments.paths import portable
 from hexlib.storage import load_json, module_fingerprint, save_bytes, save_json
 
 #: The key file of ``x.mp4`` is ``x.key.json``.
@@ -100,10 +101,22 @@ def show(path: "str | Path", title: str | None = None) -> None:
 def maze_key(ctx, name: str, fps: int, max_primitives: int | None) -> dict:
     """What notebook 07's video of maze ``name`` walked open loop is rendered from (see :func:`kept`)."""
     source = ctx.results_dir / f"{name}.npz"
+    if not source.exists() and ctx.reused_results_dir is not None:  # the same task, loaded from the budget it extends
+        source = ctx.reused_results_dir / f"{name}.npz"
+    if not source.exists():
+        raise ValueError(f"maze {name!r} has no result file in {ctx.results_dir}: run the experiment first")
     return {"video": f"{ctx.name} {name} open loop", "profile": ctx.profile.name, "budget": ctx.budget.name,
-            "source": source.relative_to(ctx.root).as_posix(), "source_sha256": file_digest(source),
+            "source": _relative(source, ctx), "source_sha256": file_digest(source),
             "fps": int(fps), "max_primitives": None if max_primitives is None else int(max_primitives),
             "code": module_fingerprint("hexlib.experiments.maze"), "mujoco": mujoco.__version__}
+
+
+def _relative(source: Path, ctx) -> str:
+    """``source`` relative to the run's root (its own results), else as task configs store paths."""
+    try:
+        return source.relative_to(ctx.root).as_posix()
+    except ValueError:  # the budget it extends, outside this root
+        return portable(source, ctx.home)
 
 
 def maze_video(ctx, result, name: str = "paper", fps: int = 15, max_primitives: int | None = None) -> Path:

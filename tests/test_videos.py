@@ -1,3 +1,4 @@
+import dataclasses
 import json
 
 import numpy as np
@@ -95,3 +96,18 @@ def test_the_committed_maze_video_is_current_so_a_clone_does_not_render_it(profi
     path = ctx.root / "figures" / profile / "07_maze_video_paper.mp4"
     assert videos.kept_size(path, videos.maze_key(ctx, "paper", b.video_fps, b.maze_video_primitives)), \
         f"{path} is missing or stale: run notebook 07 for {profile}"
+
+
+def test_a_maze_video_of_a_task_the_decisive_budget_reused_is_keyed_on_the_paper_budget_file(tmp_path):
+    """The decisive budget loads a task that is the same in the paper budget from the paper's folder and writes
+    no copy: the video's source is the file it was loaded from."""
+    paper = dataclasses.replace(maze.EXPERIMENT.context(budget="paper", profile="robot"), home=tmp_path,
+                                root=tmp_path / "data")
+    decisive = dataclasses.replace(maze.EXPERIMENT.context(budget="decisive", profile="robot"), home=tmp_path,
+                                   root=tmp_path / "data" / "decisive")
+    paper.results_dir.mkdir(parents=True)
+    np.savez(paper.results_dir / "paper.npz", plan_params=np.zeros((1, 4)))
+    key = videos.maze_key(decisive, "paper", fps=15, max_primitives=None)
+    assert key["source"] == "data/results/robot/07_maze/paper.npz" and key["budget"] == "decisive"
+    with pytest.raises(ValueError, match="no result file"):
+        videos.maze_key(decisive, "gen00", fps=15, max_primitives=None)
