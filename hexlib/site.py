@@ -306,7 +306,8 @@ def _firmness(claims: dict, compare: dict | None, decisive: dict | None, sources
             "decisive_file": sources.get("decisive", "data/decisive/claims.json"),
             "compare": compare and _side_by_side(
                 claims, compare, "A second realisation of the curriculum",
-                f"The same code and budget computed again from empty results, its GP fits on other linear-algebra kernels, as another CPU computes them"
+                "The same code and budget computed again from empty results, its GP fits on other linear-algebra "
+                "kernels, as another CPU computes them"
                 f"{' (' + _machine(compare.get('machine')) + ')' if _machine(compare.get('machine')) else ''}; "
                 f"from {sources.get('compare', 'the comparison file')}. A verdict that differs rests on digits "
                 "that the CPU changes.", "this report", "second realisation"),

@@ -13,6 +13,7 @@ Nothing in an experiment imports this module: it is not part of any result's cod
 from __future__ import annotations
 
 import hashlib
+import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -20,7 +21,7 @@ import mujoco
 import numpy as np
 
 from hexlib.experiments.paths import portable
-from hexlib.storage import load_json, module_fingerprint, save_bytes, save_json
+from hexlib.storage import _code_of, load_json, module_fingerprint, save_json
 
 #: The key file of ``x.mp4`` is ``x.key.json``.
 KEY_SUFFIX = ".key.json"
@@ -73,12 +74,11 @@ def kept(path: "str | Path", key: dict, frames: Callable[[], np.ndarray], fps: i
     tmp = path.with_name(f".{path.stem}.rendering.mp4")
     try:
         write_video(tmp, rendered, fps=fps)
-        data = tmp.read_bytes()
+        os.replace(tmp, path)  # a killed run leaves the old video or the new one, never half of one
     finally:
         tmp.unlink(missing_ok=True)
-    save_bytes(path, data)
     save_json(key_path(path), {"key": key, "frames": int(rendered.shape[0]), "height": int(rendered.shape[1]),
-                               "width": int(rendered.shape[2]), "fps": fps})
+                               "width": int(rendered.shape[2])})
     return path
 
 
@@ -98,6 +98,14 @@ def show(path: "str | Path", title: str | None = None) -> None:
     display(HTML(html(path, title)))
 
 
+def render_fingerprint() -> str:
+    """16 hex digits of :mod:`hexlib.render`'s code (docstrings and comments aside). Module fingerprints leave it
+    out, as it changes no result (``storage.NOT_IN_FINGERPRINT``), but it draws every frame of a video."""
+    from hexlib import render
+
+    return hashlib.sha256(_code_of(Path(render.__file__).read_text())).hexdigest()[:16]
+
+
 def maze_key(ctx, name: str, fps: int, max_primitives: int | None) -> dict:
     """What notebook 07's video of maze ``name`` walked open loop is rendered from (see :func:`kept`)."""
     source = ctx.results_dir / f"{name}.npz"
@@ -108,7 +116,8 @@ def maze_key(ctx, name: str, fps: int, max_primitives: int | None) -> dict:
     return {"video": f"{ctx.name} {name} open loop", "profile": ctx.profile.name, "budget": ctx.budget.name,
             "source": _relative(source, ctx), "source_sha256": file_digest(source),
             "fps": int(fps), "max_primitives": None if max_primitives is None else int(max_primitives),
-            "code": module_fingerprint("hexlib.experiments.maze"), "mujoco": mujoco.__version__}
+            "code": module_fingerprint("hexlib.experiments.maze"), "render_code": render_fingerprint(),
+            "mujoco": mujoco.__version__}
 
 
 def _relative(source: Path, ctx) -> str:

@@ -71,7 +71,8 @@ def test_the_maze_video_key_is_built_from_the_result_file_and_the_code_not_from_
     ctx = _maze_result_file(tmp_path)
     key = videos.maze_key(ctx, "paper", fps=15, max_primitives=2)
     assert key["source"] == "results/robot/07_maze/paper.npz" and key["profile"] == "robot"
-    assert key["code"] == module_fingerprint("hexlib.experiments.maze")  # the code that walks and renders it
+    assert key["code"] == module_fingerprint("hexlib.experiments.maze")  # the code that walks it
+    assert key["render_code"] == videos.render_fingerprint()  # and the renderer, which module fingerprints omit
     assert videos.maze_key(ctx, "paper", fps=15, max_primitives=2) == key  # nothing random or rendered in it
     assert videos.maze_key(ctx, "paper", fps=30, max_primitives=2) != key
     assert videos.maze_key(ctx, "paper", fps=15, max_primitives=None) != key

@@ -74,8 +74,8 @@ LAW_GAIN_S, LAW_MAX_VELOCITY, MOTOR_MAX_FORCE, STROKE_M = (C.LAW_GAIN_S, C.LAW_M
 
 # ---- numerical settings (not the scene's; each measured)
 #: The scene's Bullet substep (the table's physics.bullet_substep: normal.ttt DYN BuN stepsize; SCENE.md §1; a
-#: second spelling of it, kept because the value is fingerprinted into every result). Halving it (the law still every 5 ms) changes each named gait's default-θ 20 s
-#: distance by 1.9–2.5% (issue 29's limit: 3%) and its heading by 1.0° (ripple) and 1.3° (tripod), but by 6.1°
+#: second spelling of it, kept because the value is fingerprinted into every result). Halving it (the law still
+#: every 5 ms) changes each named gait's default-θ 20 s distance by 1.9–2.5% (issue 29's limit: 3%) and its heading by 1.0° (ripple) and 1.3° (tripod), but by 6.1°
 #: (four-two) and 7.2° (wave) against the limit's 5°; from 2.5 to 1.25 ms wave's still moves 6.3°, its heading's sd
 #: over starts a micrometre apart 2.9–4.2° (``python -m hexlib.bench sim``; docs/robot.md, "Convergence").
 TIMESTEP = 0.005
@@ -110,8 +110,8 @@ INTEGRATOR = mujoco.mjtIntegrator.mjINT_DISCRETE
 SOLVER = mujoco.mjtSolver.mjSOL_NEWTON
 ITERATIONS = 100
 LS_ITERATIONS = 20
-#: Isotropic Coulomb friction (Bullet turns its one friction direction along the sliding velocity: the table's
-#: physics.solver_iterations source, SCENE.md §1 (S)); no no-slip pass (its metric omits the drives' actuators
+#: Isotropic Coulomb friction (Bullet turns its one friction direction along the sliding velocity: the scene's
+#: Bullet solver mode, "1 friction direction", SCENE.md §1 (S)); no no-slip pass (its metric omits the drives' actuators
 #: and tendons under the discrete integrator).
 CONE = mujoco.mjtCone.mjCONE_ELLIPTIC
 NOSLIP_ITERATIONS = 0
